@@ -1,0 +1,82 @@
+# yade-rolling: rolling-resistance contact laws for YADE (Ai et al. 2011, types A-D).
+#
+# Builds
+#  - the pure-kernel unit tests (GoogleTest) and benchmarks (Google Benchmark), which need no YADE;
+#  - the YADE module libyade_rolling.so, when YADE_BUILD_DIR names a configured YADE build tree
+#    (scripts/setup_yade.sh provides one). Compile definitions, include paths and flags are read
+#    from that build, so they cannot drift from what YADE itself was compiled with.
+cmake_minimum_required(VERSION 3.18)
+project(yade_rolling LANGUAGES CXX)
+
+set(YADE_BUILD_DIR "$ENV{YADE_BUILD_DIR}" CACHE PATH "Configured YADE build tree")
+set(YADE_LIBDIR "$ENV{YADE_LIBDIR}" CACHE PATH "YADE's plugin directory (where libboot.so is installed)")
+set(YADE_EXE "$ENV{YADE_EXE}" CACHE FILEPATH "The yade executable")
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+enable_testing()
+include(GoogleTest)
+
+# ---- pure kernels -------------------------------------------------------------------------------
+add_library(rolling_kernels INTERFACE)
+target_include_directories(rolling_kernels INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/pkg/rolling)
+target_link_libraries(rolling_kernels INTERFACE Eigen3::Eigen)
+
+add_executable(kernel_tests tests/kernels/test_kernels.cpp)
+target_link_libraries(kernel_tests PRIVATE rolling_kernels GTest::gtest_main)
+target_compile_options(kernel_tests PRIVATE -Wall -Wextra)
+gtest_discover_tests(kernel_tests TEST_PREFIX "kernel." PROPERTIES LABELS kernel)
+
+if(benchmark_FOUND)
+  add_executable(kernel_bench bench/kernel_bench.cpp)
+  target_link_libraries(kernel_bench PRIVATE rolling_kernels benchmark::benchmark)
+endif()
+
+# ---- YADE module --------------------------------------------------------------------------------
+if(YADE_BUILD_DIR)
+  # pkg_dem is the YADE target our classes derive from: take its exact compile line.
+  set(_flags_make "${YADE_BUILD_DIR}/CMakeFiles/pkg_dem.dir/flags.make")
+  if(NOT EXISTS "${_flags_make}")
+    message(FATAL_ERROR "YADE_BUILD_DIR=${YADE_BUILD_DIR} has no ${_flags_make}: not a configured YADE build tree")
+  endif()
+  file(STRINGS "${_flags_make}" _yade_lines REGEX "^CXX_(DEFINES|INCLUDES|FLAGS) = ")
+  set(YADE_COMPILE_ARGS "")
+  foreach(_line IN LISTS _yade_lines)
+    string(REGEX REPLACE "^CXX_[A-Z]+ = " "" _args "${_line}")
+    separate_arguments(_args UNIX_COMMAND "${_args}")
+    list(APPEND YADE_COMPILE_ARGS ${_args})
+  endforeach()
+  # drop pkg_dem's own export macro and the optimisation level (ours follows CMAKE_BUILD_TYPE)
+  list(FILTER YADE_COMPILE_ARGS EXCLUDE REGEX "^-Dpkg_dem_EXPORTS$")
+  message(STATUS "yade-rolling: compiling against YADE build ${YADE_BUILD_DIR}")
+
+  add_library(yade_rolling SHARED pkg/rolling/RollingResistance.cpp)
+  target_compile_options(yade_rolling PRIVATE ${YADE_COMPILE_ARGS})
+  # YADE's start-up scan dlopens every lib*.so in its libDir; depending on the libraries that hold
+  # our base classes makes the load order irrelevant.
+  if(NOT YADE_LIBDIR)
+    message(FATAL_ERROR "YADE_LIBDIR is not set (source the env file printed by scripts/setup_yade.sh)")
+  endif()
+  target_link_libraries(yade_rolling PRIVATE "${YADE_LIBDIR}/libpkg_dem.so" "${YADE_LIBDIR}/libpkg_common.so")
+  set_target_properties(yade_rolling PROPERTIES INSTALL_RPATH "${YADE_LIBDIR}" BUILD_WITH_INSTALL_RPATH ON)
+  install(TARGETS yade_rolling LIBRARY DESTINATION "${YADE_LIBDIR}")
+  # our Python package beside YADE's own (libDir/py is on YADE's sys.path)
+  install(DIRECTORY py/yade_rolling DESTINATION "${YADE_LIBDIR}/py" PATTERN "__pycache__" EXCLUDE)
+
+  # YADE-level tests: each module is a unittest suite run by `yade -n -x`.
+  file(GLOB _yade_tests RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade" "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade/test_*.py")
+  foreach(_t IN LISTS _yade_tests)
+    string(REGEX REPLACE "\\.py$" "" _name "${_t}")
+    add_test(NAME "yade.${_name}"
+             COMMAND "${YADE_EXE}" -n -x "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade/run_unittest.py" "${_name}"
+             WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade")
+    set_tests_properties("yade.${_name}" PROPERTIES LABELS yade TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
+  endforeach()
+endif()

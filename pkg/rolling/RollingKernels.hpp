@@ -1,0 +1,182 @@
+// Pure arithmetic of the rolling-resistance classes of Ai et al. (2011), Powder Technol. 206:269.
+// No YADE types: every function takes plain Eigen vectors and scalars, so the models are unit-tested
+// and benchmarked without a scene, and the YADE adapters stay thin.
+//
+// Conventions (see docs/models.md): omegaRel = omega_1 - omega_2; n is the unit contact normal; torques
+// returned here act on particle 1, particle 2 receives the opposite (types A, B, C). The sign of n
+// does not matter for any of them.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+
+namespace rolling { namespace kernel {
+
+	template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
+
+	// Relative angular velocity split once per contact: rolling part (in the tangent plane) and
+	// twist rate (about n). Every law reads these, none recomputes them.
+	template <class S> struct ContactKinematics {
+		Vec3<S> omegaRolling; // omega_t = omegaRel - (omegaRel.n) n   [rad/s]
+		S       twistRate;    // omegaRel.n                             [rad/s]
+	};
+
+	template <class S> inline ContactKinematics<S> splitRelativeRotation(const Vec3<S>& omegaRel, const Vec3<S>& n)
+	{
+		const S twist = omegaRel.dot(n);
+		return ContactKinematics<S> { omegaRel - twist * n, twist };
+	}
+
+	template <class S> inline Vec3<S> tangentialPart(const Vec3<S>& v, const Vec3<S>& n) { return v - v.dot(n) * n; }
+
+	// ---------------------------------------------------------------------------------------------
+	// Contact geometry and inertia
+	// Rolling radius: r1 r2 / (r1 + r2) between particles; against a wall the particle's own radius.
+	template <class S> inline S rollingRadius(S r1, S r2) { return r1 * r2 / (r1 + r2); }
+
+	// Inertia of one particle about its contact point, I + m r^2 (parallel axes).
+	template <class S> inline S inertiaAboutContact(S I, S m, S r) { return I + m * r * r; }
+
+	// Series combination of the two particles' inertias about the contact point (Ai eq. for I_r).
+	template <class S> inline S rollingInertia(S I1c, S I2c) { return 1 / (1 / I1c + 1 / I2c); }
+
+	// ---------------------------------------------------------------------------------------------
+	// Type C stiffness rules (reference "Type C"), k_r in N m/rad.
+	enum class StiffnessRule { Ai2D = 0, Aigner3D = 1, ShearStiffness = 2, Factor = 3, Given = 4 };
+
+	template <class S> inline S rollingStiffness(StiffnessRule rule, S kn, S ks, S mur, S Rr, S factor, S given)
+	{
+		switch (rule) {
+			case StiffnessRule::Ai2D: return 3 * kn * mur * mur * Rr * Rr;
+			case StiffnessRule::Aigner3D: return S(2.25) * kn * mur * mur * Rr * Rr;
+			case StiffnessRule::ShearStiffness: return ks * Rr * Rr;
+			case StiffnessRule::Factor: return factor * kn * mur * mur * Rr * Rr;
+			case StiffnessRule::Given: return given;
+		}
+		return std::numeric_limits<S>::quiet_NaN();
+	}
+
+	// Dashpot coefficient C_r = eta_r 2 sqrt(I_r k_r) [N m s/rad].
+	template <class S> inline S rollingDampingCoefficient(S etaR, S Ir, S kr) { return etaR * 2 * std::sqrt(Ir * kr); }
+
+	// Explicit (central-difference) stability limit of a damped oscillator with natural frequency
+	// omega = sqrt(k/I) and damping ratio eta: dt < (2/omega)(sqrt(1+eta^2) - eta). Infinite if k = 0.
+	template <class S> inline S stableTimeStep(S k, S I, S eta)
+	{
+		if (!(k > 0)) return std::numeric_limits<S>::infinity();
+		const S omega = std::sqrt(k / I);
+		return 2 / omega * (std::sqrt(1 + eta * eta) - eta);
+	}
+
+	// ---------------------------------------------------------------------------------------------
+	// Type A: directional constant torque M = -M^m omega_t/|omega_t|.
+	// |omega_t| <= omegaThreshold gives zero torque (the direction is undefined at rest).
+	// limitToStep: never let this torque alone reverse omega_t within one step, i.e.
+	// |M| <= I_r |omega_t| / dt (off by default: it is not Ai's model).
+	template <class S>
+	inline Vec3<S> constantTorque(const Vec3<S>& omegaT, S capTorque, S omegaThreshold, bool limitToStep = false, S Ir = 0, S dt = 0)
+	{
+		const S w = omegaT.norm();
+		if (!(w > omegaThreshold)) return Vec3<S>::Zero();
+		S m = capTorque;
+		if (limitToStep) m = std::min(m, Ir * w / dt);
+		return (-m / w) * omegaT;
+	}
+
+	// ---------------------------------------------------------------------------------------------
+	// Type B: viscous M = -mu_rv R_r f_n |V| omega_t/|omega_t|, mu_rv in s/m, |V| a rolling speed in m/s.
+	// Which speed is a choice (reference "Type B"); all reduce to r|omega| against a wall.
+	enum class RollingSpeed { Objective = 0, RadiusWeighted = 1, SlidingRotational = 2 };
+
+	template <class S>
+	inline S rollingSpeed(RollingSpeed def, const Vec3<S>& omegaT, S Rr, const Vec3<S>& omega1, S r1, const Vec3<S>& omega2, S r2, const Vec3<S>& n)
+	{
+		switch (def) {
+			case RollingSpeed::Objective: return Rr * omegaT.norm();
+			case RollingSpeed::RadiusWeighted: return tangentialPart<S>(r1 * omega1 - r2 * omega2, n).norm();
+			case RollingSpeed::SlidingRotational: return (r1 * omega1 + r2 * omega2).cross(n).norm();
+		}
+		return std::numeric_limits<S>::quiet_NaN();
+	}
+
+	template <class S> inline Vec3<S> viscousTorque(const Vec3<S>& omegaT, S murv, S Rr, S fn, S speed, S omegaThreshold)
+	{
+		const S w = omegaT.norm();
+		if (!(w > omegaThreshold)) return Vec3<S>::Zero();
+		return (-murv * Rr * fn * speed / w) * omegaT;
+	}
+
+	// ---------------------------------------------------------------------------------------------
+	// Type C: elastic-plastic spring-dashpot. springTorque (M^k) is the per-contact history.
+	template <class S> struct EpsdStep {
+		Vec3<S> dampingTorque;   // M^d
+		bool    fullyMobilised;  // |M^k| reached the cap this step
+		S       plasticWork;     // energy dissipated by the radial return this step [J]
+	};
+
+	// Keep a stored tangential vector in the current tangent plane with its magnitude.
+	template <class S> inline void reprojectToTangentPlane(Vec3<S>& v, const Vec3<S>& n)
+	{
+		const S mag2 = v.squaredNorm();
+		if (mag2 == 0) return;
+		v -= v.dot(n) * n;
+		const S newMag2 = v.squaredNorm();
+		if (newMag2 > 0) v *= std::sqrt(mag2 / newMag2);
+	}
+
+	template <class S>
+	inline EpsdStep<S> epsdUpdate(Vec3<S>& springTorque, const Vec3<S>& n, const Vec3<S>& omegaT, S kr, S capTorque, S Cr, S f, S dt)
+	{
+		reprojectToTangentPlane(springTorque, n);
+		springTorque -= (kr * dt) * omegaT;
+		EpsdStep<S> out { Vec3<S>::Zero(), false, 0 };
+		const S     m2 = springTorque.squaredNorm();
+		if (m2 >= capTorque * capTorque) {
+			out.fullyMobilised = true;
+			const S m          = std::sqrt(m2);
+			if (m > 0) {
+				// plastic rotation (|M_trial| - M^m)/k_r done against the cap torque M^m
+				if (kr > 0) out.plasticWork = capTorque * (m - capTorque) / kr;
+				springTorque *= capTorque / m;
+			}
+		}
+		if (Cr != 0) out.dampingTorque = (out.fullyMobilised ? -f * Cr : -Cr) * omegaT;
+		return out;
+	}
+
+	// Elastic energy stored in the rolling spring [J].
+	template <class S> inline S springEnergy(const Vec3<S>& springTorque, S kr) { return kr > 0 ? springTorque.squaredNorm() / (2 * kr) : S(0); }
+
+	// ---------------------------------------------------------------------------------------------
+	// Type D (reconstructed): particle-based torque from the particle's own angular velocity,
+	// -mu_r R_i f_n omega_i,t/|omega_i,t|, with no reaction on the partner. Only the tangential part
+	// of omega_i is used so that rolling stays separate from twisting (documented choice).
+	template <class S> inline Vec3<S> particleTorque(const Vec3<S>& omegaParticle, const Vec3<S>& n, S capTorque, S omegaThreshold)
+	{
+		return constantTorque<S>(tangentialPart<S>(omegaParticle, n), capTorque, omegaThreshold);
+	}
+
+	// ---------------------------------------------------------------------------------------------
+	// Twisting (3D, not in Ai): elastic-plastic spring about n, scalar torque stored per contact,
+	// optional dashpot. Returns the dissipated plastic work; twistTorque is updated in place.
+	template <class S> struct TwistStep {
+		S dampingTorque;
+		S plasticWork;
+	};
+
+	template <class S> inline TwistStep<S> twistUpdate(S& twistTorque, S twistRate, S ktw, S capTorque, S Ctw, S dt)
+	{
+		twistTorque -= ktw * twistRate * dt;
+		TwistStep<S> out { -Ctw * twistRate, 0 };
+		const S      m = std::abs(twistTorque);
+		if (m > capTorque) {
+			if (ktw > 0) out.plasticWork = capTorque * (m - capTorque) / ktw;
+			twistTorque = std::copysign(capTorque, twistTorque);
+			out.dampingTorque = 0; // like the rolling dashpot with f = 0 at full mobilisation
+		}
+		return out;
+	}
+
+}} // namespace rolling::kernel

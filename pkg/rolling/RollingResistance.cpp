@@ -1,0 +1,324 @@
+// YADE adapters of the rolling-resistance kernels; see RollingResistance.hpp.
+#include "RollingResistance.hpp"
+#include <core/Omega.hpp>
+#include <core/Scene.hpp>
+#include <core/State.hpp>
+#include <pkg/common/Sphere.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace yade {
+
+YADE_PLUGIN((RollingMat)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
+        Ip2_RollingMat_RollingMat_ConstantTorquePhys)(Ip2_RollingMat_RollingMat_ViscousRollingPhys)(Ip2_RollingMat_RollingMat_EpsdPhys)(
+        Ip2_RollingMat_RollingMat_ParticleTorquePhys)(Law2_ScGeom_RollingPhys_Rolling)(Law2_ScGeom_ConstantTorquePhys_ConstantTorque)(
+        Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque));
+
+namespace kr = rolling::kernel;
+
+namespace {
+	// Parameter checks shared by every class: a clear ValueError naming the parameter and its range.
+	void requireRange(const char* cls, const char* name, Real v, Real lo, Real hi, bool loOpen = false)
+	{
+		const bool ok = std::isfinite(static_cast<double>(v)) && (loOpen ? v > lo : v >= lo) && v <= hi;
+		if (ok) return;
+		std::string range = std::string(loOpen ? "(" : "[") + std::to_string(static_cast<double>(lo)) + ", "
+		        + (std::isinf(static_cast<double>(hi)) ? std::string("inf)") : std::to_string(static_cast<double>(hi)) + "]");
+		throw std::invalid_argument(
+		        std::string(cls) + "." + name + " = " + std::to_string(static_cast<double>(v)) + " is outside its allowed range " + range
+		        + " (finite values only).");
+	}
+	const Real inf = std::numeric_limits<Real>::infinity();
+
+	kr::StiffnessRule parseStiffnessRule(const std::string& s, bool twoD)
+	{
+		if (s == "auto") return twoD ? kr::StiffnessRule::Ai2D : kr::StiffnessRule::Aigner3D;
+		if (s == "ai2D") return kr::StiffnessRule::Ai2D;
+		if (s == "aigner3D") return kr::StiffnessRule::Aigner3D;
+		if (s == "shear") return kr::StiffnessRule::ShearStiffness;
+		if (s == "factor") return kr::StiffnessRule::Factor;
+		if (s == "given") return kr::StiffnessRule::Given;
+		throw std::invalid_argument(
+		        "Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule = '" + s + "' is not one of 'auto', 'ai2D', 'aigner3D', 'shear', 'factor', 'given'.");
+	}
+
+	kr::RollingSpeed parseRollingSpeed(const std::string& s)
+	{
+		if (s == "objective") return kr::RollingSpeed::Objective;
+		if (s == "radiusWeighted") return kr::RollingSpeed::RadiusWeighted;
+		if (s == "slidingRotational") return kr::RollingSpeed::SlidingRotational;
+		throw std::invalid_argument(
+		        "Law2_ScGeom_ViscousRollingPhys_ViscousRolling.rollingSpeed = '" + s
+		        + "' is not one of 'objective', 'radiusWeighted', 'slidingRotational'.");
+	}
+
+	// Radius of a body if it is a sphere, 0 otherwise (facet, box, wall).
+	Real sphereRadius(const Body& b)
+	{
+		const Sphere* s = dynamic_cast<const Sphere*>(b.shape.get());
+		return s ? s->radius : 0;
+	}
+} // namespace
+
+// ------------------------------------------------------------------------------------------------
+void RollingMat::postLoad(RollingMat&)
+{
+	requireRange("RollingMat", "rollingFriction", rollingFriction, 0, inf);
+	requireRange("RollingMat", "viscousRollingFriction", viscousRollingFriction, 0, inf);
+	requireRange("RollingMat", "rollingDamping", rollingDamping, 0, inf);
+	requireRange("RollingMat", "plasticDamping", plasticDamping, 0, 1);
+	requireRange("RollingMat", "twistingFriction", twistingFriction, 0, inf);
+	requireRange("RollingMat", "twistingDamping", twistingDamping, 0, inf);
+}
+
+// ------------------------------------------------------------------------------------------------
+void Ip2_RollingMat_RollingMat_RollingPhys::postLoad(Ip2_RollingMat_RollingMat_RollingPhys&)
+{
+	requireRange("Ip2_RollingMat_RollingMat_*", "twistStiffnessFactor", twistStiffnessFactor, 0, inf, true);
+}
+
+void Ip2_RollingMat_RollingMat_RollingPhys::go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&)
+{
+	throw std::runtime_error(
+	        "Ip2_RollingMat_RollingMat_RollingPhys is a base class: use Ip2_RollingMat_RollingMat_ConstantTorquePhys (A), _ViscousRollingPhys (B), "
+	        "_EpsdPhys (C) or _ParticleTorquePhys (D).");
+}
+
+void Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
+{
+	const GenericSpheresContact* geom = dynamic_cast<const GenericSpheresContact*>(I.geom.get());
+	if (!geom)
+		throw std::runtime_error(
+		        "yade-rolling Ip2 functors need a sphere-type contact geometry (ScGeom from Ig2_Sphere_Sphere_ScGeom, Ig2_Facet_Sphere_ScGeom, "
+		        "Ig2_Box_Sphere_ScGeom or Ig2_Wall_Sphere_ScGeom); got "
+		        + (I.geom ? I.geom->getClassName() : std::string("None")) + ".");
+	// Normal/shear stiffness and friction exactly as Ip2_FrictMat_FrictMat_FrictPhys, so that the
+	// comparison against Law2_ScGeom_FrictPhys_CundallStrack differs only by the rolling torque.
+	const Real Ra = geom->refR1 > 0 ? geom->refR1 : geom->refR2;
+	const Real Rb = geom->refR2 > 0 ? geom->refR2 : geom->refR1;
+	const Real kna = m1.young * Ra, knb = m2.young * Rb;
+	const Real ksa = kna * m1.poisson, ksb = knb * m2.poisson;
+	phys.kn                     = 2 * kna * knb / (kna + knb);
+	phys.ks                     = (ksa + ksb) > 0 ? 2 * ksa * ksb / (ksa + ksb) : 0;
+	phys.tangensOfFrictionAngle = math::tan(math::min(m1.frictionAngle, m2.frictionAngle));
+
+	const Body& b1 = *Body::byId(I.getId1(), scene);
+	const Body& b2 = *Body::byId(I.getId2(), scene);
+	phys.radius1   = sphereRadius(b1);
+	phys.radius2   = sphereRadius(b2);
+	if (phys.radius1 <= 0 && phys.radius2 <= 0)
+		throw std::runtime_error("yade-rolling: contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()) + " has no sphere.");
+	phys.rollingRadius = (phys.radius1 > 0 && phys.radius2 > 0) ? kr::rollingRadius(phys.radius1, phys.radius2) : math::max(phys.radius1, phys.radius2);
+
+	// A sphere that is not dynamic (held by the user) acts like a wall: infinite inertia. The
+	// centroidal inertia is the largest principal value (spheres are isotropic; a 2D disc is given
+	// its m r^2/2 about the out-of-plane axis, which is then the largest).
+	auto contactInertia = [](const Body& b, Real r) -> Real {
+		if (r <= 0 || !b.isDynamic()) return inf;
+		return kr::inertiaAboutContact<Real>(b.state->inertia.maxCoeff(), b.state->mass, r);
+	};
+	const Real I1 = contactInertia(b1, phys.radius1), I2 = contactInertia(b2, phys.radius2);
+	phys.rollingInertia = std::isinf(static_cast<double>(I1)) ? I2 : (std::isinf(static_cast<double>(I2)) ? I1 : kr::rollingInertia(I1, I2));
+	if (std::isinf(static_cast<double>(phys.rollingInertia))) phys.rollingInertia = 0; // two fixed bodies: nothing rolls
+
+	phys.rollingFriction = math::min(m1.rollingFriction, m2.rollingFriction);
+	if (twisting) {
+		phys.ktw              = twistStiffnessFactor * phys.ks * phys.rollingRadius * phys.rollingRadius;
+		phys.twistingFriction = math::min(m1.twistingFriction, m2.twistingFriction);
+		// twisting turns both particles about the common normal through their centres: centroidal inertias in series
+		auto centroidal = [](const Body& b, Real r) -> Real { return (r <= 0 || !b.isDynamic()) ? inf : b.state->inertia.maxCoeff(); };
+		const Real J1 = centroidal(b1, phys.radius1), J2 = centroidal(b2, phys.radius2);
+		const Real J  = std::isinf(static_cast<double>(J1)) ? J2 : (std::isinf(static_cast<double>(J2)) ? J1 : kr::rollingInertia(J1, J2));
+		const Real eta = math::min(m1.twistingDamping, m2.twistingDamping);
+		phys.twistDampingCoefficient = std::isinf(static_cast<double>(J)) ? 0 : kr::rollingDampingCoefficient<Real>(eta, J, phys.ktw);
+	}
+}
+
+template <class PhysT> static shared_ptr<PhysT> castMats(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const RollingMat*& m1, const RollingMat*& m2)
+{
+	m1 = static_cast<const RollingMat*>(a.get());
+	m2 = static_cast<const RollingMat*>(b.get());
+	return shared_ptr<PhysT>(new PhysT);
+}
+
+void Ip2_RollingMat_RollingMat_ConstantTorquePhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
+{
+	if (I->phys) return;
+	const RollingMat *m1, *m2;
+	auto              phys = castMats<ConstantTorquePhys>(a, b, m1, m2);
+	fillCommon(*phys, *m1, *m2, *I);
+	I->phys = phys;
+}
+
+void Ip2_RollingMat_RollingMat_ViscousRollingPhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
+{
+	if (I->phys) return;
+	const RollingMat *m1, *m2;
+	auto              phys = castMats<ViscousRollingPhys>(a, b, m1, m2);
+	fillCommon(*phys, *m1, *m2, *I);
+	phys->viscousRollingFriction = math::min(m1->viscousRollingFriction, m2->viscousRollingFriction);
+	I->phys                      = phys;
+}
+
+void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_EpsdPhys&)
+{
+	parseStiffnessRule(stiffnessRule, twoD);
+	requireRange("Ip2_RollingMat_RollingMat_EpsdPhys", "stiffnessFactor", stiffnessFactor, 0, inf, true);
+	requireRange("Ip2_RollingMat_RollingMat_EpsdPhys", "rollingStiffness", rollingStiffness, 0, inf);
+	if (stiffnessRule == "given" && !(rollingStiffness > 0))
+		throw std::invalid_argument("Ip2_RollingMat_RollingMat_EpsdPhys.rollingStiffness must be > 0 [N m/rad] with stiffnessRule='given'.");
+}
+
+void Ip2_RollingMat_RollingMat_EpsdPhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
+{
+	if (I->phys) return;
+	const RollingMat *m1, *m2;
+	auto              phys = castMats<EpsdPhys>(a, b, m1, m2);
+	fillCommon(*phys, *m1, *m2, *I);
+	phys->kr = kr::rollingStiffness<Real>(
+	        parseStiffnessRule(stiffnessRule, twoD), phys->kn, phys->ks, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
+	phys->rollingDamping     = math::min(m1->rollingDamping, m2->rollingDamping);
+	phys->plasticDamping     = math::min(m1->plasticDamping, m2->plasticDamping);
+	phys->dampingCoefficient = kr::rollingDampingCoefficient<Real>(phys->rollingDamping, phys->rollingInertia, phys->kr);
+	I->phys                  = phys;
+}
+
+void Ip2_RollingMat_RollingMat_ParticleTorquePhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
+{
+	if (I->phys) return;
+	const RollingMat *m1, *m2;
+	auto              phys = castMats<ParticleTorquePhys>(a, b, m1, m2);
+	fillCommon(*phys, *m1, *m2, *I);
+	I->phys = phys;
+}
+
+// ------------------------------------------------------------------------------------------------
+void Law2_ScGeom_RollingPhys_Rolling::postLoad(Law2_ScGeom_RollingPhys_Rolling&)
+{
+	requireRange("Law2_ScGeom_*Phys_*", "omegaThreshold", omegaThreshold, 0, inf);
+}
+
+bool Law2_ScGeom_RollingPhys_Rolling::go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*)
+{
+	throw std::runtime_error(
+	        "Law2_ScGeom_RollingPhys_Rolling is a base class: use Law2_ScGeom_ConstantTorquePhys_ConstantTorque (A), "
+	        "Law2_ScGeom_ViscousRollingPhys_ViscousRolling (B), Law2_ScGeom_EpsdPhys_Epsd (C) or Law2_ScGeom_ParticleTorquePhys_ParticleTorque (D).");
+}
+
+bool Law2_ScGeom_RollingPhys_Rolling::forcesAndKinematics(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I, Kinematics& k)
+{
+	if (!Law2_ScGeom_FrictPhys_CundallStrack::go(ig, ip, I)) return false;
+	const ScGeom&      geom = static_cast<const ScGeom&>(*ig);
+	const RollingPhys& phys = static_cast<const RollingPhys&>(*ip);
+	k.s1                    = Body::byId(I->getId1(), scene)->state.get();
+	k.s2                    = Body::byId(I->getId2(), scene)->state.get();
+	k.fn                    = phys.normalForce.norm();
+	k.rel                   = kr::splitRelativeRotation<Real>(k.s1->angVel - k.s2->angVel, geom.normal);
+	return true;
+}
+
+void Law2_ScGeom_RollingPhys_Rolling::applyTorquePair(const Interaction* I, RollingPhys& phys, const Vector3r& torqueOn1)
+{
+	phys.rollingTorque = torqueOn1;
+	scene->forces.addTorque(I->getId1(), torqueOn1);
+	scene->forces.addTorque(I->getId2(), -torqueOn1);
+}
+
+void Law2_ScGeom_RollingPhys_Rolling::addRollingDissipation(Real work)
+{
+	if (work != 0) scene->energy->add(work, "rollDissip", rollDissipIx, /*reset*/ false);
+}
+
+void Law2_ScGeom_RollingPhys_Rolling::twist(const Interaction* I, RollingPhys& phys, const ScGeom& geom, const Kinematics& k)
+{
+	const Real cap = phys.twistingFriction * phys.rollingRadius * k.fn;
+	const auto step = kr::twistUpdate<Real>(phys.twistTorque, k.rel.twistRate, phys.ktw, cap, phys.twistDampingCoefficient, scene->dt);
+	const Vector3r torque = (phys.twistTorque + step.dampingTorque) * geom.normal;
+	scene->forces.addTorque(I->getId1(), torque);
+	scene->forces.addTorque(I->getId2(), -torque);
+	if (scene->trackEnergy) {
+		const Real dissip = step.plasticWork - step.dampingTorque * k.rel.twistRate * scene->dt;
+		if (dissip != 0) scene->energy->add(dissip, "twistDissip", twistDissipIx, false);
+		scene->energy->add(
+		        phys.ktw > 0 ? phys.twistTorque * phys.twistTorque / (2 * phys.ktw) : Real(0), "twistElastic", twistElasticIx, /*reset*/ true);
+	}
+}
+
+// Type A ------------------------------------------------------------------------------------------
+bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	Kinematics k;
+	if (!forcesAndKinematics(ig, ip, I, k)) return false;
+	auto&          phys = static_cast<ConstantTorquePhys&>(*ip);
+	const Vector3r M    = kr::constantTorque<Real>(
+                k.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * k.fn, omegaThreshold, limitToStep, phys.rollingInertia, scene->dt);
+	applyTorquePair(I, phys, M);
+	if (scene->trackEnergy) addRollingDissipation(-M.dot(k.rel.omegaRolling) * scene->dt);
+	if (phys.ktw > 0) twist(I, phys, static_cast<const ScGeom&>(*ig), k);
+	return true;
+}
+
+// Type B ------------------------------------------------------------------------------------------
+void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling& self)
+{
+	Law2_ScGeom_RollingPhys_Rolling::postLoad(self);
+	speedDef = parseRollingSpeed(rollingSpeed);
+}
+
+bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	Kinematics k;
+	if (!forcesAndKinematics(ig, ip, I, k)) return false;
+	auto&       phys  = static_cast<ViscousRollingPhys&>(*ip);
+	const auto& geom  = static_cast<const ScGeom&>(*ig);
+	const Real  speed = kr::rollingSpeed<Real>(
+                speedDef, k.rel.omegaRolling, phys.rollingRadius, k.s1->angVel, phys.radius1, k.s2->angVel, phys.radius2, geom.normal);
+	const Vector3r M = kr::viscousTorque<Real>(k.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, k.fn, speed, omegaThreshold);
+	applyTorquePair(I, phys, M);
+	if (scene->trackEnergy) addRollingDissipation(-M.dot(k.rel.omegaRolling) * scene->dt);
+	if (phys.ktw > 0) twist(I, phys, geom, k);
+	return true;
+}
+
+// Type C ------------------------------------------------------------------------------------------
+bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	Kinematics k;
+	if (!forcesAndKinematics(ig, ip, I, k)) return false;
+	auto&       phys = static_cast<EpsdPhys&>(*ip);
+	const auto& geom = static_cast<const ScGeom&>(*ig);
+	const Real  cap  = phys.rollingFriction * phys.rollingRadius * k.fn;
+	const auto  step = kr::epsdUpdate<Real>(
+                phys.springTorque, geom.normal, k.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
+	phys.fullyMobilised = step.fullyMobilised;
+	applyTorquePair(I, phys, phys.springTorque + step.dampingTorque);
+	if (scene->trackEnergy) {
+		addRollingDissipation(step.plasticWork - step.dampingTorque.dot(k.rel.omegaRolling) * scene->dt);
+		scene->energy->add(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
+	}
+	if (phys.ktw > 0) twist(I, phys, geom, k);
+	return true;
+}
+
+// Type D ------------------------------------------------------------------------------------------
+bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	Kinematics k;
+	if (!forcesAndKinematics(ig, ip, I, k)) return false;
+	auto&           phys = static_cast<ParticleTorquePhys&>(*ip);
+	const auto&     geom = static_cast<const ScGeom&>(*ig);
+	const Real      c    = phys.rollingFriction * k.fn;
+	// each sphere's torque from its own angular velocity and its own radius; no reaction
+	const Vector3r M1 = phys.radius1 > 0 ? kr::particleTorque<Real>(k.s1->angVel, geom.normal, c * phys.radius1, omegaThreshold) : Vector3r::Zero();
+	const Vector3r M2 = phys.radius2 > 0 ? kr::particleTorque<Real>(k.s2->angVel, geom.normal, c * phys.radius2, omegaThreshold) : Vector3r::Zero();
+	phys.rollingTorque = M1;
+	phys.torque2       = M2;
+	scene->forces.addTorque(I->getId1(), M1);
+	scene->forces.addTorque(I->getId2(), M2);
+	if (scene->trackEnergy) addRollingDissipation(-(M1.dot(k.s1->angVel) + M2.dot(k.s2->angVel)) * scene->dt);
+	if (phys.ktw > 0) twist(I, phys, geom, k);
+	return true;
+}
+
+} // namespace yade

@@ -1,0 +1,240 @@
+// YADE adapters for the rolling-resistance classes of Ai et al. (2011): one material, one IPhys,
+// Ip2 and Law2 per class. The arithmetic lives in RollingKernels.hpp; these classes gather the
+// contact's data, call a kernel and apply the result. Normal and tangential forces are those of
+// Law2_ScGeom_FrictPhys_CundallStrack (every Law2 here calls it first), so the only difference
+// between the classes, and against YADE's own linear law, is the rolling resistance.
+#pragma once
+
+#include <core/Dispatching.hpp>
+#include <pkg/common/ElastMat.hpp>
+#include <pkg/dem/ElasticContactLaw.hpp>
+#include <pkg/dem/FrictPhys.hpp>
+#include <pkg/dem/ScGeom.hpp>
+
+#include "RollingKernels.hpp"
+
+namespace yade {
+
+// clang-format off
+class RollingMat : public FrictMat {
+public:
+	virtual ~RollingMat() = default;
+	void postLoad(RollingMat&);
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingMat,FrictMat,"Frictional material carrying the rolling-resistance coefficients of [Ai2011]_ for the yade-rolling laws (types A, B, C, D). Walls, facets and boxes touching such particles must use this material too.\n\nMixing rule for unlike materials: every coefficient below takes the smaller of the two values (the weaker surface governs, as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` does for the friction angle). Negative, NaN or infinite values raise ``ValueError``.",
+		((Real,rollingFriction,0,Attr::triggerPostLoad,"Coefficient of rolling resistance $\\mu_r=\\tan\\beta$ [-] (types A, C, D); the torque cap is $\\mu_r R_r f_n$. Must be >= 0."))
+		((Real,viscousRollingFriction,0,Attr::triggerPostLoad,"Viscous rolling coefficient $\\mu_{rv}$ [s/m] (type B): $M_r=-\\mu_{rv} R_r f_n |V_\\omega|\\,\\omega_t/|\\omega_t|$. Must be >= 0."))
+		((Real,rollingDamping,0,Attr::triggerPostLoad,"Rolling damping ratio $\\eta_r$ [-] (type C): $C_r=\\eta_r\\,2\\sqrt{I_r k_r}$. Must be >= 0."))
+		((Real,plasticDamping,0,Attr::triggerPostLoad,"Factor $f$ in [0, 1] [-] (type C) applied to the rolling dashpot once the spring torque is fully mobilised (Ai's default 0)."))
+		((Real,twistingFriction,0,Attr::triggerPostLoad,"Coefficient of twisting resistance $\\mu_{tw}$ [-] (optional twisting, all types): cap $\\mu_{tw} R_r f_n$. Must be >= 0."))
+		((Real,twistingDamping,0,Attr::triggerPostLoad,"Twisting damping ratio $\\eta_{tw}$ [-] (optional twisting). Must be >= 0."))
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(RollingMat,FrictMat);
+};
+REGISTER_SERIALIZABLE(RollingMat);
+
+class RollingPhys : public RotStiffFrictPhys {
+public:
+	virtual ~RollingPhys() = default;
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingPhys,RotStiffFrictPhys,"Common part of the yade-rolling interaction physics: :yref:`FrictPhys` (normal and shear as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`) plus the rolling geometry. :yref:`RotStiffFrictPhys::kr` is the rolling stiffness (zero for types without a spring), :yref:`RotStiffFrictPhys::ktw` the twisting stiffness (zero: twisting off).",
+		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m]."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
+		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]."))
+		((Real,radius1,0,,"Radius of particle 1, 0 if it is not a sphere [m]."))
+		((Real,radius2,0,,"Radius of particle 2, 0 if it is not a sphere [m]."))
+		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
+		((Real,twistingFriction,0,,"Mixed $\\mu_{tw}$ [-]; cap of the twisting torque is $\\mu_{tw}R_rf_n$."))
+		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad]."))
+		((Real,twistTorque,0,,"Stored elastic twisting torque along the normal, acting on particle 1 [N m]."))
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(RollingPhys,RotStiffFrictPhys);
+};
+REGISTER_SERIALIZABLE(RollingPhys);
+
+class ConstantTorquePhys : public RollingPhys {
+public:
+	virtual ~ConstantTorquePhys() = default;
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ConstantTorquePhys,RollingPhys,"Interaction physics of the type A (directional constant torque) rolling resistance, see :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`.",
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(ConstantTorquePhys,RollingPhys);
+};
+REGISTER_SERIALIZABLE(ConstantTorquePhys);
+
+class ViscousRollingPhys : public RollingPhys {
+public:
+	virtual ~ViscousRollingPhys() = default;
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ViscousRollingPhys,RollingPhys,"Interaction physics of the type B (viscous) rolling resistance, see :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`.",
+		((Real,viscousRollingFriction,0,,"Mixed $\\mu_{rv}$ [s/m]."))
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(ViscousRollingPhys,RollingPhys);
+};
+REGISTER_SERIALIZABLE(ViscousRollingPhys);
+
+class EpsdPhys : public RollingPhys {
+public:
+	virtual ~EpsdPhys() = default;
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(EpsdPhys,RollingPhys,"Interaction physics of the type C (elastic-plastic spring-dashpot, EPSD) rolling resistance, see :yref:`Law2_ScGeom_EpsdPhys_Epsd`. The spring torque is stored per contact and reset when the contact is created.",
+		((Vector3r,springTorque,Vector3r::Zero(),,"Stored elastic rolling torque $M^k$ acting on particle 1, kept in the tangent plane [N m]."))
+		((Real,dampingCoefficient,0,,"Rolling dashpot coefficient $C_r=\\eta_r 2\\sqrt{I_rk_r}$ [N m s/rad]."))
+		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
+		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation."))
+		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(EpsdPhys,RollingPhys);
+};
+REGISTER_SERIALIZABLE(EpsdPhys);
+
+class ParticleTorquePhys : public RollingPhys {
+public:
+	virtual ~ParticleTorquePhys() = default;
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParticleTorquePhys,RollingPhys,"Interaction physics of the type D (contact-independent, particle-based) rolling resistance, see :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`. :yref:`RollingPhys::rollingTorque` holds the torque on particle 1; particle 2's own torque is in ``torque2``.",
+		((Vector3r,torque2,Vector3r::Zero(),(Attr::readonly),"Torque applied to particle 2 at the last step [N m]."))
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(ParticleTorquePhys,RollingPhys);
+};
+REGISTER_SERIALIZABLE(ParticleTorquePhys);
+
+// ------------------------------------------------------------------------------------------------
+// Ip2: the shared part (stiffnesses as Ip2_FrictMat_FrictMat_FrictPhys, rolling radius and inertia,
+// mixed coefficients, optional twisting) lives in the base; each class adds its own few lines.
+class Ip2_RollingMat_RollingMat_RollingPhys : public IPhysFunctor {
+protected:
+	void fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
+
+public:
+	void postLoad(Ip2_RollingMat_RollingMat_RollingPhys&);
+	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
+	FUNCTOR2D(RollingMat,RollingMat);
+	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_RollingPhys,IPhysFunctor,"Base of the yade-rolling Ip2 functors; not usable by itself (use one of Ip2_RollingMat_RollingMat_ConstantTorquePhys, _ViscousRollingPhys, _EpsdPhys, _ParticleTorquePhys). Normal and shear stiffness and friction as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` (harmonic average of $E_iR_i$, of $E_i\\nu_iR_i$, minimum friction angle).",
+		((bool,twisting,false,,"Add the optional twisting resistance (3D; not part of [Ai2011]_): elastic-plastic spring about the normal with $k_{tw}$ = :yref:`twistStiffnessFactor<Ip2_RollingMat_RollingMat_RollingPhys.twistStiffnessFactor>` $k_sR_r^2$, cap $\\mu_{tw}R_rf_n$ and damping ratio :yref:`RollingMat::twistingDamping`. Off by default: a sphere spinning about the contact normal is then not slowed at all."))
+		((Real,twistStiffnessFactor,0.5,Attr::triggerPostLoad,"Factor $c_{tw}$ [-] in $k_{tw}=c_{tw}k_sR_r^2$ (used only with twisting). Must be > 0."))
+	);
+};
+REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_RollingPhys);
+
+class Ip2_RollingMat_RollingMat_ConstantTorquePhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+public:
+	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
+	FUNCTOR2D(RollingMat,RollingMat);
+	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ConstantTorquePhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create a :yref:`ConstantTorquePhys` (type A) from two :yref:`RollingMat`.",
+	);
+};
+REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ConstantTorquePhys);
+
+class Ip2_RollingMat_RollingMat_ViscousRollingPhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+public:
+	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
+	FUNCTOR2D(RollingMat,RollingMat);
+	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ViscousRollingPhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create a :yref:`ViscousRollingPhys` (type B) from two :yref:`RollingMat`.",
+	);
+};
+REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ViscousRollingPhys);
+
+class Ip2_RollingMat_RollingMat_EpsdPhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+public:
+	void postLoad(Ip2_RollingMat_RollingMat_EpsdPhys&);
+	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
+	FUNCTOR2D(RollingMat,RollingMat);
+	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_EpsdPhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create an :yref:`EpsdPhys` (type C) from two :yref:`RollingMat`: rolling stiffness by :yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>`, rolling inertia by the series formula, dashpot $C_r=\\eta_r2\\sqrt{I_rk_r}$.",
+		((bool,twoD,false,Attr::triggerPostLoad,"The scene is 2D (discs): selects the 2D rule of [Ai2011]_ when :yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>` is ``'auto'``."))
+		((string,stiffnessRule,"auto",Attr::triggerPostLoad,"How $k_r$ [N m/rad] is computed: ``'auto'`` (``'ai2D'`` if :yref:`twoD<Ip2_RollingMat_RollingMat_EpsdPhys.twoD>`, else ``'aigner3D'``), ``'ai2D'`` ($3k_n\\mu_r^2R_r^2$, Ai 2011), ``'aigner3D'`` ($2.25k_n\\mu_r^2R_r^2$, LIGGGHTS epsd), ``'shear'`` ($k_sR_r^2$, Iwashita & Oda, LIGGGHTS epsd2), ``'factor'`` ($c\\,k_n\\mu_r^2R_r^2$ with $c$ = :yref:`stiffnessFactor<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessFactor>`, LIGGGHTS epsd3), ``'given'`` (:yref:`rollingStiffness<Ip2_RollingMat_RollingMat_EpsdPhys.rollingStiffness>`)."))
+		((Real,stiffnessFactor,2.25,Attr::triggerPostLoad,"Factor $c$ [-] of the ``'factor'`` rule. Must be > 0."))
+		((Real,rollingStiffness,0,Attr::triggerPostLoad,"$k_r$ [N m/rad] of the ``'given'`` rule. Must be > 0 when that rule is used."))
+	);
+};
+REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_EpsdPhys);
+
+class Ip2_RollingMat_RollingMat_ParticleTorquePhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+public:
+	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
+	FUNCTOR2D(RollingMat,RollingMat);
+	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ParticleTorquePhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create a :yref:`ParticleTorquePhys` (type D) from two :yref:`RollingMat`.",
+	);
+};
+REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ParticleTorquePhys);
+
+// ------------------------------------------------------------------------------------------------
+// Law2: the base runs CundallStrack, computes the shared kinematics once, applies torque pairs,
+// optional twisting and energy terms; each class's go() is its kernel call.
+class Law2_ScGeom_RollingPhys_Rolling : public Law2_ScGeom_FrictPhys_CundallStrack {
+protected:
+	struct Kinematics {
+		State*                              s1;
+		State*                              s2;
+		Real                                fn;     // |F_n| >= 0 [N]
+		rolling::kernel::ContactKinematics<Real> rel; // rolling part and twist rate of omega_1 - omega_2
+	};
+	// Normal and shear forces (CundallStrack), then the kinematics; false: the contact is gone.
+	bool forcesAndKinematics(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I, Kinematics& k);
+	void applyTorquePair(const Interaction* I, RollingPhys& phys, const Vector3r& torqueOn1);
+	void addRollingDissipation(Real work);
+	void twist(const Interaction* I, RollingPhys& phys, const ScGeom& geom, const Kinematics& k);
+
+public:
+	void postLoad(Law2_ScGeom_RollingPhys_Rolling&);
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	FUNCTOR2D(ScGeom,RollingPhys);
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Forces as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
+		((Real,omegaThreshold,1e-12,Attr::triggerPostLoad,"Zero-velocity guard [rad/s]: types A, B and D apply no torque while $|\\omega_t|$ is at most this value (their direction $\\omega_t/|\\omega_t|$ is undefined at rest). Must be >= 0."))
+		((int,rollDissipIx,-1,(Attr::hidden|Attr::noSave),"Energy index (rolling dissipation)"))
+		((int,rollElasticIx,-1,(Attr::hidden|Attr::noSave),"Energy index (rolling spring)"))
+		((int,twistDissipIx,-1,(Attr::hidden|Attr::noSave),"Energy index (twisting dissipation)"))
+		((int,twistElasticIx,-1,(Attr::hidden|Attr::noSave),"Energy index (twisting spring)"))
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_RollingPhys_Rolling);
+
+class Law2_ScGeom_ConstantTorquePhys_ConstantTorque : public Law2_ScGeom_RollingPhys_Rolling {
+public:
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	FUNCTOR2D(ScGeom,ConstantTorquePhys);
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ConstantTorquePhys_ConstantTorque,Law2_ScGeom_RollingPhys_Rolling,"Type A of [Ai2011]_, directional constant torque: $M_r=-\\mu_rR_rf_n\\,\\omega_t/|\\omega_t|$ on particle 1, $-M_r$ on particle 2; no history. Known weaknesses: chatter at rest (amplitude about $\\mu_rR_rf_n\\Delta t/I$), creep down slopes below $\\arctan\\mu_r$, heaps keep settling.",
+		((bool,limitToStep,false,,"Optional one-step limiter (not Ai's model, off by default): $|M_r|\\le I_r|\\omega_t|/\\Delta t$, so that this torque alone never reverses the relative rolling velocity within a step."))
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorque);
+
+class Law2_ScGeom_ViscousRollingPhys_ViscousRolling : public Law2_ScGeom_RollingPhys_Rolling {
+	rolling::kernel::RollingSpeed speedDef = rolling::kernel::RollingSpeed::Objective;
+
+public:
+	void postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&);
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	FUNCTOR2D(ScGeom,ViscousRollingPhys);
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ViscousRollingPhys_ViscousRolling,Law2_ScGeom_RollingPhys_Rolling,"Type B of [Ai2011]_, viscous: $M_r=-\\mu_{rv}R_rf_n|V_\\omega|\\,\\omega_t/|\\omega_t|$, linear in $\\omega$ with the default speed. Smooth through zero, but no resistance at rest: rolling decays exponentially, never stops, and creeps down any slope.",
+		((string,rollingSpeed,"objective",Attr::triggerPostLoad,"Definition of the rolling speed $|V_\\omega|$ [m/s]: ``'objective'`` ($R_r|\\omega_t|$, default), ``'radiusWeighted'`` ($|(r_1\\omega_1-r_2\\omega_2)_t|$), ``'slidingRotational'`` ($|(r_1\\omega_1+r_2\\omega_2)\\times n|$, the rotational part of the sliding velocity). All equal $r|\\omega_t|$ against a wall."))
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_ViscousRollingPhys_ViscousRolling);
+
+class Law2_ScGeom_EpsdPhys_Epsd : public Law2_ScGeom_RollingPhys_Rolling {
+public:
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	FUNCTOR2D(ScGeom,EpsdPhys);
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_EpsdPhys_Epsd,Law2_ScGeom_RollingPhys_Rolling,"Type C of [Ai2011]_, elastic-plastic spring-dashpot (their proposed model): $M^k\\leftarrow M^k-k_r\\omega_t\\Delta t$, capped at $\\mu_rR_rf_n$ by radial return; dashpot $-C_r\\omega_t$ below the cap and $-fC_r\\omega_t$ at full mobilisation. The stored torque is re-projected onto the current tangent plane with its magnitude kept. Degenerates into type A chatter when $|\\omega_t|\\Delta t>2\\theta^m$, $\\theta^m=\\mu_rR_rf_n/k_r$.",
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_Epsd);
+
+class Law2_ScGeom_ParticleTorquePhys_ParticleTorque : public Law2_ScGeom_RollingPhys_Rolling {
+public:
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	FUNCTOR2D(ScGeom,ParticleTorquePhys);
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ParticleTorquePhys_ParticleTorque,Law2_ScGeom_RollingPhys_Rolling,"Type D (contact-independent), a RECONSTRUCTION: the paper's exact form is not available. Each sphere receives $-\\mu_rr_if_n\\,\\omega_{i,t}/|\\omega_{i,t}|$ from its OWN angular velocity (tangential part), with no reaction on the partner (Sakaguchi-style particle-based torque). Expected weaknesses: angular momentum not conserved, rigid co-rotation resisted, chatter at rest like type A.",
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_ParticleTorquePhys_ParticleTorque);
+// clang-format on
+
+} // namespace yade

@@ -1,0 +1,191 @@
+// Unit tests of the pure rolling-resistance kernels (no YADE).
+#include "../../pkg/rolling/RollingKernels.hpp"
+#include <gtest/gtest.h>
+
+using namespace rolling::kernel;
+using V = Vec3<double>;
+
+namespace {
+const V    ez(0, 0, 1);
+const double dt = 1e-5;
+} // namespace
+
+TEST(Kinematics, SplitsRollingAndTwist)
+{
+	const auto k = splitRelativeRotation<double>(V(1, 2, 3), ez);
+	EXPECT_DOUBLE_EQ(k.twistRate, 3);
+	EXPECT_DOUBLE_EQ(k.omegaRolling.z(), 0);
+	EXPECT_DOUBLE_EQ(k.omegaRolling.x(), 1);
+	EXPECT_DOUBLE_EQ(k.omegaRolling.y(), 2);
+	// independent of the normal's sign
+	const auto k2 = splitRelativeRotation<double>(V(1, 2, 3), -ez);
+	EXPECT_TRUE(k2.omegaRolling.isApprox(k.omegaRolling));
+}
+
+TEST(Geometry, RollingRadiusAndInertia)
+{
+	EXPECT_DOUBLE_EQ(rollingRadius(2.0, 2.0), 1.0);
+	EXPECT_DOUBLE_EQ(rollingRadius(1.0, 3.0), 0.75);
+	const double m = 2, r = 0.5, I = 0.4 * m * r * r; // sphere
+	EXPECT_DOUBLE_EQ(inertiaAboutContact(I, m, r), 1.4 * m * r * r);
+	// equal particles in series: half of one
+	EXPECT_DOUBLE_EQ(rollingInertia(3.0, 3.0), 1.5);
+	EXPECT_NEAR(rollingInertia(1.0, 1e12), 1.0, 1e-11);
+}
+
+TEST(Stiffness, EveryRule)
+{
+	const double kn = 1e5, ks = 3e4, mur = 0.2, Rr = 2e-3, base = kn * mur * mur * Rr * Rr;
+	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::Ai2D, kn, ks, mur, Rr, 0.0, 0.0), 3 * base);
+	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::Aigner3D, kn, ks, mur, Rr, 0.0, 0.0), 2.25 * base);
+	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::ShearStiffness, kn, ks, mur, Rr, 0.0, 0.0), ks * Rr * Rr);
+	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::Factor, kn, ks, mur, Rr, 1.7, 0.0), 1.7 * base);
+	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::Given, kn, ks, mur, Rr, 0.0, 42.0), 42.0);
+}
+
+TEST(Stability, DampedOscillatorLimit)
+{
+	// undamped: 2/omega; with eta: (2/omega)(sqrt(1+eta^2)-eta)
+	EXPECT_DOUBLE_EQ(stableTimeStep(4.0, 1.0, 0.0), 1.0);
+	EXPECT_NEAR(stableTimeStep(4.0, 1.0, 0.3), std::sqrt(1.09) - 0.3, 1e-15);
+	EXPECT_TRUE(std::isinf(stableTimeStep(0.0, 1.0, 0.3)));
+	EXPECT_DOUBLE_EQ(rollingDampingCoefficient(0.5, 2.0, 8.0), 4.0);
+}
+
+TEST(TypeA, OpposesRollingWithCapMagnitude)
+{
+	const V w(3, -4, 0);
+	const V M = constantTorque<double>(w, 2.0, 1e-12);
+	EXPECT_NEAR(M.norm(), 2.0, 1e-15);
+	EXPECT_NEAR(M.dot(w) / w.norm(), -2.0, 1e-15); // exactly opposite
+}
+
+TEST(TypeA, ZeroVelocityGuard)
+{
+	EXPECT_EQ(constantTorque<double>(V::Zero(), 2.0, 0.0), V::Zero());
+	EXPECT_EQ(constantTorque<double>(V(1e-13, 0, 0), 2.0, 1e-12), V::Zero());
+	EXPECT_NE(constantTorque<double>(V(1e-11, 0, 0), 2.0, 1e-12), V::Zero());
+}
+
+TEST(TypeA, LimiterNeverReversesWithinAStep)
+{
+	const double Ir = 1e-8, w = 1e-3;
+	const V      M = constantTorque<double>(V(w, 0, 0), 1.0, 0.0, true, Ir, dt);
+	// the limited torque brings omega exactly to zero, not past it
+	EXPECT_NEAR(w + M.x() / Ir * dt, 0.0, 1e-15);
+	// a fast rotation is not limited
+	EXPECT_NEAR(constantTorque<double>(V(1e6, 0, 0), 1.0, 0.0, true, Ir, dt).norm(), 1.0, 1e-15);
+	// off by default: chatter-size reversal allowed
+	EXPECT_NEAR(constantTorque<double>(V(w, 0, 0), 1.0, 0.0).norm(), 1.0, 1e-15);
+}
+
+TEST(TypeB, LinearInOmegaAndSmoothThroughZero)
+{
+	const double murv = 0.3, Rr = 0.005, fn = 0.01;
+	const V      w(2, 0, 0);
+	const double s = rollingSpeed<double>(RollingSpeed::Objective, w, Rr, V::Zero(), 0, V::Zero(), 0, ez);
+	EXPECT_DOUBLE_EQ(s, Rr * 2);
+	const V M1 = viscousTorque<double>(w, murv, Rr, fn, s, 0.0);
+	EXPECT_NEAR(M1.x(), -murv * Rr * Rr * fn * 2, 1e-20);
+	const V    w2 = 0.5 * w;
+	const V    M2 = viscousTorque<double>(w2, murv, Rr, fn, rollingSpeed<double>(RollingSpeed::Objective, w2, Rr, V::Zero(), 0, V::Zero(), 0, ez), 0.0);
+	EXPECT_NEAR(M2.x(), 0.5 * M1.x(), 1e-20);
+}
+
+TEST(TypeB, SpeedDefinitionsAgreeAgainstAWall)
+{
+	const double r = 0.005;
+	const V      w1(0, 7, 0), n(0, 0, 1);
+	const V      wt = splitRelativeRotation<double>(w1, n).omegaRolling;
+	const double a  = rollingSpeed<double>(RollingSpeed::Objective, wt, r, w1, r, V::Zero(), 0, n);
+	const double b  = rollingSpeed<double>(RollingSpeed::RadiusWeighted, wt, r, w1, r, V::Zero(), 0, n);
+	const double c  = rollingSpeed<double>(RollingSpeed::SlidingRotational, wt, r, w1, r, V::Zero(), 0, n);
+	EXPECT_DOUBLE_EQ(a, r * 7);
+	EXPECT_DOUBLE_EQ(b, r * 7);
+	EXPECT_DOUBLE_EQ(c, r * 7);
+}
+
+TEST(TypeC, ElasticIncrementAndDashpotBelowCap)
+{
+	V            Mk   = V::Zero();
+	const double kr   = 10, Cr = 0.2, cap = 1.0;
+	const V      w(1, 0, 0);
+	const auto   step = epsdUpdate<double>(Mk, ez, w, kr, cap, Cr, 0.0, dt);
+	EXPECT_NEAR(Mk.x(), -kr * dt, 1e-18);
+	EXPECT_FALSE(step.fullyMobilised);
+	EXPECT_NEAR(step.dampingTorque.x(), -Cr, 1e-18);
+	EXPECT_EQ(step.plasticWork, 0.0);
+}
+
+TEST(TypeC, CapAndRadialReturnWithPlasticWork)
+{
+	V            Mk = V(0.9, 0, 0);
+	const double kr = 1e4, cap = 1.0;
+	const V      w(0, -1, 0); // pushes M^k along +y
+	const auto   step = epsdUpdate<double>(Mk, ez, w, kr, cap, 0.0, 0.0, 0.1);
+	// trial (0.9, 1000): radial return keeps direction, magnitude = cap
+	EXPECT_NEAR(Mk.norm(), cap, 1e-14);
+	const V trial(0.9, 1000, 0);
+	EXPECT_TRUE(Mk.normalized().isApprox(trial.normalized(), 1e-14));
+	EXPECT_TRUE(step.fullyMobilised);
+	EXPECT_NEAR(step.plasticWork, cap * (trial.norm() - cap) / kr, 1e-12);
+}
+
+TEST(TypeC, FSwitchAtFullMobilisation)
+{
+	const double kr = 1e4, cap = 1e-3, Cr = 2.0;
+	const V      w(5, 0, 0);
+	for (double f : { 0.0, 0.5, 1.0 }) {
+		V          Mk   = V(-cap, 0, 0);
+		const auto step = epsdUpdate<double>(Mk, ez, w, kr, cap, Cr, f, dt);
+		EXPECT_TRUE(step.fullyMobilised);
+		EXPECT_NEAR(step.dampingTorque.x(), -f * Cr * 5, 1e-14) << "f=" << f;
+	}
+}
+
+TEST(TypeC, StoredTorqueReprojectedWhenNormalTurns)
+{
+	V            Mk = V(0.5, 0, 0);
+	const double a  = 0.3; // normal turns by 0.3 rad in the x-z plane
+	const V      n(std::sin(a), 0, std::cos(a));
+	epsdUpdate<double>(Mk, n, V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
+	EXPECT_NEAR(Mk.dot(n), 0.0, 1e-15);  // in the new tangent plane
+	EXPECT_NEAR(Mk.norm(), 0.5, 1e-15);  // magnitude kept
+	EXPECT_GT(Mk.x(), 0);                // still pointing the same way
+}
+
+TEST(TypeC, ZeroNormalForceReleasesSpring)
+{
+	V          Mk   = V(0.5, 0.1, 0);
+	const auto step = epsdUpdate<double>(Mk, ez, V::Zero(), 1.0, 0.0, 0.0, 0.0, dt);
+	EXPECT_EQ(Mk.norm(), 0.0);
+	EXPECT_NEAR(step.plasticWork, 0.0, 1e-15);
+}
+
+TEST(TypeC, SpringEnergy)
+{
+	EXPECT_DOUBLE_EQ(springEnergy<double>(V(3, 4, 0), 5.0), 2.5);
+	EXPECT_EQ(springEnergy<double>(V(3, 4, 0), 0.0), 0.0);
+}
+
+TEST(TypeD, OwnAngularVelocityTangentialPartOnly)
+{
+	// spin about the normal gives no torque (rolling kept separate from twisting)
+	EXPECT_EQ(particleTorque<double>(V(0, 0, 3), ez, 1.0, 1e-12), V::Zero());
+	const V M = particleTorque<double>(V(2, 0, 3), ez, 1.0, 1e-12);
+	EXPECT_NEAR(M.x(), -1.0, 1e-15);
+	EXPECT_NEAR(M.z(), 0.0, 1e-15);
+}
+
+TEST(Twisting, SpringCapAndDashpot)
+{
+	double     Mt   = 0;
+	auto       step = twistUpdate<double>(Mt, 2.0, 100.0, 1.0, 0.5, dt);
+	EXPECT_NEAR(Mt, -100 * 2 * dt, 1e-15);
+	EXPECT_NEAR(step.dampingTorque, -1.0, 1e-15);
+	Mt   = -0.99;
+	step = twistUpdate<double>(Mt, 100.0, 100.0, 1.0, 0.5, 1e-2);
+	EXPECT_DOUBLE_EQ(Mt, -1.0);
+	EXPECT_NEAR(step.plasticWork, 1.0 * (0.99 + 100 * 100 * 1e-2 - 1.0) / 100, 1e-12);
+	EXPECT_EQ(step.dampingTorque, 0.0);
+}
