@@ -1,0 +1,127 @@
+"""The four rolling-resistance classes as YADE functor pairs, the material, and the stable time step.
+
+Every scenario and test builds its functors through `functors()`, so one place knows which Ip2/Law2
+pair is which class.
+"""
+import math
+from dataclasses import dataclass, field, asdict
+
+import yade.wrapper as W
+
+MODELS = {
+    'A': ('Ip2_RollingMat_RollingMat_ConstantTorquePhys', 'Law2_ScGeom_ConstantTorquePhys_ConstantTorque',
+          'A: directional constant torque'),
+    'B': ('Ip2_RollingMat_RollingMat_ViscousRollingPhys', 'Law2_ScGeom_ViscousRollingPhys_ViscousRolling',
+          'B: viscous'),
+    'C': ('Ip2_RollingMat_RollingMat_EpsdPhys', 'Law2_ScGeom_EpsdPhys_Epsd',
+          'C: elastic-plastic spring-dashpot (EPSD)'),
+    'D': ('Ip2_RollingMat_RollingMat_ParticleTorquePhys', 'Law2_ScGeom_ParticleTorquePhys_ParticleTorque',
+          'D: contact-independent (reconstructed)'),
+    # YADE's own laws, for cost and behaviour comparisons
+    'none': ('Ip2_FrictMat_FrictMat_FrictPhys', 'Law2_ScGeom_FrictPhys_CundallStrack',
+             'no rolling resistance (Law2_ScGeom_FrictPhys_CundallStrack)'),
+}
+ROLLING_MODELS = ('A', 'B', 'C', 'D')
+
+
+@dataclass
+class Params:
+    """Physical and numerical parameters of a scenario (reference defaults, SI units)."""
+    radius: float = 0.005          # [m]
+    density: float = 1056.0        # [kg/m^3]
+    young: float = 1e7             # [Pa]; contact stiffness k_n = E r against a wall
+    poisson: float = 0.3           # k_s/k_n ratio as in YADE's FrictMat [-]
+    mu_s: float = 0.8              # sliding friction coefficient [-]
+    mu_r: float = 0.2              # rolling friction coefficient [-]
+    mu_rv: float = None            # viscous rolling coefficient [s/m]; None: numerically mu_r
+    eta_r: float = 0.3             # rolling damping ratio [-]
+    f: float = 0.0                 # dashpot factor at full mobilisation [-]
+    v0: float = 1.0                # initial velocity [m/s]
+    damping: float = 0.0           # NewtonIntegrator numerical damping [-]
+    dim: str = '3D'                # '3D' spheres or '2D' discs (spheres confined to the x-z plane)
+    dt: float = None               # time step [s]; None: safety * stable step
+    safety: float = 0.1            # fraction of the stable step used when dt is None
+    stiffness_rule: str = 'auto'   # type C rule, see Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule
+    twisting: bool = False         # optional twisting resistance
+    mu_tw: float = 0.0             # twisting coefficient [-]
+    limiter: bool = False          # type A one-step limiter
+    law2: dict = field(default_factory=dict)  # extra Law2 attributes
+    ip2: dict = field(default_factory=dict)   # extra Ip2 attributes
+
+    def as_dict(self):
+        return asdict(self)
+
+    @property
+    def viscous(self):
+        return self.mu_r if self.mu_rv is None else self.mu_rv
+
+
+def material(p, **over):
+    """A RollingMat (or FrictMat for the 'none' model) with the parameters of `p`."""
+    kw = dict(young=p.young, poisson=p.poisson, frictionAngle=math.atan(p.mu_s), density=p.density,
+              rollingFriction=p.mu_r, viscousRollingFriction=p.viscous, rollingDamping=p.eta_r,
+              plasticDamping=p.f, twistingFriction=p.mu_tw)
+    kw.update(over)
+    return W.RollingMat(**kw)
+
+
+def functors(model, p):
+    """(Ip2, Law2) instances of `model` ('A', 'B', 'C', 'D' or 'none') for parameters `p`."""
+    if model not in MODELS:
+        raise ValueError("model must be one of %s, got %r" % (', '.join(MODELS), model))
+    ip2name, law2name, _ = MODELS[model]
+    ip2kw, law2kw = dict(p.ip2), dict(p.law2)
+    if model in ROLLING_MODELS:
+        ip2kw.setdefault('twisting', p.twisting)
+    if model == 'C':
+        ip2kw.setdefault('twoD', p.dim == '2D')
+        ip2kw.setdefault('stiffnessRule', p.stiffness_rule)
+    if model == 'A':
+        law2kw.setdefault('limitToStep', p.limiter)
+    return getattr(W, ip2name)(**ip2kw), getattr(W, law2name)(**law2kw)
+
+
+def label(model):
+    return MODELS[model][2]
+
+
+def stable_dt(O=None):
+    """Stable time steps of the current scene [s], from its real interactions.
+
+    Returns a dict: 'rolling' (min over contacts of (2/w_r)(sqrt(1+eta_r^2)-eta_r), w_r = sqrt(k_r/I_r)),
+    'normal' (min of 2/w_n, w_n = sqrt(k_n/m_eff)), 'pwave' (YADE's utils.PWaveTimeStep()) and
+    'stable' (the smallest). Contacts without a rolling spring contribute nothing to 'rolling'.
+    """
+    import yade
+    from yade import utils
+    O = O or yade.Omega()
+    inf = float('inf')
+    dt_roll, dt_norm = inf, inf
+    for I in O.interactions:
+        if not I.isReal:
+            continue
+        ph = I.phys
+        kr = getattr(ph, 'kr', 0.0)
+        Ir = getattr(ph, 'rollingInertia', 0.0)
+        if kr > 0 and Ir > 0:
+            eta = getattr(ph, 'rollingDamping', 0.0)
+            dt_roll = min(dt_roll, rolling_stable_dt(kr, Ir, eta))
+        masses = [O.bodies[i].state.mass for i in (I.id1, I.id2) if O.bodies[i].dynamic]
+        if masses and ph.kn > 0:
+            meff = masses[0] if len(masses) == 1 else masses[0] * masses[1] / (masses[0] + masses[1])
+            dt_norm = min(dt_norm, 2.0 / math.sqrt(ph.kn / meff))
+    try:
+        pw = utils.PWaveTimeStep()
+    except Exception:
+        pw = inf
+    return dict(rolling=dt_roll, normal=dt_norm, pwave=pw, stable=min(dt_roll, dt_norm, pw))
+
+
+def rolling_stable_dt(kr, Ir, eta):
+    """(2/w_r)(sqrt(1+eta^2)-eta), w_r = sqrt(kr/Ir): explicit limit of the rolling oscillator [s]."""
+    for name, v in (('kr', kr), ('Ir', Ir), ('eta', eta)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+            raise ValueError("%s must be a finite number >= 0, got %r" % (name, v))
+    if kr == 0:
+        return float('inf')
+    return 2.0 / math.sqrt(kr / Ir) * (math.sqrt(1 + eta * eta) - eta)

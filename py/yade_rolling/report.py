@@ -1,0 +1,250 @@
+"""The model-comparison report: runs the standard suite, writes CSV/JSON, PNG figures and a report in
+Markdown and HTML (figures inline) into one folder."""
+import base64
+import csv
+import json
+import math
+import os
+import time
+
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+
+from . import sandpile, scenarios  # noqa: E402
+from .models import ROLLING_MODELS, Params, label  # noqa: E402
+
+COLORS = dict(A='tab:red', B='tab:green', C='tab:blue', D='tab:purple')
+
+
+def log(msg):
+    print('[report %s] %s' % (time.strftime('%H:%M:%S'), msg), flush=True)
+
+
+def run_suite(models=ROLLING_MODELS, dims=('2D', '3D'), sandpile_spec=None, case0_iterations=10):
+    """All results of the standard suite, as a list of scenarios.Result."""
+    results = []
+    for dim in dims:
+        for model in models:
+            for slope in (0, 10):
+                r = scenarios.rolling_on_wall(model, Params(dim=dim), slope_deg=slope, t_after=0.3)
+                log('case%d %s %s: t_stop %s (analytic %.4f s), %.1f s wall' % (
+                    1 if slope == 0 else 2, model, dim, _fmt(r.measured.get('t_stop')), r.analytic['t_stop'], r.wall_time))
+                results.append(r)
+            r = scenarios.critical_angle(model, Params(dim=dim), iterations=case0_iterations)
+            log('case0 %s %s: tan(beta) %s (analytic %.3f), %.1f s wall' % (model, dim, _fmt(r.measured['tan_beta']), r.analytic['tan_beta'], r.wall_time))
+            results.append(r)
+    if sandpile_spec is not None:
+        for model in models:
+            r = sandpile.run(model, sandpile_spec)
+            log('sandpile %s: height %.4f m, angle %s deg, %.0f s wall' % (model, r.measured['final_height'], _fmt(r.measured['angle_deg']), r.wall_time))
+            results.append(r)
+    return results
+
+
+def _fmt(v, p=4):
+    if v is None:
+        return '—'
+    if isinstance(v, bool):
+        return 'yes' if v else 'no'
+    if isinstance(v, float):
+        return ('%.' + str(p) + 'g') % v
+    return str(v)
+
+
+def _err(r, key):
+    e = r.error(key)
+    return '—' if e is None else '%+.3f %%' % (100 * e)
+
+
+def tables(results):
+    """Markdown tables, one per case."""
+    out = []
+    by = lambda case: [r for r in results if r.case == case]  # noqa: E731
+    for case, title in (('case1', 'Case 1: rolling on a flat wall (v0 = 1 m/s, mu_r = 0.2)'),
+                        ('case2', 'Case 2: rolling up a 10° slope and staying (tan 10° = 0.176 < mu_r = 0.2)')):
+        rows = by(case)
+        if not rows:
+            continue
+        out.append('### ' + title + '\n')
+        out.append('| model | dim | stop time [s] | analytic | error | distance [m] | analytic | error | after the stop | wall time [s] |')
+        out.append('|---|---|---|---|---|---|---|---|---|---|')
+        for r in rows:
+            m = r.measured
+            if m.get('t_stop') is None:
+                after = 'never stops' + (' (decay rate %.3g 1/s, analytic %.3g)' % (m['decay_rate'], r.analytic['decay_rate'])
+                                         if m.get('decay_rate') and r.analytic.get('decay_rate') else '')
+            else:
+                after = ('holds' if m.get('holds') else 'moves') + ', drift %s m/s, residual spin %s rad/s, rocking %s m' % (
+                    _fmt(m.get('creep_speed'), 2), _fmt(m.get('chatter_omega'), 2), _fmt(m.get('rocking_x'), 2))
+            out.append('| %s | %s | %s | %.4f | %s | %s | %.4f | %s | %s | %.2f |' % (
+                r.model, r.params['dim'], _fmt(m.get('t_stop')), r.analytic['t_stop'], _err(r, 't_stop'),
+                _fmt(m.get('distance')), r.analytic['distance'], _err(r, 'distance'), after, r.wall_time))
+        out.append('')
+    rows = by('case0')
+    if rows:
+        out.append('### Case 0: critical angle (tilt sweep by bisection), analytic tan β = μ_r\n')
+        out.append('| model | dim | measured tan β | analytic | error | β [deg] | resolution [deg] | wall time [s] |')
+        out.append('|---|---|---|---|---|---|---|---|')
+        for r in rows:
+            m = r.measured
+            out.append('| %s | %s | %s | %.4f | %s | %s | %.3f | %.2f |' % (
+                r.model, r.params['dim'], _fmt(m['tan_beta']), r.analytic['tan_beta'], _err(r, 'tan_beta'),
+                _fmt(m['beta_deg']), m['resolution_deg'], r.wall_time))
+        out.append('')
+    rows = by('sandpile')
+    if rows:
+        n = rows[0].params['n_discs']
+        out.append('### Sandpile (%d discs, %.1f s of flow, μ_r = %.2f)\n' % (n, rows[0].params['t_flow'], rows[0].params['mu_r']))
+        out.append('| model | final height [m] | Ai full-size height [m] | angle of repose [deg] | height change, last quarter [m] | kinetic energy [J] | wall time [s] |')
+        out.append('|---|---|---|---|---|---|---|')
+        for r in rows:
+            m = r.measured
+            out.append('| %s | %.4f | %s | %s | %s | %.3g | %.0f |' % (
+                r.model, m['final_height'], _fmt(r.analytic.get('ai_height_full')), _fmt(m['angle_deg'], 3),
+                _fmt(m['height_drift'], 2), m['kinetic'], r.wall_time))
+        hs = {r.model: r.measured['final_height'] for r in rows}
+        if all(k in hs for k in 'ABC'):
+            order = ' > '.join(sorted('ABC', key=lambda k: -hs[k]))
+            out.append('\nOrdering of heights: %s (Ai: C > A > B).%s\n' % (
+                order, '' if n >= 2000 else ' Reduced size: heights scale with the number of discs; compare the ordering, not the values.'))
+    return '\n'.join(out)
+
+
+def figures(results, out):
+    files = []
+    for case in ('case1', 'case2'):
+        rows = [r for r in results if r.case == case]
+        if not rows:
+            continue
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+        for ax, dim in zip(axes, ('2D', '3D')):
+            for r in rows:
+                if r.params['dim'] != dim:
+                    continue
+                ax.plot(r.series['t'], r.series['x'], color=COLORS[r.model], label=label(r.model))
+                ax.plot([r.analytic['t_stop']], [r.analytic['distance']], 'k*', ms=12)
+            ax.set_title('%s, %s (star: analytic stop)' % (case, dim))
+            ax.set_xlabel('t [s]')
+            ax.grid(alpha=0.3)
+        axes[0].set_ylabel('x [m]')
+        axes[0].legend(fontsize=8)
+        files.append(_save(fig, out, '%s_x.png' % case))
+        # omega and M_r around the stop: chatter and rocking
+        fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
+        for r in rows:
+            if r.params['dim'] != '3D':
+                continue
+            ts = r.analytic['t_stop']
+            t = r.series['t']
+            sel = [i for i, ti in enumerate(t) if ts - 0.03 <= ti <= ts + 0.08]
+            axes[0].plot([t[i] for i in sel], [r.series['omega'][i] for i in sel], color=COLORS[r.model], label=label(r.model), lw=0.8)
+            axes[1].plot([t[i] for i in sel], [r.series['M_r'][i] for i in sel], color=COLORS[r.model], lw=0.8)
+        axes[0].set_ylabel('ω_y [rad/s]')
+        axes[1].set_ylabel('M_r,y [N m]')
+        axes[1].set_xlabel('t [s]')
+        axes[0].legend(fontsize=8)
+        axes[0].set_title('%s, 3D: around the analytic stop (chatter of A and D, C at rest, B still rolling)' % case)
+        for ax in axes:
+            ax.grid(alpha=0.3)
+        files.append(_save(fig, out, '%s_stop.png' % case))
+    rows = [r for r in results if r.case == 'sandpile']
+    if rows:
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for r in rows:
+            ax.plot(r.series['t'], r.series['height'], color=COLORS[r.model], label='%s (this run, %d discs)' % (r.model, r.params['n_discs']))
+        for m, pts in sandpile.AI_HEIGHTS.items():
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], 'o--', color=COLORS[m], mfc='none', label='Ai 2011 %s (3000 discs)' % m)
+        ax.axhline(sandpile.EXPERIMENT_HEIGHT, color='k', ls=':', label='experiment (Zuriguel 2007)')
+        ax.axhline(sandpile.LETHE_EPSD_HEIGHT, color='gray', ls='-.', label='Lethe EPSD re-run')
+        ax.set_xlabel('t [s]')
+        ax.set_ylabel('pile height [m]')
+        ax.set_xscale('symlog', linthresh=1.0)
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+        files.append(_save(fig, out, 'sandpile_height.png'))
+        fig, axes = plt.subplots(len(rows), 1, figsize=(8, 2.2 * len(rows)), sharex=True)
+        for ax, r in zip(list(axes) if len(rows) > 1 else [axes], rows):
+            for x, z, rad in r.series['final']:
+                ax.add_patch(plt.Circle((x, z), rad, color=COLORS[r.model], alpha=0.6, lw=0))
+            ax.set_aspect('equal')
+            ax.set_ylim(0, max(0.02, 1.3 * r.measured['final_height']))
+            ax.set_xlim(-0.35, 0.35)
+            ax.set_title('%s: final pile, angle %s deg' % (label(r.model), _fmt(r.measured['angle_deg'], 3)), fontsize=9)
+        files.append(_save(fig, out, 'sandpile_shapes.png'))
+    return files
+
+
+def _save(fig, out, name):
+    fig.tight_layout()
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return name
+
+
+def write(results, out, extra_md=''):
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, 'results.json'), 'w') as f:
+        json.dump([json.loads(r.to_json()) for r in results], f, indent=1, default=float)
+    with open(os.path.join(out, 'results.csv'), 'w', newline='') as f:
+        w = csv.writer(f)
+        w.writerow(['case', 'model', 'dim', 'quantity', 'measured', 'analytic', 'relative_error', 'wall_time_s'])
+        for r in results:
+            for k, v in r.measured.items():
+                if isinstance(v, (int, float)) or v is None:
+                    e = r.error(k)
+                    w.writerow([r.case, r.model, r.params.get('dim', '2D'), k, v, r.analytic.get(k), e, r.wall_time])
+    for r in results:
+        if r.case in ('case1', 'case2'):
+            with open(os.path.join(out, 'series_%s_%s_%s.csv' % (r.case, r.model, r.params['dim'])), 'w', newline='') as f:
+                w = csv.writer(f)
+                keys = ['t', 'x', 'v', 'omega', 'M_r']
+                w.writerow(keys)
+                w.writerows(zip(*[r.series[k] for k in keys]))
+    figs = figures(results, out)
+    md = ['# yade-rolling: rolling-resistance models compared\n',
+          'Generated %s by `scripts/run.sh report`. Models: ' % time.strftime('%Y-%m-%d %H:%M') +
+          '; '.join(label(m) for m in ROLLING_MODELS) + '. Parameters: r = 5 mm, ρ = 1056 kg/m³, μ_s = 0.8, μ_r = 0.2, η_r = 0.3, f = 0, '
+          'v0 = 1 m/s, numerical damping 0, E = 10 MPa (k_n = E r), Δt = 0.1 × the stable step. Type B uses μ_rv = μ_r numerically [s/m].\n',
+          tables(results), extra_md, '## Figures\n']
+    md += ['![%s](%s)\n' % (f, f) for f in figs]
+    text = '\n'.join(md)
+    with open(os.path.join(out, 'report.md'), 'w') as f:
+        f.write(text)
+    with open(os.path.join(out, 'report.html'), 'w') as f:
+        f.write(_html(text, out, figs))
+    return text
+
+
+def _html(md, out, figs):
+    """Minimal Markdown-to-HTML for our own report: headings, tables, paragraphs, inline images."""
+    lines, html, in_table = md.splitlines(), [], False
+    for line in lines:
+        if line.startswith('|'):
+            cells = [c.strip() for c in line.strip('|').split('|')]
+            if set(''.join(cells)) <= set('-'):
+                continue
+            if not in_table:
+                html.append('<table border="1" cellspacing="0" cellpadding="3">')
+                in_table = True
+                html.append('<tr>' + ''.join('<th>%s</th>' % c for c in cells) + '</tr>')
+            else:
+                html.append('<tr>' + ''.join('<td>%s</td>' % c for c in cells) + '</tr>')
+            continue
+        if in_table:
+            html.append('</table>')
+            in_table = False
+        if line.startswith('!['):
+            name = line[line.index('(') + 1:line.index(')')]
+            with open(os.path.join(out, name), 'rb') as f:
+                data = base64.b64encode(f.read()).decode()
+            html.append('<p><img src="data:image/png;base64,%s" alt="%s"></p>' % (data, name))
+        elif line.startswith('#'):
+            n = len(line) - len(line.lstrip('#'))
+            html.append('<h%d>%s</h%d>' % (n, line[n:].strip(), n))
+        elif line.strip():
+            html.append('<p>%s</p>' % line)
+    if in_table:
+        html.append('</table>')
+    return '<!DOCTYPE html><html><head><meta charset="utf-8"><title>yade-rolling report</title></head><body>%s</body></html>' % '\n'.join(html)

@@ -1,0 +1,271 @@
+"""Benchmark scenarios of Ai et al. (2011), run headless in YADE.
+
+Each scenario takes the model class ('A', 'B', 'C', 'D') and a `Params`, builds a scene with only
+the engines the case needs, runs it and returns a `Result`: time series plus measured quantities,
+with the analytic answers beside them.
+"""
+import json
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import yade
+import yade.wrapper as W
+from yade import utils
+
+from . import analytic
+from .models import Params, functors, material, stable_dt
+
+O = yade.Omega()
+
+
+@dataclass
+class Result:
+    case: str
+    model: str
+    params: dict
+    series: dict = field(default_factory=dict)     # name -> list of floats
+    measured: dict = field(default_factory=dict)   # name -> value
+    analytic: dict = field(default_factory=dict)   # name -> value
+    wall_time: float = 0.0                          # [s]
+    steps: int = 0
+
+    def error(self, key):
+        """Relative error of measured[key] against analytic[key] (None if either is missing)."""
+        m, a = self.measured.get(key), self.analytic.get(key)
+        if m is None or a is None or a == 0:
+            return None
+        return (m - a) / a
+
+    def to_json(self, with_series=False):
+        d = dict(case=self.case, model=self.model, params=self.params, measured=self.measured,
+                 analytic=self.analytic, wall_time=self.wall_time, steps=self.steps)
+        if with_series:
+            d['series'] = self.series
+        return json.dumps(d, default=float)
+
+
+# ---------------------------------------------------------------------------------------------
+# scene helpers
+
+def _particle_mass_inertia(p):
+    """Mass and centroidal inertia: a solid sphere, or a disc of thickness 2r (2D)."""
+    r = p.radius
+    if p.dim == '3D':
+        m = p.density * 4.0 / 3.0 * math.pi * r ** 3
+        return m, 0.4 * m * r * r
+    if p.dim == '2D':
+        m = p.density * math.pi * r * r * (2 * r)
+        return m, 0.5 * m * r * r
+    raise ValueError("Params.dim must be '2D' or '3D', got %r" % (p.dim,))
+
+
+def add_particle(p, center, mat):
+    """A sphere, or a disc (sphere confined to the x-z plane with disc mass and inertia)."""
+    b = utils.sphere(center, p.radius, material=mat)
+    m, I = _particle_mass_inertia(p)
+    b.state.mass = m
+    b.state.inertia = yade.Vector3(I, I, I)
+    if p.dim == '2D':
+        b.state.blockedDOFs = 'yXZ'
+    return O.bodies.append(b)
+
+
+def _engines(model, p, gravity, bound_functors, geom_functors):
+    ip2, law2 = functors(model, p)
+    return [
+        W.ForceResetter(),
+        W.InsertionSortCollider(bound_functors),
+        W.InteractionLoop(geom_functors, [ip2], [law2]),
+        W.NewtonIntegrator(damping=p.damping, gravity=gravity),
+    ]
+
+
+def _choose_dt(p, prepare):
+    """p.dt, or p.safety x the scene's stable step measured after one tiny step creating contacts."""
+    if p.dt is not None:
+        if not (p.dt > 0 and math.isfinite(p.dt)):
+            raise ValueError("Params.dt must be a finite time step > 0 [s], got %r" % (p.dt,))
+        return p.dt
+    if not (0 < p.safety <= 2):
+        raise ValueError("Params.safety must be in (0, 2], got %r" % (p.safety,))
+    O.dt = 1e-12
+    O.step()
+    dt = p.safety * stable_dt(O)['stable']
+    prepare()
+    return dt
+
+
+class _Recorder:
+    """Samples the particle every `every` steps (called by a PyRunner)."""
+    current = None
+
+    def __init__(self, pid, wid):
+        self.pid, self.wid = pid, wid
+        self.rows = []
+
+    def __call__(self):
+        s = O.bodies[self.pid].state
+        M = 0.0
+        try:
+            I = O.interactions[self.wid, self.pid]
+            if I.isReal and hasattr(I.phys, 'rollingTorque'):
+                M = I.phys.rollingTorque[1]
+        except IndexError:
+            pass
+        self.rows.append((O.time, s.pos[0], s.vel[0], s.angVel[1], M, s.pos[2]))
+
+
+def record():
+    _Recorder.current()
+
+
+# ---------------------------------------------------------------------------------------------
+# Cases 1 and 2: a particle launched along a wall, flat or inclined by `slope_deg`
+
+def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=10, track_energy=False):
+    """Case 1 (slope 0) or Case 2 (rolling up a slope): launch at v0, omega0 = 0.
+
+    The slope is applied by tilting gravity, g = (-g sin a, 0, -g cos a), on a flat wall at z = 0.
+    Runs until `t_after` seconds past the analytic stop. Measures the stop (first zero crossing of
+    v_x, interpolated), its distance, and the residual motion after it.
+    """
+    p = p or Params()
+    a = math.radians(slope_deg)
+    g = analytic.G
+    gravity = (-g * math.sin(a), 0, -g * math.cos(a))
+    case = 'case1' if slope_deg == 0 else 'case2'
+
+    def build():
+        O.reset()
+        mat = O.materials.append(material(p))
+        wid = O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+        m, _ = _particle_mass_inertia(p)
+        kn = p.young * p.radius   # harmonic mean of E r and E r
+        overlap = m * g * math.cos(a) / kn
+        pid = add_particle(p, (0, 0, p.radius - overlap), mat)
+        O.engines = _engines(model, p, gravity, [W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()], [W.Ig2_Wall_Sphere_ScGeom()])
+        O.bodies[pid].state.vel = (p.v0, 0, 0)
+        return wid, pid
+
+    wid, pid = build()
+    dt = _choose_dt(p, build)
+    wid, pid = build() if p.dt is None else (wid, pid)
+    O.dt = dt
+    O.trackEnergy = track_energy
+    rec = _Recorder(pid, wid)
+    _Recorder.current = rec
+    O.engines = O.engines + [W.PyRunner(command='import yade_rolling.scenarios as _s; _s.record()', iterPeriod=every, initRun=True)]
+
+    t_stop_a = analytic.stop_time(p.v0, p.mu_r, g, a)
+    t_end = t_stop_a + t_after
+    t0 = time.time()
+    O.run(int(math.ceil(t_end / dt)), True)
+    wall = time.time() - t0
+
+    arr = np.array(rec.rows)
+    t, x, v, w, M, z = arr.T
+    res = Result(case=case, model=model, params=dict(p.as_dict(), slope_deg=slope_deg, dt_used=dt), wall_time=wall, steps=O.iter)
+    res.series = dict(t=t.tolist(), x=x.tolist(), v=v.tolist(), omega=w.tolist(), M_r=M.tolist())
+    res.analytic = dict(t_stop=t_stop_a, distance=analytic.stop_distance(p.v0, p.mu_s, p.mu_r, p.dim, g, a),
+                        holds=analytic.holds_on_slope(p.mu_r, a))
+    res.measured.update(_stop_and_residual(t, x, v, w, p))
+    if model == 'B':
+        res.analytic['decay_rate'] = analytic.viscous_decay_rate(p.viscous, p.radius, p.dim, g) if slope_deg == 0 else None
+        res.measured['decay_rate'] = _decay_rate(t, v, p, a)
+    if track_energy:
+        res.measured['energy'] = dict(O.energy.items())
+    return res
+
+
+def _stop_and_residual(t, x, v, w, p):
+    out = dict(t_stop=None, distance=None)
+    idx = np.nonzero(v <= 0)[0]
+    if len(idx) and idx[0] > 0:
+        i = idx[0]
+        frac = v[i - 1] / (v[i - 1] - v[i])  # linear interpolation of the zero crossing
+        ts = t[i - 1] + frac * (t[i] - t[i - 1])
+        out['t_stop'] = float(ts)
+        out['distance'] = float(x[i - 1] + frac * (x[i] - x[i - 1]))
+        after = t > ts + 0.05
+        if after.sum() > 10:
+            xa, wa, va = x[after], w[after], v[after]
+            out['chatter_omega'] = float(np.max(np.abs(wa)))             # residual spin amplitude [rad/s]
+            out['rocking_x'] = float(np.max(xa) - np.min(xa))            # residual excursion [m]
+            out['creep_speed'] = float(np.polyfit(t[after], xa, 1)[0])   # mean drift (negative: back down) [m/s]
+            out['rest_speed'] = float(np.max(np.abs(va)))
+            out['final_x'] = float(xa[-1])
+    # holds: stays within a few radii' worth of micro-motion of where it stopped
+    if out['t_stop'] is not None and 'creep_speed' in out:
+        out['holds'] = bool(abs(out['creep_speed']) < 1e-4 and out['rest_speed'] < 1e-2)
+    else:
+        out['holds'] = False
+    return out
+
+
+def _decay_rate(t, v, p, slope):
+    """Exponential rate of v in the rolling phase (type B), from a log-linear fit [1/s]."""
+    # type B adds little torque while slipping: the slip ends near its mu_r = 0 value
+    t1, _ = analytic.slip_phase(p.v0, p.mu_s, 0.0, p.dim, analytic.G, slope)
+    sel = (t > 2 * t1) & (v > 1e-4)
+    if sel.sum() < 5:
+        return None
+    return float(-np.polyfit(t[sel], np.log(v[sel]), 1)[0])
+
+
+# ---------------------------------------------------------------------------------------------
+# Case 0: critical angle by a tilt sweep (bisection on the slope)
+
+def critical_angle(model, p=None, t_hold=0.3, v_roll=1e-3, iterations=10):
+    """Steepest slope on which a particle initially at rest stays (does not roll away).
+
+    For each trial slope the particle starts at rest (in its equilibrium overlap) under gravity tilted
+    by the slope; it counts as rolling if its speed after `t_hold` s exceeds `v_roll` [m/s]. A speed of
+    1e-3 m/s after 0.3 s corresponds to tan(beta) - mu_r = 4.8e-4, so bisection resolves mu_r to
+    about 0.25 % (documented). Bisection over [0, 2 arctan(mu_r)] in `iterations` steps.
+    """
+    p = p or Params()
+    g = analytic.G
+
+    def rolls(beta):
+        q = Params(**dict(p.as_dict(), v0=0.0))
+        O.reset()
+        mat = O.materials.append(material(q))
+        O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+        m, _ = _particle_mass_inertia(q)
+        pid = add_particle(q, (0, 0, q.radius - m * g * math.cos(beta) / (q.young * q.radius)), mat)
+        O.engines = _engines(model, q, (-g * math.sin(beta), 0, -g * math.cos(beta)),
+                             [W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()], [W.Ig2_Wall_Sphere_ScGeom()])
+        O.dt = dt
+        O.run(int(t_hold / dt), True)
+        return abs(O.bodies[pid].state.vel[0]) > v_roll
+
+    # time step from the steepest trial's scene
+    O.reset()
+    mat = O.materials.append(material(p))
+    O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+    add_particle(p, (0, 0, p.radius * 0.999), mat)
+    O.engines = _engines(model, p, (0, 0, -g), [W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()], [W.Ig2_Wall_Sphere_ScGeom()])
+    O.dt = 1e-12
+    O.step()
+    dt = p.dt or p.safety * stable_dt(O)['stable']
+
+    t0 = time.time()
+    lo, hi = 0.0, 2 * math.atan(max(p.mu_r, 1e-3))
+    if not rolls(hi):
+        beta = None
+    else:
+        for _ in range(iterations):
+            mid = 0.5 * (lo + hi)
+            if rolls(mid):
+                hi = mid
+            else:
+                lo = mid
+        beta = 0.5 * (lo + hi)
+    res = Result(case='case0', model=model, params=dict(p.as_dict(), dt_used=dt), wall_time=time.time() - t0)
+    res.analytic = dict(tan_beta=p.mu_r, beta_deg=math.degrees(analytic.critical_angle(p.mu_r)))
+    res.measured = dict(tan_beta=(math.tan(beta) if beta is not None else None),
+                        beta_deg=(math.degrees(beta) if beta is not None else None),
+                        resolution_deg=math.degrees(hi - lo))
+    return res

@@ -1,0 +1,31 @@
+# The main job: every rolling-resistance class on Cases 0, 1, 2 (2D and 3D) and the reduced sandpile,
+# then the report. Run: scripts/run.sh report [--out DIR] [--full-sandpile] [--no-sandpile] [--quick]
+#   or, with YADE set up: yade -n -x scripts/report.py [same options]
+import argparse
+import os
+import sys
+import time
+
+from yade_rolling import report, sandpile
+
+ap = argparse.ArgumentParser(prog='report.py')
+ap.add_argument('--out', default='results', help='output folder (default: results)')
+ap.add_argument('--full-sandpile', action='store_true', help='about 3000 discs and 50 s of flow (hours)')
+ap.add_argument('--no-sandpile', action='store_true')
+ap.add_argument('--sandpile-discs', type=int, default=300)
+ap.add_argument('--sandpile-time', type=float, default=4.0, help='simulated flow time [s]')
+ap.add_argument('--quick', action='store_true', help='3D only, fewer bisection steps, tiny sandpile (for tests)')
+args = ap.parse_args(sys.argv[1:])
+
+t0 = time.time()
+spec = None
+if not args.no_sandpile:
+    spec = sandpile.SandpileSpec(n_discs=3000, t_flow=50.0) if args.full_sandpile else \
+        sandpile.SandpileSpec(n_discs=args.sandpile_discs, t_flow=args.sandpile_time)
+    if args.quick:
+        spec = sandpile.SandpileSpec(n_discs=60, t_flow=0.6)
+results = report.run_suite(dims=('3D',) if args.quick else ('2D', '3D'), sandpile_spec=spec,
+                           case0_iterations=6 if args.quick else 10)
+report.write(results, args.out)
+report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))
+os._exit(0)

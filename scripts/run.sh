@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# The project's entry point.
+#   scripts/run.sh report [args]   set up, then run the benchmark comparison (main job) -> results/
+#   scripts/run.sh test            set up, then run the whole test suite (ctest)
+#   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
+#   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
+# Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
+set -euo pipefail
+here=$(cd "$(dirname "$0")/.." && pwd)
+cmd=${1:-test}; shift || true
+
+envfile=$(bash "$here/scripts/setup_yade.sh" | tail -1)
+# shellcheck disable=SC1090
+source "$envfile"
+export PATH="/usr/bin:/bin:$PATH"
+
+build=${YADE_ROLLING_BUILD:-$here/build}
+t0=$SECONDS
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DYADE_BUILD_DIR="$YADE_BUILD_DIR" \
+      -DYADE_LIBDIR="$YADE_LIBDIR" -DYADE_EXE="$YADE_EXE" >"$build.configure.log" 2>&1 \
+  || { mkdir -p "$build"; tail -30 "$build.configure.log"; exit 1; }
+cmake --build "$build" -j"$(nproc)" >"$build.build.log" 2>&1 || { tail -40 "$build.build.log"; echo "full log: $build.build.log"; exit 1; }
+cmake --install "$build" >/dev/null
+echo "[run] module built and installed into $YADE_LIBDIR in $((SECONDS - t0)) s" >&2
+export YADE_EXE
+
+case "$cmd" in
+  setup) ;;
+  test)
+    cd "$build" && ctest --output-on-failure -j1 "$@" ;;
+  report)
+    cd "$here" && "$YADE_EXE" -n -x scripts/report.py "$@" ;;
+  yade)
+    cd "$here" && "$YADE_EXE" "$@" ;;
+  *) echo "usage: scripts/run.sh {report|test|setup|yade ARGS}" >&2; exit 2 ;;
+esac

@@ -1,0 +1,191 @@
+"""Classes, parameter checks, save/load, threads, twisting, energy and the stable time step."""
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import yade
+import yade.wrapper as W
+from yade import utils
+
+from yade_rolling import scenarios
+from yade_rolling.models import Params, functors, material, rolling_stable_dt, stable_dt, ROLLING_MODELS
+
+O = yade.Omega()
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+class Classes(unittest.TestCase):
+    def test_every_class_registered_with_docstring(self):
+        for name in ('RollingMat', 'ConstantTorquePhys', 'ViscousRollingPhys', 'EpsdPhys', 'ParticleTorquePhys',
+                     'Ip2_RollingMat_RollingMat_EpsdPhys', 'Law2_ScGeom_EpsdPhys_Epsd',
+                     'Law2_ScGeom_ConstantTorquePhys_ConstantTorque', 'Law2_ScGeom_ViscousRollingPhys_ViscousRolling',
+                     'Law2_ScGeom_ParticleTorquePhys_ParticleTorque'):
+            cls = getattr(W, name)
+            self.assertGreater(len(cls.__doc__ or ''), 40, name)
+        # phys classes derive from RotStiffFrictPhys, so GlobalStiffnessTimeStepper sees kr
+        self.assertIsInstance(W.EpsdPhys(), W.RotStiffFrictPhys)
+
+
+class BadInput(unittest.TestCase):
+    def assertRaisesNaming(self, exc, words, fn, *a, **kw):
+        with self.assertRaises(exc) as ctx:
+            fn(*a, **kw)
+        for w in words:
+            self.assertIn(w, str(ctx.exception))
+
+    def test_material_ranges(self):
+        for attr, bad in (('rollingFriction', -0.1), ('viscousRollingFriction', -1), ('rollingDamping', -0.3),
+                          ('plasticDamping', 1.5), ('plasticDamping', -0.1), ('rollingFriction', float('nan')),
+                          ('rollingDamping', float('inf')), ('twistingFriction', -1)):
+            self.assertRaisesNaming(ValueError, [attr, 'range'], W.RollingMat, **{attr: bad})
+            m = W.RollingMat()
+            self.assertRaisesNaming(ValueError, [attr], setattr, m, attr, bad)
+
+    def test_functor_options(self):
+        self.assertRaisesNaming(ValueError, ['stiffnessRule', 'aigner3D'], W.Ip2_RollingMat_RollingMat_EpsdPhys, stiffnessRule='bogus')
+        self.assertRaisesNaming(ValueError, ['rollingStiffness'], W.Ip2_RollingMat_RollingMat_EpsdPhys, stiffnessRule='given')
+        self.assertRaisesNaming(ValueError, ['rollingSpeed'], W.Law2_ScGeom_ViscousRollingPhys_ViscousRolling, rollingSpeed='fast')
+        self.assertRaisesNaming(ValueError, ['omegaThreshold'], W.Law2_ScGeom_EpsdPhys_Epsd, omegaThreshold=-1)
+        self.assertRaisesNaming(ValueError, ['stiffnessFactor'], W.Ip2_RollingMat_RollingMat_EpsdPhys, stiffnessFactor=float('nan'))
+
+    def test_geometry_the_law_cannot_use(self):
+        # L6Geom from Ig2_Sphere_Sphere_L6Geom is not a sphere-type ScGeom: a Python exception, no crash
+        O.reset()
+        mat = O.materials.append(W.RollingMat(rollingFriction=0.2))
+        O.bodies.append([utils.sphere((0, 0, 0), 1, material=mat), utils.sphere((0, 0, 1.9), 1, material=mat)])
+        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
+                     W.InteractionLoop([W.Ig2_Sphere_Sphere_L6Geom()], [W.Ip2_RollingMat_RollingMat_EpsdPhys()],
+                                       [W.Law2_ScGeom_EpsdPhys_Epsd()]), W.NewtonIntegrator()]
+        O.dt = 1e-6
+        with self.assertRaises(Exception) as ctx:
+            O.run(2, True)
+        self.assertIn('geometry', str(ctx.exception).lower() + ' ' + repr(ctx.exception).lower())
+
+    def test_rolling_stable_dt_validates(self):
+        self.assertRaisesNaming(ValueError, ['kr'], rolling_stable_dt, -1.0, 1.0, 0.0)
+        self.assertRaisesNaming(ValueError, ['eta'], rolling_stable_dt, 1.0, 1.0, float('nan'))
+
+
+def _two_sphere_pile(model, n=6):
+    """A small column of spheres with off-centre contacts so that stored torques are non-trivial."""
+    p = Params(mu_r=0.3, eta_r=0.3)
+    O.reset()
+    mat = O.materials.append(material(p))
+    O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+    for i in range(n):
+        O.bodies.append(utils.sphere((0.002 * math.sin(i), 0.0015 * math.cos(2 * i), 0.005 + 0.0101 * i), 0.005, material=mat))
+    ip2, law2 = functors(model, p)
+    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                 W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
+    O.dt = 2e-6
+
+
+class SaveLoadAndThreads(unittest.TestCase):
+    def test_save_load_resumes_same_trajectory(self):
+        for model in ROLLING_MODELS:
+            _two_sphere_pile(model)
+            O.run(3000, True)
+            f = os.path.join(tempfile.mkdtemp(), 'mid.yade.gz')
+            O.save(f)
+            torques = [tuple(I.phys.rollingTorque) for I in O.interactions if I.isReal]
+            O.run(2000, True)
+            ref = [tuple(b.state.pos) + tuple(b.state.angVel) for b in O.bodies]
+            O.load(f)
+            self.assertEqual([tuple(I.phys.rollingTorque) for I in O.interactions if I.isReal], torques)
+            if model == 'C':
+                self.assertTrue(any(I.phys.springTorque.norm() > 0 for I in O.interactions if I.isReal))
+            O.run(2000, True)
+            got = [tuple(b.state.pos) + tuple(b.state.angVel) for b in O.bodies]
+            for a, b in zip(ref, got):
+                for x, y in zip(a, b):
+                    self.assertAlmostEqual(x, y, delta=1e-12 * max(1, abs(x)), msg=model)
+
+    def test_one_and_two_threads_agree(self):
+        exe = os.environ.get('YADE_EXE') or sys.argv[0]
+        outs = []
+        for j in ('1', '2'):
+            env = dict(os.environ, OMP_NUM_THREADS=j)
+            r = subprocess.run([exe, '-n', '-j', j, '-x', os.path.join(HERE, 'threads_probe.py')], env=env,
+                               capture_output=True, text=True, timeout=600)
+            line = [l for l in r.stdout.splitlines() if l.startswith('PROBE')]
+            self.assertTrue(line, r.stdout[-2000:] + r.stderr[-2000:])
+            outs.append([float(v) for l in line for v in l.split()[1:]])
+        for a, b in zip(*outs):
+            self.assertAlmostEqual(a, b, delta=1e-9 * max(1.0, abs(a)))
+
+
+class Twisting(unittest.TestCase):
+    def spin_on_wall(self, model, twisting):
+        p = Params(twisting=twisting, mu_tw=0.2)
+        O.reset()
+        mat = O.materials.append(material(p))
+        O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+        m = 1056 * 4 / 3 * math.pi * 0.005 ** 3
+        b = O.bodies.append(utils.sphere((0, 0, 0.005 - m * 9.81 / (1e7 * 0.005)), 0.005, material=mat))
+        ip2, law2 = functors(model, p)
+        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                     W.InteractionLoop([W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                     W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
+        O.bodies[b].state.angVel = (0, 0, 50.0)   # spin about the contact normal
+        O.dt = 1e-5
+        O.run(5000, True)
+        return O.bodies[b].state.angVel[2]
+
+    def test_spin_not_slowed_without_twisting(self):
+        for model in ROLLING_MODELS:
+            self.assertAlmostEqual(self.spin_on_wall(model, False), 50.0, delta=1e-9, msg=model)
+
+    def test_spin_slowed_with_twisting(self):
+        for model in ('A', 'C'):
+            w = self.spin_on_wall(model, True)
+            # cap mu_tw R f_n decelerates like type A about n: 50 rad/s is lost in well under 0.05 s
+            self.assertLess(abs(w), 1.0, model)
+
+
+class Energy(unittest.TestCase):
+    def test_passive_balance_closes_within_1_percent(self):
+        for model in ('A', 'C'):
+            r = scenarios.rolling_on_wall(model, Params(), slope_deg=0, t_after=0.05, track_energy=True)
+            e = r.measured['energy']
+            self.assertIn('rollDissip', e, model)
+            if model == 'C':
+                self.assertIn('rollElastic', e)
+            e0 = 0.5 * r.params['v0'] ** 2 * (1056 * 4 / 3 * math.pi * 0.005 ** 3)
+            total = sum(e.values())
+            self.assertLess(abs(total - e0) / e0, 0.01, '%s: %s' % (model, e))
+            # rolling dissipation is a real share of the budget (slip dissipates the rest)
+            self.assertGreater(e['rollDissip'] / e0, 0.3)
+
+
+class StableTimeStep(unittest.TestCase):
+    def test_prediction_brackets_instability(self):
+        # type C with a stiff rolling spring and heavy damping so the rolling oscillator sets dt
+        def run(frac):
+            p = Params(eta_r=2.0, stiffness_rule='factor', ip2=dict(stiffnessFactor=2000.0), v0=0.0)
+            O.reset()
+            mat = O.materials.append(material(p))
+            O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+            b = O.bodies.append(utils.sphere((0, 0, 0.005 - 1e-7), 0.005, material=mat))
+            ip2, law2 = functors('C', p)
+            O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                         W.InteractionLoop([W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                         W.NewtonIntegrator(damping=0, gravity=(-0.5, 0, -9.81))]
+            O.dt = 1e-9
+            O.step()
+            dts = stable_dt(O)
+            self.assertLess(dts['rolling'], dts['normal'])   # the case is the one intended
+            O.dt = frac * dts['rolling']
+            O.bodies[b].state.angVel = (0, 1e-3, 0)
+            O.run(3000, True)
+            w = O.bodies[b].state.angVel.norm()
+            return math.isfinite(w) and w < 10
+        self.assertTrue(run(0.9), 'run at 0.9x the predicted rolling step must stay bounded')
+        self.assertFalse(run(1.5), 'run at 1.5x the predicted rolling step must be detected as unstable')
+
+
+if __name__ == '__main__':
+    unittest.main()
