@@ -9,7 +9,7 @@ cmake_minimum_required(VERSION 3.18)
 project(yade_rolling LANGUAGES CXX)
 
 set(YADE_BUILD_DIR "$ENV{YADE_BUILD_DIR}" CACHE PATH "Configured YADE build tree")
-set(YADE_LIBDIR "$ENV{YADE_LIBDIR}" CACHE PATH "YADE's plugin directory (where libboot.so is installed)")
+set(YADE_LIBDIR "$ENV{YADE_LIBDIR}" CACHE PATH "YADE's plugin directory (where libpkg_dem.so is installed)")
 set(YADE_EXE "$ENV{YADE_EXE}" CACHE FILEPATH "The yade executable")
 
 if(NOT CMAKE_BUILD_TYPE)

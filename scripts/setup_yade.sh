@@ -142,8 +142,8 @@ main() {
   fi
   local exe; exe=$(ls "$YADE_PREFIX"/bin/yade* 2>/dev/null | grep -v -- '-batch\|-oar\|\.py$' | head -1)
   [ -x "$exe" ] || die "no yade executable under $YADE_PREFIX/bin"
-  local libdir; libdir=$(dirname "$(find "$YADE_PREFIX" -name 'libboot.so' -print -quit)")
-  [ -d "$libdir" ] || die "no libboot.so under $YADE_PREFIX"
+  local libdir; libdir=$(dirname "$(find "$YADE_PREFIX" -name 'libpkg_dem.so' -print -quit)")
+  [ -d "$libdir" ] || die "no libpkg_dem.so under $YADE_PREFIX"
   mkdir -p "$(dirname "$ENVFILE")"
   cat >"$ENVFILE" <<EOT
 export YADE_SOURCE_DIR='$YADE_SOURCE_DIR'
