@@ -75,7 +75,7 @@ if(YADE_BUILD_DIR)
   foreach(_t IN LISTS _yade_tests)
     string(REGEX REPLACE "\\.py$" "" _name "${_t}")
     add_test(NAME "yade.${_name}"
-             COMMAND "${YADE_EXE}" -n -x "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade/run_unittest.py" "${_name}"
+             COMMAND "${YADE_EXE}" -n -x "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade/run_unittest.py" "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade" "${_name}"
              WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade")
     set_tests_properties("yade.${_name}" PROPERTIES LABELS yade TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()

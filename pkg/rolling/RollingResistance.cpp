@@ -6,6 +6,7 @@
 #include <pkg/common/Sphere.hpp>
 
 #include <cmath>
+#include <iostream>
 #include <stdexcept>
 
 namespace yade {
@@ -87,12 +88,18 @@ void Ip2_RollingMat_RollingMat_RollingPhys::go(const shared_ptr<Material>&, cons
 
 void Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
 {
-	const GenericSpheresContact* geom = dynamic_cast<const GenericSpheresContact*>(I.geom.get());
-	if (!geom)
-		throw std::runtime_error(
-		        "yade-rolling Ip2 functors need a sphere-type contact geometry (ScGeom from Ig2_Sphere_Sphere_ScGeom, Ig2_Facet_Sphere_ScGeom, "
-		        "Ig2_Box_Sphere_ScGeom or Ig2_Wall_Sphere_ScGeom); got "
-		        + (I.geom ? I.geom->getClassName() : std::string("None")) + ".");
+	const ScGeom* geom = dynamic_cast<const ScGeom*>(I.geom.get());
+	if (!geom) {
+		// We are inside InteractionLoop's OpenMP region, where an exception cannot reach Python (it
+		// would terminate the process). Say what is wrong; YADE's LawDispatcher then stops the run
+		// with its own FATAL message and exit code 1. yade_rolling.models.check_engines() raises a
+		// Python ValueError for the same mistake before the run.
+		std::cerr << "yade-rolling ERROR: the rolling laws need an ScGeom contact geometry (Ig2_Sphere_Sphere_ScGeom, "
+		             "Ig2_Facet_Sphere_ScGeom, Ig2_Box_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom or their ScGeom6D variants); contact #"
+		          << I.getId1() << "+#" << I.getId2() << " has " << (I.geom ? I.geom->getClassName() : std::string("no geometry")) << "."
+		          << std::endl;
+		return;
+	}
 	// Normal/shear stiffness and friction exactly as Ip2_FrictMat_FrictMat_FrictPhys, so that the
 	// comparison against Law2_ScGeom_FrictPhys_CundallStrack differs only by the rolling torque.
 	const Real Ra = geom->refR1 > 0 ? geom->refR1 : geom->refR2;

@@ -88,33 +88,48 @@ def label(model):
 def stable_dt(O=None):
     """Stable time steps of the current scene [s], from its real interactions.
 
-    Returns a dict: 'rolling' (min over contacts of (2/w_r)(sqrt(1+eta_r^2)-eta_r), w_r = sqrt(k_r/I_r)),
-    'normal' (min of 2/w_n, w_n = sqrt(k_n/m_eff)), 'pwave' (YADE's utils.PWaveTimeStep()) and
-    'stable' (the smallest). Contacts without a rolling spring contribute nothing to 'rolling'.
+    Returns a dict:
+    - 'rolling': min over contacts with a rolling spring of (2/w)(sqrt(1+eta^2)-eta) for the rolling
+      oscillator about the particles' CENTRES, w = sqrt(k_r/I_c), I_c the centroidal inertias in
+      series, and eta = C_r/(2 sqrt(I_c k_r)) the dashpot's damping ratio for that mode. When k_r
+      dominates k_s r^2 (stiff rolling springs, the case where rolling limits dt at all) the particle
+      turns about its centre, not about the contact point, so this is the limit that holds; it is
+      smaller than the reference's contact-point estimate, which is returned too:
+    - 'rolling_contact_point': the same with I_r (series of I + m r^2) and eta_r, the reference's
+      formula (2/w_r)(sqrt(1+eta_r^2)-eta_r), w_r = sqrt(k_r/I_r);
+    - 'normal': min of 2/w_n, w_n = sqrt(k_n/m_eff);
+    - 'pwave': YADE's utils.PWaveTimeStep();
+    - 'stable': the smallest of 'rolling', 'normal' and 'pwave'.
     """
     import yade
     from yade import utils
     O = O or yade.Omega()
     inf = float('inf')
-    dt_roll, dt_norm = inf, inf
+    dt_roll, dt_roll_cp, dt_norm = inf, inf, inf
     for I in O.interactions:
         if not I.isReal:
             continue
         ph = I.phys
+        b1, b2 = O.bodies[I.id1], O.bodies[I.id2]
+        dyn = [b for b in (b1, b2) if b.dynamic]
         kr = getattr(ph, 'kr', 0.0)
         Ir = getattr(ph, 'rollingInertia', 0.0)
-        if kr > 0 and Ir > 0:
-            eta = getattr(ph, 'rollingDamping', 0.0)
-            dt_roll = min(dt_roll, rolling_stable_dt(kr, Ir, eta))
-        masses = [O.bodies[i].state.mass for i in (I.id1, I.id2) if O.bodies[i].dynamic]
-        if masses and ph.kn > 0:
+        if kr > 0 and Ir > 0 and dyn:
+            inv = sum(1.0 / max(b.state.inertia) for b in dyn if isinstance(b.shape, W.Sphere))
+            if inv > 0:
+                Ic = 1.0 / inv
+                eta_c = getattr(ph, 'dampingCoefficient', 0.0) / (2 * math.sqrt(Ic * kr))
+                dt_roll = min(dt_roll, rolling_stable_dt(kr, Ic, eta_c))
+            dt_roll_cp = min(dt_roll_cp, rolling_stable_dt(kr, Ir, getattr(ph, 'rollingDamping', 0.0)))
+        if dyn and ph.kn > 0:
+            masses = [b.state.mass for b in dyn]
             meff = masses[0] if len(masses) == 1 else masses[0] * masses[1] / (masses[0] + masses[1])
             dt_norm = min(dt_norm, 2.0 / math.sqrt(ph.kn / meff))
     try:
         pw = utils.PWaveTimeStep()
     except Exception:
         pw = inf
-    return dict(rolling=dt_roll, normal=dt_norm, pwave=pw, stable=min(dt_roll, dt_norm, pw))
+    return dict(rolling=dt_roll, rolling_contact_point=dt_roll_cp, normal=dt_norm, pwave=pw, stable=min(dt_roll, dt_norm, pw))
 
 
 def rolling_stable_dt(kr, Ir, eta):
@@ -125,3 +140,27 @@ def rolling_stable_dt(kr, Ir, eta):
     if kr == 0:
         return float('inf')
     return 2.0 / math.sqrt(kr / Ir) * (math.sqrt(1 + eta * eta) - eta)
+
+
+# Ig2 functors that produce an ScGeom (or ScGeom6D), the geometry every yade-rolling law reads
+SCGEOM_IG2 = ('Ig2_Sphere_Sphere_ScGeom', 'Ig2_Sphere_Sphere_ScGeom6D', 'Ig2_Facet_Sphere_ScGeom', 'Ig2_Facet_Sphere_ScGeom6D',
+              'Ig2_Box_Sphere_ScGeom', 'Ig2_Box_Sphere_ScGeom6D', 'Ig2_Wall_Sphere_ScGeom')
+
+
+def check_engines(O=None):
+    """Raise ValueError if an InteractionLoop pairs a yade-rolling law with an Ig2 functor whose
+    geometry it cannot use. Inside the run such a mistake cannot become a Python exception (YADE's
+    InteractionLoop is an OpenMP region), so call this before O.run; the scenarios do."""
+    import yade
+    O = O or yade.Omega()
+    ours = set(m[1] for k, m in MODELS.items() if k in ROLLING_MODELS)
+    for e in O.engines:
+        if not isinstance(e, W.InteractionLoop):
+            continue
+        laws = [f.__class__.__name__ for f in e.lawDispatcher.functors]
+        if not ours.intersection(laws):
+            continue
+        bad = [f.__class__.__name__ for f in e.geomDispatcher.functors if f.__class__.__name__ not in SCGEOM_IG2]
+        if bad:
+            raise ValueError("InteractionLoop: %s cannot use the geometry of %s; allowed Ig2 functors: %s"
+                             % (', '.join(sorted(ours.intersection(laws))), ', '.join(bad), ', '.join(SCGEOM_IG2)))

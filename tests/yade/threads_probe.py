@@ -1,6 +1,6 @@
 # Small pile run with the current OpenMP thread count; prints the final state (used by test_api).
 import os, sys
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, sys.argv[1])
 from test_api import _two_sphere_pile, O
 for model in ('A', 'B', 'C', 'D'):
     _two_sphere_pile(model, n=8)
