@@ -71,6 +71,7 @@ void RollingMat::postLoad(RollingMat&)
 	requireRange("RollingMat", "plasticDamping", plasticDamping, 0, 1);
 	requireRange("RollingMat", "twistingFriction", twistingFriction, 0, inf);
 	requireRange("RollingMat", "twistingDamping", twistingDamping, 0, inf);
+	requireRange("RollingMat", "normalDamping", normalDamping, 0, 0.999999);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -130,6 +131,12 @@ void Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const 
 	if (std::isinf(static_cast<double>(phys.rollingInertia))) phys.rollingInertia = 0; // two fixed bodies: nothing rolls
 
 	phys.rollingFriction = math::min(m1.rollingFriction, m2.rollingFriction);
+	const Real betaN     = math::min(m1.normalDamping, m2.normalDamping);
+	if (betaN > 0) {
+		auto invMass = [](const Body& b) -> Real { return b.isDynamic() ? 1 / b.state->mass : 0; };
+		const Real inv = invMass(b1) + invMass(b2);
+		if (inv > 0) phys.normalDampingCoefficient = 2 * betaN * math::sqrt(phys.kn / inv);
+	}
 	if (twisting) {
 		phys.ktw              = twistStiffnessFactor * phys.ks * phys.rollingRadius * phys.rollingRadius;
 		phys.twistingFriction = math::min(m1.twistingFriction, m2.twistingFriction);
@@ -222,7 +229,20 @@ bool Law2_ScGeom_RollingPhys_Rolling::forcesAndKinematics(shared_ptr<IGeom>& ig,
 	k.s2                    = Body::byId(I->getId2(), scene)->state.get();
 	k.fn                    = phys.normalForce.norm();
 	k.rel                   = kr::splitRelativeRotation<Real>(k.s1->angVel - k.s2->angVel, geom.normal);
+	if (phys.normalDampingCoefficient > 0) normalDashpot(I, phys, geom, k);
 	return true;
+}
+
+void Law2_ScGeom_RollingPhys_Rolling::normalDashpot(const Interaction* I, const RollingPhys& phys, const ScGeom& geom, const Kinematics& k)
+{
+	// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n
+	const Real vn = (k.s2->vel - k.s1->vel).dot(geom.normal);
+	// force on 2 along n; never pull harder than the elastic push (no tensile normal force)
+	const Real     fd = math::max(-phys.normalDampingCoefficient * vn, -k.fn);
+	const Vector3r F  = fd * geom.normal;
+	scene->forces.addForce(I->getId2(), F);
+	scene->forces.addForce(I->getId1(), -F);
+	if (scene->trackEnergy) scene->energy->add(-fd * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
 }
 
 void Law2_ScGeom_RollingPhys_Rolling::applyTorquePair(const Interaction* I, RollingPhys& phys, const Vector3r& torqueOn1)

@@ -27,6 +27,7 @@ public:
 		((Real,plasticDamping,0,Attr::triggerPostLoad,"Factor $f$ in [0, 1] [-] (type C) applied to the rolling dashpot once the spring torque is fully mobilised (Ai's default 0)."))
 		((Real,twistingFriction,0,Attr::triggerPostLoad,"Coefficient of twisting resistance $\\mu_{tw}$ [-] (optional twisting, all types): cap $\\mu_{tw} R_r f_n$. Must be >= 0."))
 		((Real,twistingDamping,0,Attr::triggerPostLoad,"Twisting damping ratio $\\eta_{tw}$ [-] (optional twisting). Must be >= 0."))
+		((Real,normalDamping,0,Attr::triggerPostLoad,"Optional normal viscous damping ratio $\\beta_n$ [-] (all types; not part of the rolling models, off by default): a dashpot $c_n=2\\beta_n\\sqrt{k_nm_{eff}}$ along the normal, never making the normal force tensile. Restitution $e=\\exp(-\\pi\\beta_n/\\sqrt{1-\\beta_n^2})$. Must be in [0, 1)."))
 		,
 		createIndex();
 	);
@@ -47,6 +48,7 @@ public:
 		((Real,twistingFriction,0,,"Mixed $\\mu_{tw}$ [-]; cap of the twisting torque is $\\mu_{tw}R_rf_n$."))
 		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad]."))
 		((Real,twistTorque,0,,"Stored elastic twisting torque along the normal, acting on particle 1 [N m]."))
+		((Real,normalDampingCoefficient,0,,"Normal dashpot $c_n$ [N s/m] (0: off)."))
 		,
 		createIndex();
 	);
@@ -180,17 +182,19 @@ protected:
 	void applyTorquePair(const Interaction* I, RollingPhys& phys, const Vector3r& torqueOn1);
 	void addRollingDissipation(Real work);
 	void twist(const Interaction* I, RollingPhys& phys, const ScGeom& geom, const Kinematics& k);
+	void normalDashpot(const Interaction* I, const RollingPhys& phys, const ScGeom& geom, const Kinematics& k);
 
 public:
 	void postLoad(Law2_ScGeom_RollingPhys_Rolling&);
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,RollingPhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Forces as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Forces as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. Optional normal dashpot when :yref:`RollingPhys::normalDampingCoefficient` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``normDampDissip``, ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
 		((Real,omegaThreshold,1e-12,Attr::triggerPostLoad,"Zero-velocity guard [rad/s]: types A, B and D apply no torque while $|\\omega_t|$ is at most this value (their direction $\\omega_t/|\\omega_t|$ is undefined at rest). Must be >= 0."))
 		((int,rollDissipIx,-1,(Attr::hidden|Attr::noSave),"Energy index (rolling dissipation)"))
 		((int,rollElasticIx,-1,(Attr::hidden|Attr::noSave),"Energy index (rolling spring)"))
 		((int,twistDissipIx,-1,(Attr::hidden|Attr::noSave),"Energy index (twisting dissipation)"))
 		((int,twistElasticIx,-1,(Attr::hidden|Attr::noSave),"Energy index (twisting spring)"))
+		((int,normDampDissipIx,-1,(Attr::hidden|Attr::noSave),"Energy index (normal dashpot)"))
 	);
 };
 REGISTER_SERIALIZABLE(Law2_ScGeom_RollingPhys_Rolling);

@@ -8,9 +8,10 @@ default scales the heights with sqrt(N/3000) so that a few hundred discs form a 
 seconds of flow.
 
 Choices (documented, parameters where users may disagree):
-- Contacts are linear (Law2_ScGeom_FrictPhys_CundallStrack forces, k_n = E r) without a normal
-  dashpot, so collisions are damped by YADE's NewtonIntegrator.damping (default 0.1 here), which also
-  damps rotation a little for every class alike.
+- Contacts are linear (Law2_ScGeom_FrictPhys_CundallStrack forces, k_n = E r) plus the optional
+  normal dashpot of RollingMat.normalDamping set for a restitution of 0.5 (our choice; the reference
+  gives none). NewtonIntegrator.damping is 0: YADE's local damping would also damp the rotations
+  and blur the difference between the rolling models.
 - k_s/k_n = 2(1-nu)/(2-nu) (Mindlin's ratio for nu = 0.49).
 - Surface of the pile: the top of the resting discs (|v| < 0.05 m/s) per column one mean diameter
   wide; the angle of repose is the mean of straight-line fits to both flanks between 20 % and 80 %
@@ -58,7 +59,8 @@ class SandpileSpec:
     hopper_angle_deg: float = 52.0
     outlet: float = 0.07         # hopper outlet and channel width [m]
     channel_length: float = 0.05 # [m]
-    damping: float = 0.1         # NewtonIntegrator damping (no normal dashpot in the linear law)
+    restitution: float = 0.5     # normal coefficient of restitution (normal dashpot) [-]
+    damping: float = 0.0         # NewtonIntegrator damping [-]
     t_flow: float = 4.0          # simulated time [s]
     sample_every: float = 0.1    # pile-height sampling period [s]
     safety: float = 0.3          # fraction of the stable time step
@@ -74,7 +76,8 @@ def build(model, s):
     rnd = random.Random(s.seed)
     p = Params(radius=s.d_small / 2, density=s.density, young=s.young, poisson=2 * (1 - s.nu) / (2 - s.nu),
                mu_s=s.mu_s, mu_r=s.mu_r, eta_r=s.eta_r, mu_rv=s.mu_rv, damping=s.damping, dim='2D')
-    mat = O.materials.append(material(p))
+    beta = -math.log(s.restitution) / math.sqrt(math.pi ** 2 + math.log(s.restitution) ** 2) if s.restitution < 1 else 0.0
+    mat = O.materials.append(material(p, normalDamping=beta))
     half = s.outlet / 2
     channel_bottom = max(0.6 * s.scale, 0.12)     # exit of the channel above the floor [m]
     hopper_bottom = channel_bottom + s.channel_length

@@ -114,7 +114,7 @@ class _Recorder:
                 M = I.phys.rollingTorque[1]
         except IndexError:
             pass
-        self.rows.append((O.time, s.pos[0], s.vel[0], s.angVel[1], M, s.pos[2]))
+        self.rows.append((O.time, s.pos[0], s.vel[0], s.angVel[1], M, s.pos[2], O.energy.total() if O.trackEnergy else 0.0))
 
 
 def record():
@@ -124,11 +124,12 @@ def record():
 # ---------------------------------------------------------------------------------------------
 # Cases 1 and 2: a particle launched along a wall, flat or inclined by `slope_deg`
 
-def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=10, track_energy=False):
+def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=10, track_energy=False, t_end=None, omega0=0.0):
     """Case 1 (slope 0) or Case 2 (rolling up a slope): launch at v0, omega0 = 0.
 
     The slope is applied by tilting gravity, g = (-g sin a, 0, -g cos a), on a flat wall at z = 0.
-    Runs until `t_after` seconds past the analytic stop. Measures the stop (first zero crossing of
+    Runs until `t_after` seconds past the analytic stop, or until `t_end` if given; `omega0` [rad/s]
+    is an initial spin about y (0 in the benchmarks). Measures the stop (first zero crossing of
     v_x, interpolated), its distance, and the residual motion after it.
     """
     p = p or Params()
@@ -147,6 +148,7 @@ def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=10, track_
         pid = add_particle(p, (0, 0, p.radius - overlap), mat)
         O.engines = _engines(model, p, gravity, [W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()], [W.Ig2_Wall_Sphere_ScGeom()])
         O.bodies[pid].state.vel = (p.v0, 0, 0)
+        O.bodies[pid].state.angVel = (0, omega0, 0)
         return wid, pid
 
     wid, pid = build()
@@ -159,13 +161,13 @@ def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=10, track_
     O.engines = O.engines + [W.PyRunner(command='import yade_rolling.scenarios as _s; _s.record()', iterPeriod=every, initRun=True)]
 
     t_stop_a = analytic.stop_time(p.v0, p.mu_r, g, a)
-    t_end = t_stop_a + t_after
+    t_end = t_stop_a + t_after if t_end is None else t_end
     t0 = time.time()
     O.run(int(math.ceil(t_end / dt)), True)
     wall = time.time() - t0
 
     arr = np.array(rec.rows)
-    t, x, v, w, M, z = arr.T
+    t, x, v, w, M, z, etot = arr.T
     res = Result(case=case, model=model, params=dict(p.as_dict(), slope_deg=slope_deg, dt_used=dt), wall_time=wall, steps=O.iter)
     res.series = dict(t=t.tolist(), x=x.tolist(), v=v.tolist(), omega=w.tolist(), M_r=M.tolist())
     res.analytic = dict(t_stop=t_stop_a, distance=analytic.stop_distance(p.v0, p.mu_s, p.mu_r, p.dim, g, a),
@@ -174,8 +176,12 @@ def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=10, track_
     if model == 'B':
         res.analytic['decay_rate'] = analytic.viscous_decay_rate(p.viscous, p.radius, p.dim, g) if slope_deg == 0 else None
         res.measured['decay_rate'] = _decay_rate(t, v, p, a)
+    res.measured['finite'] = bool(np.all(np.isfinite(arr)))
     if track_energy:
         res.measured['energy'] = dict(O.energy.items())
+        res.series['energy_total'] = etot.tolist()
+        # largest rise of the total energy above its first value, relative to it
+        res.measured['energy_rise'] = float((np.max(etot) - etot[0]) / abs(etot[0])) if etot[0] else None
     return res
 
 

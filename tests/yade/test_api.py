@@ -179,40 +179,5 @@ class Energy(unittest.TestCase):
             self.assertGreater(e['rollDissip'] / e0, 0.3)
 
 
-class StableTimeStep(unittest.TestCase):
-    def test_prediction_brackets_instability(self):
-        # type C with a stiff rolling spring and heavy damping, so that the rolling oscillator sets dt.
-        # A tiny rocking perturbation (far inside the elastic range, theta << theta_m) decays when the
-        # step is below the predicted limit and grows (until the cap turns it into chatter) above it.
-        w0 = 1e-5
-
-        def max_late_spin(frac):
-            p = Params(eta_r=2.0, stiffness_rule='factor', ip2=dict(stiffnessFactor=2000.0), v0=0.0)
-            O.reset()
-            mat = O.materials.append(material(p))
-            O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
-            m = 1056 * 4 / 3 * math.pi * 0.005 ** 3
-            b = O.bodies.append(utils.sphere((0, 0, 0.005 - m * 9.81 / (1e7 * 0.005)), 0.005, material=mat))
-            ip2, law2 = functors('C', p)
-            O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
-                         W.InteractionLoop([W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
-                         W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
-            O.dt = 1e-9
-            O.step()
-            dts = stable_dt(O)
-            self.assertLess(dts['rolling'], min(dts['normal'], dts['pwave']))   # the case is the one intended
-            self.assertEqual(dts['stable'], dts['rolling'])
-            O.dt = frac * dts['rolling']
-            O.bodies[b].state.angVel = (0, w0, 0)
-            O.run(2000, True)
-            spins = []
-            for _ in range(20):
-                O.run(50, True)
-                spins.append(abs(O.bodies[b].state.angVel[1]))
-            return max(spins)
-        self.assertLess(max_late_spin(0.9), w0, 'a run at 0.9x the predicted rolling step must stay stable')
-        self.assertGreater(max_late_spin(1.5), 10 * w0, 'a run at 1.5x the predicted rolling step must be detected as unstable')
-
-
 if __name__ == '__main__':
     unittest.main()

@@ -10,7 +10,7 @@ from yade_rolling.models import Params
 
 class Sandpile(unittest.TestCase):
     def test_reduced_pile_ordering_C_above_A_above_B(self):
-        spec = sandpile.SandpileSpec(n_discs=200, t_flow=3.0)
+        spec = sandpile.SandpileSpec(n_discs=300, t_flow=4.0)   # the report's reduced default
         h = {m: sandpile.run(m, spec, progress=False).measured['final_height'] for m in ('C', 'A', 'B')}
         # a pile exists at all (several disc diameters high), then Ai's ordering
         self.assertGreater(h['C'], 5 * spec.d_small, h)

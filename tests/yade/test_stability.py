@@ -1,0 +1,230 @@
+"""Hard cases that must stay numerically stable (issue: accuracy, cost and stability).
+
+Every case asserts no NaN/inf, no energy created in passive scenes (total energy never more than
+ENERGY_TOL above its start) and bounded drift. Where a case shows a real weakness of a class (A's
+chatter, C's chatter beyond its stable step) the test asserts that the weakness is what the reference
+predicts. Measured figures are printed (they go into the issue notes).
+"""
+import math
+import unittest
+
+import numpy as np
+import yade
+import yade.wrapper as W
+from yade import utils
+
+from yade_rolling import scenarios
+from yade_rolling.models import Params, functors, material, stable_dt, ROLLING_MODELS
+
+O = yade.Omega()
+ENERGY_TOL = 0.01   # the half-step lag of the dissipation bookkeeping and the trapezoid-free
+                    # kinetic energy of the leapfrog give ~1e-3; 1 % is the issue's level
+R = 0.005
+MASS = 1056 * 4 / 3 * math.pi * R ** 3
+I_C = 0.4 * MASS * R * R
+
+
+def sphere_on_wall(model, p, omega0=0.0, v0=0.0, lift=0.0):
+    O.reset()
+    mat = O.materials.append(material(p))
+    O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+    b = O.bodies.append(utils.sphere((0, 0, R - MASS * 9.81 / (p.young * R) + lift), R, material=mat))
+    ip2, law2 = functors(model, p)
+    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                 W.InteractionLoop([W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                 W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
+    O.bodies[b].state.angVel = (0, omega0, 0)
+    O.bodies[b].state.vel = (v0, 0, 0)
+    return b
+
+
+def spin_samples(b, chunks, steps):
+    out = []
+    for _ in range(chunks):
+        O.run(steps, True)
+        out.append(O.bodies[b].state.angVel[1])
+    return np.array(out)
+
+
+class TypeAChatter(unittest.TestCase):
+    def test_chatter_bounded_and_proportional_to_dt(self):
+        """10^6 steps at rest: spin bounded by ~ mu_r R f_n dt / I and shrinking with dt."""
+        p = Params()
+        cap = p.mu_r * R * MASS * 9.81
+        amps = {}
+        for dt, steps in ((1e-5, 1000000), (2.5e-6, 200000)):
+            b = sphere_on_wall('A', p, omega0=0.05)
+            O.dt = dt
+            O.run(20000, True)      # the initial spin is stopped; chatter from here on
+            w = spin_samples(b, 400, steps // 400 + 1)
+            self.assertTrue(np.all(np.isfinite(w)))
+            amps[dt] = np.max(np.abs(w))
+            predicted = cap * dt / I_C
+            print('A chatter: dt=%g, max |omega| %.3g rad/s, mu_r R f_n dt/I = %.3g rad/s' % (dt, amps[dt], predicted))
+            # the spin flips between two values a torque impulse apart: |omega| <= cap dt / I
+            self.assertLess(amps[dt], 1.5 * predicted)
+            self.assertGreater(amps[dt], 0.05 * predicted, 'A must chatter at rest (reference)')
+            # bounded drift: chatter makes A creep, but by less than 2 % of its radius over the run
+            print('A chatter: dt=%g, drift of the centre %.3g m over %.1f s' % (dt, O.bodies[b].state.pos[0], O.time))
+            self.assertLess(abs(O.bodies[b].state.pos[0]), 1e-4)
+        ratio = amps[1e-5] / amps[2.5e-6]
+        self.assertGreater(ratio, 2.0)
+        self.assertLess(ratio, 8.0)
+
+
+def max_late_spin(eta, frac, w0=1e-5):
+    """Type C with a stiff rolling spring (the rolling oscillator sets dt): run at frac x the
+    predicted rolling step from a tiny rocking perturbation; return the largest late spin."""
+    p = Params(eta_r=eta, stiffness_rule='factor', ip2=dict(stiffnessFactor=2000.0), v0=0.0)
+    b = sphere_on_wall('C', p)
+    O.dt = 1e-9
+    O.step()
+    dts = stable_dt(O)
+    assert dts['stable'] == dts['rolling'], dts
+    O.dt = frac * dts['rolling']
+    O.bodies[b].state.angVel = (0, w0, 0)
+    O.run(2000, True)
+    w = spin_samples(b, 20, 50)
+    return float(np.max(np.abs(w))), O.interactions[0, b].phys.fullyMobilised, bool(np.all(np.isfinite(w)))
+
+
+class TypeCStableStep(unittest.TestCase):
+    def test_eta_sweep_stable_below_and_detected_above_prediction(self):
+        w0 = 1e-5
+        for eta in (0.0, 0.3, 1.0, 2.0, 4.0):
+            below, _, finite = max_late_spin(eta, 0.9, w0)
+            above, mobilised, finite2 = max_late_spin(eta, 1.5, w0)
+            print('C eta=%.1f: late spin %.3g (0.9x), %.3g (1.5x, fully mobilised %s)' % (eta, below, above, mobilised))
+            self.assertTrue(finite and finite2)
+            # damped: the rocking decays. Undamped (eta = 0): bounded; the half-step spin of a central-
+            # difference oscillator at w h = 2 frac has amplitude w0 / sqrt(1 - frac^2) (2.29 w0 at 0.9)
+            bound = (1.05 / math.sqrt(1 - 0.9 ** 2) if eta == 0 else 1.0) * w0
+            self.assertLessEqual(below, bound, 'eta=%g at 0.9x the predicted step must be stable' % eta)
+            # beyond the limit the oscillation grows until the cap turns it into type-A chatter:
+            # detected (large spin) and reported (fullyMobilised), not hidden
+            self.assertGreater(above, 10 * w0, 'eta=%g at 1.5x the predicted step must be detected' % eta)
+            self.assertTrue(mobilised)
+
+
+class ExtremeParameters(unittest.TestCase):
+    def check(self, model, p, t_end, **kw):
+        r = scenarios.rolling_on_wall(model, p, slope_deg=0, t_end=t_end, track_energy=True, **kw)
+        self.assertTrue(r.measured['finite'], '%s %s' % (model, p))
+        self.assertLess(r.measured['energy_rise'], ENERGY_TOL, '%s: energy created %s' % (model, r.measured['energy_rise']))
+        return r
+
+    def test_mu_r_from_1e_4_to_1(self):
+        for model in ROLLING_MODELS:
+            for mu_r in (1e-4, 1.0):
+                self.check(model, Params(mu_r=mu_r, mu_rv=mu_r), t_end=0.1)
+
+    def test_stiff_contacts(self):
+        for model in ROLLING_MODELS:
+            self.check(model, Params(young=1e10), t_end=0.01)
+
+    def test_high_speed_impact_with_spin(self):
+        for model in ROLLING_MODELS:
+            p = Params(v0=0.0, eta_r=1.0)
+            b = sphere_on_wall(model, p, omega0=2000.0, lift=0.002)
+            O.bodies[b].state.vel = (3.0, 0, -20.0)
+            O.dt = 0.2 * utils.PWaveTimeStep()
+            O.trackEnergy = True
+            O.run(3, True)
+            e0 = O.energy.total()
+            peak = e0
+            for _ in range(40):
+                O.run(100, True)
+                peak = max(peak, O.energy.total())
+            s = O.bodies[b].state
+            self.assertTrue(all(math.isfinite(v) for v in tuple(s.vel) + tuple(s.angVel)), model)
+            self.assertLess((peak - e0) / e0, ENERGY_TOL, '%s: %s' % (model, dict(O.energy.items())))
+
+    def test_contact_opening_and_closing(self):
+        """Bouncing on the wall: the normal force goes to zero and back many times; C's spring is reset."""
+        for model in ROLLING_MODELS:
+            p = Params(v0=0.0)
+            b = sphere_on_wall(model, p, omega0=30.0, lift=1e-5)
+            O.dt = 1e-5
+            O.trackEnergy = True
+            O.run(3, True)
+            e0, peak, contacts = O.energy.total(), 0.0, 0
+            for _ in range(300):
+                O.run(20, True)
+                peak = max(peak, O.energy.total())
+                contacts += O.interactions.countReal()
+            s = O.bodies[b].state
+            self.assertTrue(all(math.isfinite(v) for v in tuple(s.pos) + tuple(s.angVel)))
+            self.assertGreater(contacts, 5)      # it did touch
+            self.assertLess(contacts, 295)       # and it did leave
+            self.assertLess((peak - e0) / e0, ENERGY_TOL, model)
+
+    def test_size_ratio_1_to_10(self):
+        """A small sphere rolling off a ten times larger one resting on the wall."""
+        for model in ROLLING_MODELS:
+            p = Params()
+            O.reset()
+            mat = O.materials.append(material(p))
+            O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+            m_big = 1056 * 4 / 3 * math.pi * 0.05 ** 3
+            big = O.bodies.append(utils.sphere((0, 0, 0.05 - m_big * 9.81 / (p.young * 0.05)), 0.05, material=mat))
+            small = O.bodies.append(utils.sphere((0.003, 0, 0.1 + 0.005 - 1e-7), 0.005, material=mat))
+            ip2, law2 = functors(model, p)
+            O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                         W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                         W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
+            O.dt = 1e-9
+            O.step()
+            # a small step: the leapfrog's energy bookkeeping of an undamped normal oscillation is
+            # accurate to ~(w_n dt)^2/4, 0.25 % here
+            O.dt = 0.05 * stable_dt(O)['stable']
+            O.trackEnergy = True
+            O.run(3, True)
+            e0, peak, scale = O.energy.total(), -1e300, 0.0
+            for _ in range(50):
+                O.run(400, True)
+                peak = max(peak, O.energy.total())
+                scale = max(scale, abs(O.energy['gravWork']))
+            for i in (big, small):
+                s = O.bodies[i].state
+                self.assertTrue(all(math.isfinite(v) for v in tuple(s.pos) + tuple(s.angVel)), model)
+            # relative to the energy exchanged (work of gravity on the small sphere rolling off)
+            self.assertGreater(scale, 0)
+            self.assertLess((peak - e0) / scale, ENERGY_TOL, '%s %s' % (model, dict(O.energy.items())))
+
+
+class HeapSettling(unittest.TestCase):
+    def test_heap_at_rest_C_still_A_D_residual_measured(self):
+        """A heap of spheres poured on a floor: C comes to rest; A and D keep a residual motion."""
+        ke = {}
+        for model in ROLLING_MODELS:
+            p = Params(mu_r=0.3, young=2e6, damping=0.0)
+            O.reset()
+            mat = O.materials.append(material(p, normalDamping=0.3))
+            O.bodies.append([utils.wall(0, axis=2, sense=1, material=mat), utils.wall(-0.006, axis=0, material=mat),
+                             utils.wall(0.048, axis=0, material=mat), utils.wall(-0.006, axis=1, material=mat),
+                             utils.wall(0.048, axis=1, material=mat)])
+            rnd = np.random.RandomState(3)
+            for i in range(120):
+                x, y, z = (i % 5) * 0.0105, (i // 5 % 5) * 0.0105, 0.006 + (i // 25) * 0.0105
+                O.bodies.append(utils.sphere((x + rnd.uniform(-5e-4, 5e-4), y + rnd.uniform(-5e-4, 5e-4), z), R * rnd.uniform(0.9, 1.0), material=mat))
+            ip2, law2 = functors(model, p)
+            O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                         W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                         W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
+            O.dt = 0.3 * utils.PWaveTimeStep()
+            O.run(int(1.5 / O.dt), True)
+            k = utils.kineticEnergy()
+            finite = all(math.isfinite(c) for b in O.bodies for c in tuple(b.state.pos))
+            self.assertTrue(finite, model)
+            ke[model] = k
+            print('heap %s: kinetic energy after 1.5 s %.3g J (%d steps)' % (model, k, O.iter))
+        pot = 120 * MASS * 9.81 * 0.01   # potential energy scale of the heap [J]
+        # C: at rest (kinetic energy below 1e-9 of the heap's potential energy scale)
+        self.assertLess(ke['C'], 1e-9 * pot, ke)
+        # A and D chatter: a residual motion that C does not have (reference weakness)
+        self.assertGreater(ke['A'], 100 * ke['C'], ke)
+        self.assertGreater(ke['D'], 100 * ke['C'], ke)
+
+
+if __name__ == '__main__':
+    unittest.main()
