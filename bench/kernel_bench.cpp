@@ -1,5 +1,5 @@
 // ns per contact update of each rolling kernel, with and without its optional effects.
-// Run: build/kernel_bench --benchmark_min_time=0.2s
+// Run: build/kernel_bench --benchmark_min_time=0.3
 #include "../pkg/rolling/RollingKernels.hpp"
 #include <benchmark/benchmark.h>
 #include <vector>

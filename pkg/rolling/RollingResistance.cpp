@@ -257,6 +257,14 @@ void Law2_ScGeom_RollingPhys_Rolling::addRollingDissipation(Real work)
 	if (work != 0) scene->energy->add(work, "rollDissip", rollDissipIx, /*reset*/ false);
 }
 
+Real Law2_ScGeom_RollingPhys_Rolling::lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const
+{
+	// leapfrog: last step's torque acted while the spin went from omegaPrev to omegaNow
+	const Real w = -lastTorque.dot(omegaPrev + omegaNow) * (0.5 * scene->dt);
+	omegaPrev    = omegaNow;
+	return w;
+}
+
 void Law2_ScGeom_RollingPhys_Rolling::twist(const Interaction* I, RollingPhys& phys, const ScGeom& geom, const Kinematics& k)
 {
 	const Real cap = phys.twistingFriction * phys.rollingRadius * k.fn;
@@ -280,8 +288,8 @@ bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, sh
 	auto&          phys = static_cast<ConstantTorquePhys&>(*ip);
 	const Vector3r M    = kr::constantTorque<Real>(
                 k.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * k.fn, omegaThreshold, limitToStep, phys.rollingInertia, scene->dt);
+	if (scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, k.rel.omegaRolling));
 	applyTorquePair(I, phys, M);
-	if (scene->trackEnergy) addRollingDissipation(-M.dot(k.rel.omegaRolling) * scene->dt);
 	if (phys.ktw > 0) twist(I, phys, static_cast<const ScGeom&>(*ig), k);
 	return true;
 }
@@ -302,8 +310,8 @@ bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, sh
 	const Real  speed = kr::rollingSpeed<Real>(
                 speedDef, k.rel.omegaRolling, phys.rollingRadius, k.s1->angVel, phys.radius1, k.s2->angVel, phys.radius2, geom.normal);
 	const Vector3r M = kr::viscousTorque<Real>(k.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, k.fn, speed, omegaThreshold);
+	if (scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, k.rel.omegaRolling));
 	applyTorquePair(I, phys, M);
-	if (scene->trackEnergy) addRollingDissipation(-M.dot(k.rel.omegaRolling) * scene->dt);
 	if (phys.ktw > 0) twist(I, phys, geom, k);
 	return true;
 }
@@ -319,11 +327,12 @@ bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip,
 	const auto  step = kr::epsdUpdate<Real>(
                 phys.springTorque, geom.normal, k.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
-	applyTorquePair(I, phys, phys.springTorque + step.dampingTorque);
 	if (scene->trackEnergy) {
-		addRollingDissipation(step.plasticWork - step.dampingTorque.dot(k.rel.omegaRolling) * scene->dt);
+		addRollingDissipation(step.plasticWork + lastStepWork(phys.dampingTorque, phys.omegaPrev, k.rel.omegaRolling));
 		scene->energy->add(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
+	phys.dampingTorque = step.dampingTorque;
+	applyTorquePair(I, phys, phys.springTorque + step.dampingTorque);
 	if (phys.ktw > 0) twist(I, phys, geom, k);
 	return true;
 }
@@ -339,11 +348,13 @@ bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, sh
 	// each sphere's torque from its own angular velocity and its own radius; no reaction
 	const Vector3r M1 = phys.radius1 > 0 ? kr::particleTorque<Real>(k.s1->angVel, geom.normal, c * phys.radius1, omegaThreshold) : Vector3r::Zero();
 	const Vector3r M2 = phys.radius2 > 0 ? kr::particleTorque<Real>(k.s2->angVel, geom.normal, c * phys.radius2, omegaThreshold) : Vector3r::Zero();
+	if (scene->trackEnergy)
+		addRollingDissipation(
+		        lastStepWork(phys.rollingTorque, phys.omegaPrev, k.s1->angVel) + lastStepWork(phys.torque2, phys.omega2Prev, k.s2->angVel));
 	phys.rollingTorque = M1;
 	phys.torque2       = M2;
 	scene->forces.addTorque(I->getId1(), M1);
 	scene->forces.addTorque(I->getId2(), M2);
-	if (scene->trackEnergy) addRollingDissipation(-(M1.dot(k.s1->angVel) + M2.dot(k.s2->angVel)) * scene->dt);
 	if (phys.ktw > 0) twist(I, phys, geom, k);
 	return true;
 }

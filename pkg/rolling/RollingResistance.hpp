@@ -49,6 +49,7 @@ public:
 		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad]."))
 		((Real,twistTorque,0,,"Stored elastic twisting torque along the normal, acting on particle 1 [N m]."))
 		((Real,normalDampingCoefficient,0,,"Normal dashpot $c_n$ [N s/m] (0: off)."))
+		((Vector3r,omegaPrev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping (only with O.trackEnergy): the rolling velocity seen at the previous step (particle 1's own for type D) [rad/s]. The work of a step's dissipative torque is counted one step later with the mean of the velocities before and after it, so that chatter (a torque flipping a near-zero spin) is not counted as dissipation."))
 		,
 		createIndex();
 	);
@@ -88,6 +89,7 @@ public:
 		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
 		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation."))
 		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
+		((Vector3r,dampingTorque,Vector3r::Zero(),(Attr::readonly),"Dashpot torque $M^d$ on particle 1 at the last step [N m]."))
 		,
 		createIndex();
 	);
@@ -100,6 +102,7 @@ public:
 	virtual ~ParticleTorquePhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParticleTorquePhys,RollingPhys,"Interaction physics of the type D (contact-independent, particle-based) rolling resistance, see :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`. :yref:`RollingPhys::rollingTorque` holds the torque on particle 1; particle 2's own torque is in ``torque2``.",
 		((Vector3r,torque2,Vector3r::Zero(),(Attr::readonly),"Torque applied to particle 2 at the last step [N m]."))
+		((Vector3r,omega2Prev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping: particle 2's tangential spin at the previous step [rad/s]."))
 		,
 		createIndex();
 	);
@@ -181,6 +184,9 @@ protected:
 	bool forcesAndKinematics(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I, Kinematics& k);
 	void applyTorquePair(const Interaction* I, RollingPhys& phys, const Vector3r& torqueOn1);
 	void addRollingDissipation(Real work);
+	// work dissipated by last step's torque on particle 1 (pair: on the relative rotation), counted
+	// with the mean velocity over that step; stores the current velocity for the next call
+	Real lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const;
 	void twist(const Interaction* I, RollingPhys& phys, const ScGeom& geom, const Kinematics& k);
 	void normalDashpot(const Interaction* I, const RollingPhys& phys, const ScGeom& geom, const Kinematics& k);
 
