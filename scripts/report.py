@@ -6,7 +6,9 @@ import os
 import sys
 import time
 
-from yade_rolling import report, sandpile
+import json
+
+from yade_rolling import accuracy, report, sandpile
 
 ap = argparse.ArgumentParser(prog='report.py')
 ap.add_argument('--out', default='results', help='output folder (default: results)')
@@ -14,6 +16,7 @@ ap.add_argument('--full-sandpile', action='store_true', help='about 3000 discs a
 ap.add_argument('--no-sandpile', action='store_true')
 ap.add_argument('--sandpile-discs', type=int, default=300)
 ap.add_argument('--sandpile-time', type=float, default=4.0, help='simulated flow time [s]')
+ap.add_argument('--no-accuracy', action='store_true', help='skip the accuracy-cost sweep')
 ap.add_argument('--quick', action='store_true', help='3D only, fewer bisection steps, tiny sandpile (for tests)')
 args = ap.parse_args(sys.argv[1:])
 
@@ -26,6 +29,17 @@ if not args.no_sandpile:
         spec = sandpile.SandpileSpec(n_discs=60, t_flow=0.6)
 results = report.run_suite(dims=('3D',) if args.quick else ('2D', '3D'), sandpile_spec=spec,
                            case0_iterations=6 if args.quick else 10)
-report.write(results, args.out)
+extra_md, extra_figs = '', []
+if not (args.quick or args.no_accuracy):
+    report.log('accuracy-cost sweep (dt from 0.03x to 5x the stable step)')
+    rows, erows = accuracy.dt_sweep(), accuracy.epsd_sweep()
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, 'accuracy_cost.json'), 'w') as f:
+        json.dump(dict(dt_sweep=rows, epsd_sweep=erows), f, indent=1)
+    extra_md, extra_figs = accuracy.markdown(rows, erows), [accuracy.figure(rows, args.out)]
+bench = os.path.join(args.out, 'bench_step.json')
+if os.path.exists(bench):
+    extra_md += report.bench_markdown(json.load(open(bench)))
+report.write(results, args.out, extra_md, extra_figs)
 report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))
 os._exit(0)

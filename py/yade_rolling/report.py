@@ -183,7 +183,7 @@ def _save(fig, out, name):
     return name
 
 
-def write(results, out, extra_md=''):
+def write(results, out, extra_md='', extra_figs=()):
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, 'results.json'), 'w') as f:
         json.dump([json.loads(r.to_json()) for r in results], f, indent=1, default=float)
@@ -202,7 +202,7 @@ def write(results, out, extra_md=''):
                 keys = ['t', 'x', 'v', 'omega', 'M_r']
                 w.writerow(keys)
                 w.writerows(zip(*[r.series[k] for k in keys]))
-    figs = figures(results, out)
+    figs = figures(results, out) + list(extra_figs)
     md = ['# yade-rolling: rolling-resistance models compared\n',
           'Generated %s by `scripts/run.sh report`. Models: ' % time.strftime('%Y-%m-%d %H:%M') +
           '; '.join(label(m) for m in ROLLING_MODELS) + '. Parameters: r = 5 mm, ρ = 1056 kg/m³, μ_s = 0.8, μ_r = 0.2, η_r = 0.3, f = 0, '
@@ -248,3 +248,19 @@ def _html(md, out, figs):
     if in_table:
         html.append('</table>')
     return '<!DOCTYPE html><html><head><meta charset="utf-8"><title>yade-rolling report</title></head><body>%s</body></html>' % '\n'.join(html)
+
+
+def bench_markdown(bench):
+    """Table of the whole-step benchmark (scripts/bench_step.py output), if it was run."""
+    md = ['## Cost per step (whole YADE steps, same scene, same Δt)\n',
+          'Measured by `yade -n -j1 -x scripts/bench_step.py` (dense 3D packing settling under gravity). '
+          'Ratio to Law2_ScGeom_FrictPhys_CundallStrack (no rolling); `cohfrict` is YADE\'s '
+          'Law2_ScGeom6D_CohFrictPhys_CohesionMoment with rolling resistance on.\n']
+    for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
+        md.append('**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)**\n' % (n, d['contacts'], d['dt'], d['threads']))
+        md.append('| law | ms per step | ratio to no rolling |')
+        md.append('|---|---|---|')
+        for v, t in d['ms_per_step'].items():
+            md.append('| %s | %.3f | %.3f |' % (v, t, d['ratio_to_none'][v]))
+        md.append('')
+    return '\n'.join(md) + '\n'
