@@ -19,24 +19,18 @@ O = yade.Omega()
 opt = dict(a[2:].split('=', 1) if '=' in a else (a[2:], '1') for a in sys.argv[1:] if a.startswith('--'))
 N = int(opt.get('n', 10000))
 STEPS = int(opt.get('steps', 200))
-REPEATS = int(opt.get('repeats', 3))
+REPEATS = int(opt.get('repeats', 2))
 OUT = opt.get('out', 'results/bench_step.json')
 R = 0.005
 
 
 def positions(n, seed=1):
-    """Loose cubic-ish lattice with jitter and +-10 % radii in a box; settled later."""
-    rnd = random.Random(seed)
-    side = int(math.ceil(n ** (1 / 3.0)))
-    pitch = 2.02 * R * 1.1
-    pts = []
-    for k in range(side * 3):
-        for j in range(side):
-            for i in range(side):
-                if len(pts) < n:
-                    pts.append(((i + 0.5) * pitch + rnd.uniform(-0.05, 0.05) * R, (j + 0.5) * pitch + rnd.uniform(-0.05, 0.05) * R,
-                                (k + 0.5) * pitch, R * rnd.uniform(0.9, 1.1)))
-    return pts, side * pitch
+    """A dense hexagonal packing of about n spheres (every neighbour touching, ~6 contacts per
+    sphere), in a square column; it then settles under gravity on the floor."""
+    from yade import pack
+    side = (n * (2 * R) ** 3 / 0.74 / 3.0) ** (1 / 3.0)        # column 3 sides high
+    sp = pack.regularHexa(pack.inAlignedBox((0, 0, 0), (side, side, 3 * side)), R, -2e-4 * R)
+    return [tuple(b.state.pos) + (R,) for b in sp][:n], side
 
 
 def build(variant, pts, width):
@@ -55,10 +49,17 @@ def build(variant, pts, width):
         ip2, law2 = functors(model, p)
     for x, y, z, r in pts:
         O.bodies.append(utils.sphere((x, y, z), r, material=mat))
-    h = 3 * width
-    for c, e in (((width / 2, width / 2, -R), (width, width, R)), ((-R, width / 2, h / 2), (R, width, h)), ((width + R, width / 2, h / 2), (R, width, h)),
-                 ((width / 2, -R, h / 2), (width, R, h)), ((width / 2, width + R, h / 2), (width, R, h))):
-        O.bodies.append(utils.box(c, e, fixed=True, material=mat))
+    # rigid box flush with the lattice (same overlap as between spheres) so that the uniformly
+    # pre-compressed lattice stays in contact instead of springing apart; gravity then settles it
+    lo = [min(c[k] for c in pts) - R + 2e-4 * R for k in range(3)]
+    hi = [max(c[k] for c in pts) + R - 2e-4 * R for k in range(3)]
+    t = 5 * R
+    for k in range(3):
+        for side, face in ((-1, lo[k]), (1, hi[k])):
+            c = [0.5 * (lo[j] + hi[j]) for j in range(3)]
+            e = [0.5 * (hi[j] - lo[j]) + 2 * t for j in range(3)]
+            c[k], e[k] = face + side * t, t
+            O.bodies.append(utils.box(c, e, fixed=True, material=mat))
     O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb()], verletDist=0.1 * R),
                  W.InteractionLoop(ig, [ip2], [law2]), W.NewtonIntegrator(damping=0.2, gravity=(0, 0, -9.81))]
     O.dt = 0.3 * utils.PWaveTimeStep()
@@ -75,13 +76,17 @@ def time_variant(variant, pts, width, dt):
     build(variant, pts, width)
     O.dt = dt
     O.run(20, True)      # contacts created, caches warm
-    samples = []
+    O.timingEnabled = True
+    loop = [e for e in O.engines if isinstance(e, W.InteractionLoop)][0]
+    samples, loops = [], []
     for _ in range(REPEATS):
+        t_loop = loop.execTime
         t0 = time.perf_counter()
         O.run(STEPS, True)
         samples.append((time.perf_counter() - t0) / STEPS)
-    samples.sort()
-    return samples[len(samples) // 2], len([i for i in O.interactions if i.isReal])
+        loops.append((loop.execTime - t_loop) * 1e-9 / STEPS)   # execTime is in ns
+    O.timingEnabled = False
+    return min(samples), min(loops), O.interactions.countReal()
 
 
 def main():
@@ -91,19 +96,23 @@ def main():
     for n in sizes:
         pts, width = positions(n)
         t0 = time.time()
-        settled = settle(pts, width, int(opt.get('settle', 4000)))
+        settled = settle(pts, width, int(opt.get('settle', 300)))
         build('none', settled, width)
         dt = O.dt
         print('[bench] n=%d settled in %.0f s, dt=%.3g s' % (n, time.time() - t0, dt), flush=True)
-        res = {}
+        res, res_loop = {}, {}
         # interleave the variants twice so that machine drift hits all alike
         for rnd in range(2):
             for v in variants:
-                t, contacts = time_variant(v, settled, width, dt)
+                t, tl, contacts = time_variant(v, settled, width, dt)
                 res.setdefault(v, []).append(t)
-                print('[bench] n=%d %-12s %.3f ms/step, %d contacts' % (n, v, 1e3 * t, contacts), flush=True)
+                res_loop.setdefault(v, []).append(tl)
+                print('[bench] n=%d %-12s %.3f ms/step (InteractionLoop %.3f ms), %d contacts' % (n, v, 1e3 * t, 1e3 * tl, contacts), flush=True)
         best = {v: min(ts) for v, ts in res.items()}
+        best_loop = {v: min(ts) for v, ts in res_loop.items()}
         out[n] = dict(ms_per_step={v: 1e3 * t for v, t in best.items()}, ratio_to_none={v: t / best['none'] for v, t in best.items()},
+                      loop_ms_per_step={v: 1e3 * t for v, t in best_loop.items()},
+                      loop_ratio_to_none={v: t / best_loop['none'] for v, t in best_loop.items()},
                       contacts=contacts, dt=dt, threads=O.numThreads)
         print(json.dumps(out[n], indent=1), flush=True)
     os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)

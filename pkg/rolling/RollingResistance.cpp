@@ -149,29 +149,23 @@ void Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const 
 	}
 }
 
-template <class PhysT> static shared_ptr<PhysT> castMats(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const RollingMat*& m1, const RollingMat*& m2)
+template <class PhysT> shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makePhys(const Material& a, const Material& b, const Interaction& I) const
 {
-	m1 = static_cast<const RollingMat*>(a.get());
-	m2 = static_cast<const RollingMat*>(b.get());
-	return shared_ptr<PhysT>(new PhysT);
+	auto phys = shared_ptr<PhysT>(new PhysT);
+	fillCommon(*phys, static_cast<const RollingMat&>(a), static_cast<const RollingMat&>(b), I);
+	return phys;
 }
 
 void Ip2_RollingMat_RollingMat_ConstantTorquePhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
 {
-	if (I->phys) return;
-	const RollingMat *m1, *m2;
-	auto              phys = castMats<ConstantTorquePhys>(a, b, m1, m2);
-	fillCommon(*phys, *m1, *m2, *I);
-	I->phys = phys;
+	if (!I->phys) I->phys = makePhys<ConstantTorquePhys>(*a, *b, *I);
 }
 
 void Ip2_RollingMat_RollingMat_ViscousRollingPhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
 {
 	if (I->phys) return;
-	const RollingMat *m1, *m2;
-	auto              phys = castMats<ViscousRollingPhys>(a, b, m1, m2);
-	fillCommon(*phys, *m1, *m2, *I);
-	phys->viscousRollingFriction = math::min(m1->viscousRollingFriction, m2->viscousRollingFriction);
+	auto phys                    = makePhys<ViscousRollingPhys>(*a, *b, *I);
+	phys->viscousRollingFriction = math::min(static_cast<const RollingMat&>(*a).viscousRollingFriction, static_cast<const RollingMat&>(*b).viscousRollingFriction);
 	I->phys                      = phys;
 }
 
@@ -187,24 +181,20 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_Epsd
 void Ip2_RollingMat_RollingMat_EpsdPhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
 {
 	if (I->phys) return;
-	const RollingMat *m1, *m2;
-	auto              phys = castMats<EpsdPhys>(a, b, m1, m2);
-	fillCommon(*phys, *m1, *m2, *I);
-	phys->kr = kr::rollingStiffness<Real>(
-	        parseStiffnessRule(stiffnessRule, twoD), phys->kn, phys->ks, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
-	phys->rollingDamping     = math::min(m1->rollingDamping, m2->rollingDamping);
-	phys->plasticDamping     = math::min(m1->plasticDamping, m2->plasticDamping);
+	const auto& m1   = static_cast<const RollingMat&>(*a);
+	const auto& m2   = static_cast<const RollingMat&>(*b);
+	auto        phys = makePhys<EpsdPhys>(*a, *b, *I);
+	phys->kr         = kr::rollingStiffness<Real>(
+                parseStiffnessRule(stiffnessRule, twoD), phys->kn, phys->ks, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
+	phys->rollingDamping     = math::min(m1.rollingDamping, m2.rollingDamping);
+	phys->plasticDamping     = math::min(m1.plasticDamping, m2.plasticDamping);
 	phys->dampingCoefficient = kr::rollingDampingCoefficient<Real>(phys->rollingDamping, phys->rollingInertia, phys->kr);
 	I->phys                  = phys;
 }
 
 void Ip2_RollingMat_RollingMat_ParticleTorquePhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
 {
-	if (I->phys) return;
-	const RollingMat *m1, *m2;
-	auto              phys = castMats<ParticleTorquePhys>(a, b, m1, m2);
-	fillCommon(*phys, *m1, *m2, *I);
-	I->phys = phys;
+	if (!I->phys) I->phys = makePhys<ParticleTorquePhys>(*a, *b, *I);
 }
 
 // ------------------------------------------------------------------------------------------------

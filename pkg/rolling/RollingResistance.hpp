@@ -116,6 +116,8 @@ REGISTER_SERIALIZABLE(ParticleTorquePhys);
 class Ip2_RollingMat_RollingMat_RollingPhys : public IPhysFunctor {
 protected:
 	void fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
+	// a new phys of the class's type with the common part filled in
+	template <class PhysT> shared_ptr<PhysT> makePhys(const Material& a, const Material& b, const Interaction& I) const;
 
 public:
 	void postLoad(Ip2_RollingMat_RollingMat_RollingPhys&);
