@@ -37,9 +37,10 @@ if not (args.quick or args.no_accuracy):
     with open(os.path.join(args.out, 'accuracy_cost.json'), 'w') as f:
         json.dump(dict(dt_sweep=rows, epsd_sweep=erows), f, indent=1)
     extra_md, extra_figs = accuracy.markdown(rows, erows), [accuracy.figure(rows, args.out)]
-bench = os.path.join(args.out, 'bench_step.json')
-if os.path.exists(bench):
-    extra_md += report.bench_markdown(json.load(open(bench)))
+for name, title in (('bench_step.json', ', 1 thread'), ('bench_step_2threads.json', ', 2 threads'), ('bench_scaling.json', ': growth with size')):
+    bench = os.path.join(args.out, name)
+    if os.path.exists(bench):   # written by scripts/bench_step.py (a benchmark, not part of this run)
+        extra_md += report.bench_markdown(json.load(open(bench)), title)
 report.write(results, args.out, extra_md, extra_figs)
 report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))
 os._exit(0)

@@ -132,6 +132,7 @@ def figures(results, out):
         files.append(_save(fig, out, '%s_x.png' % case))
         # omega and M_r around the stop: chatter and rocking
         fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
+        lim = 0.0
         for r in rows:
             if r.params['dim'] != '3D':
                 continue
@@ -139,8 +140,12 @@ def figures(results, out):
             t = r.series['t']
             sel = [i for i, ti in enumerate(t) if ts - 0.03 <= ti <= ts + 0.08]
             axes[0].plot([t[i] for i in sel], [r.series['omega'][i] for i in sel], color=COLORS[r.model], label=label(r.model), lw=0.8)
+            if r.model != 'B' and sel:
+                lim = max(lim, max(abs(r.series['omega'][i]) for i in sel if t[i] > ts))
             axes[1].plot([t[i] for i in sel], [r.series['M_r'][i] for i in sel], color=COLORS[r.model], lw=0.8)
-        axes[0].set_ylabel('ω_y [rad/s]')
+        if lim > 0:
+            axes[0].set_ylim(-1.5 * lim, 1.5 * lim)   # zoom on the residual motion (B rolls on, off the chart)
+        axes[0].set_ylabel('ω_y [rad/s], after the stop')
         axes[1].set_ylabel('M_r,y [N m]')
         axes[1].set_xlabel('t [s]')
         axes[0].legend(fontsize=8)
@@ -250,17 +255,20 @@ def _html(md, out, figs):
     return '<!DOCTYPE html><html><head><meta charset="utf-8"><title>yade-rolling report</title></head><body>%s</body></html>' % '\n'.join(html)
 
 
-def bench_markdown(bench):
+def bench_markdown(bench, title=''):
     """Table of the whole-step benchmark (scripts/bench_step.py output), if it was run."""
-    md = ['## Cost per step (whole YADE steps, same scene, same Δt)\n',
-          'Measured by `yade -n -j1 -x scripts/bench_step.py` (dense 3D packing settling under gravity). '
+    md = ['## Cost per step%s (whole YADE steps, same scene, same Δt)\n' % title,
+          'Measured by `yade -n -j1 -x scripts/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
+          '`--scaling --out=results/bench_scaling.json` for the growth with size): a dense hexagonal packing in a rigid box settling under '
+          'gravity; best of 2 rounds x 2 repeats of 200 steps; the two rounds differ by up to ~10 % on this shared machine, so '
+          'differences below that are noise. '
           'Ratio to Law2_ScGeom_FrictPhys_CundallStrack (no rolling); `cohfrict` is YADE\'s '
           'Law2_ScGeom6D_CohFrictPhys_CohesionMoment with rolling resistance on.\n']
     for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
         md.append('**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)**\n' % (n, d['contacts'], d['dt'], d['threads']))
-        md.append('| law | ms per step | ratio to no rolling |')
-        md.append('|---|---|---|')
+        md.append('| law | ms per step | ratio to no rolling | InteractionLoop ms per step | its ratio |')
+        md.append('|---|---|---|---|---|')
         for v, t in d['ms_per_step'].items():
-            md.append('| %s | %.3f | %.3f |' % (v, t, d['ratio_to_none'][v]))
+            md.append('| %s | %.3f | %.3f | %.3f | %.3f |' % (v, t, d['ratio_to_none'][v], d['loop_ms_per_step'][v], d['loop_ratio_to_none'][v]))
         md.append('')
     return '\n'.join(md) + '\n'

@@ -110,8 +110,14 @@ class _Recorder:
         M = 0.0
         try:
             I = O.interactions[self.wid, self.pid]
-            if I.isReal and hasattr(I.phys, 'rollingTorque'):
-                M = I.phys.rollingTorque[1]
+            ph = I.phys
+            if I.isReal and hasattr(ph, 'rollingTorque'):
+                # the torque on the particle: rollingTorque acts on body 1, the pair's reaction on 2
+                # (type D: its own torque2)
+                if I.id1 == self.pid:
+                    M = ph.rollingTorque[1]
+                else:
+                    M = ph.torque2[1] if hasattr(ph, 'torque2') else -ph.rollingTorque[1]
         except IndexError:
             pass
         self.rows.append((O.time, s.pos[0], s.vel[0], s.angVel[1], M, s.pos[2], O.energy.total() if O.trackEnergy else 0.0))
@@ -124,10 +130,11 @@ def record():
 # ---------------------------------------------------------------------------------------------
 # Cases 1 and 2: a particle launched along a wall, flat or inclined by `slope_deg`
 
-def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=10, track_energy=False, t_end=None, omega0=0.0):
+def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=9, track_energy=False, t_end=None, omega0=0.0):
     """Case 1 (slope 0) or Case 2 (rolling up a slope): launch at v0, omega0 = 0.
 
     The slope is applied by tilting gravity, g = (-g sin a, 0, -g cos a), on a flat wall at z = 0.
+    Samples every `every` steps (odd, so that a period-2 chatter is not aliased to a constant).
     Runs until `t_after` seconds past the analytic stop, or until `t_end` if given; `omega0` [rad/s]
     is an initial spin about y (0 in the benchmarks). Measures the stop (first zero crossing of
     v_x, interpolated), its distance, and the residual motion after it.
