@@ -39,3 +39,4 @@ class Report(unittest.TestCase):
 
 if __name__ == '__main__':
     unittest.main()
+
