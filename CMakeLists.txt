@@ -34,6 +34,11 @@ target_link_libraries(kernel_tests PRIVATE rolling_kernels GTest::gtest_main)
 target_compile_options(kernel_tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(kernel_tests TEST_PREFIX "kernel." PROPERTIES LABELS kernel)
 
+# analytic answers: plain Debian python, no YADE
+add_test(NAME python.test_analytic COMMAND /usr/bin/python3 -m unittest -v test_analytic
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
+set_tests_properties(python.test_analytic PROPERTIES LABELS python)
+
 if(benchmark_FOUND)
   add_executable(kernel_bench bench/kernel_bench.cpp)
   target_link_libraries(kernel_bench PRIVATE rolling_kernels benchmark::benchmark)
