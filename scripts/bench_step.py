@@ -2,6 +2,7 @@
 # positions, Delta t and thread count for every law, time per step (median of repeats).
 #   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--steps=200] [--repeats=3] [--out=results/bench_step.json]
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
+#   --variants=none,A,C  only these (none A A-limiter B C C-nodashpot C-twist C-energy D cohfrict)
 import json
 import math
 import os
@@ -93,6 +94,8 @@ def main():
     out = {}
     sizes = [1000, 3000, 10000, 30000] if 'scaling' in opt else [N]
     variants = ['none', 'C'] if 'scaling' in opt else ['none', 'A', 'A-limiter', 'B', 'C', 'C-nodashpot', 'C-twist', 'C-energy', 'D', 'cohfrict']
+    if 'variants' in opt:
+        variants = opt['variants'].split(',')
     for n in sizes:
         pts, width = positions(n)
         t0 = time.time()
@@ -101,19 +104,25 @@ def main():
         dt = O.dt
         print('[bench] n=%d settled in %.0f s, dt=%.3g s' % (n, time.time() - t0, dt), flush=True)
         res, res_loop = {}, {}
-        # interleave the variants twice so that machine drift hits all alike
-        for rnd in range(2):
+        rounds = int(opt.get('rounds', 3))
+        # interleave the variants round by round; each round's ratios are taken against that round's
+        # no-rolling time, so that drift of this shared machine between rounds cancels
+        for rnd in range(rounds):
             for v in variants:
                 t, tl, contacts = time_variant(v, settled, width, dt)
                 res.setdefault(v, []).append(t)
                 res_loop.setdefault(v, []).append(tl)
-                print('[bench] n=%d %-12s %.3f ms/step (InteractionLoop %.3f ms), %d contacts' % (n, v, 1e3 * t, 1e3 * tl, contacts), flush=True)
-        best = {v: min(ts) for v, ts in res.items()}
-        best_loop = {v: min(ts) for v, ts in res_loop.items()}
-        out[n] = dict(ms_per_step={v: 1e3 * t for v, t in best.items()}, ratio_to_none={v: t / best['none'] for v, t in best.items()},
-                      loop_ms_per_step={v: 1e3 * t for v, t in best_loop.items()},
-                      loop_ratio_to_none={v: t / best_loop['none'] for v, t in best_loop.items()},
-                      contacts=contacts, dt=dt, threads=O.numThreads)
+                print('[bench] n=%d round %d %-12s %.3f ms/step (InteractionLoop %.3f ms), %d contacts' % (n, rnd, v, 1e3 * t, 1e3 * tl, contacts), flush=True)
+
+        def median(xs):
+            xs = sorted(xs)
+            return xs[len(xs) // 2] if len(xs) % 2 else 0.5 * (xs[len(xs) // 2 - 1] + xs[len(xs) // 2])
+        ratio = {v: median([a / b for a, b in zip(res[v], res['none'])]) for v in variants}
+        loop_ratio = {v: median([a / b for a, b in zip(res_loop[v], res_loop['none'])]) for v in variants}
+        spread = {v: max(a / b for a, b in zip(res[v], res['none'])) - min(a / b for a, b in zip(res[v], res['none'])) for v in variants}
+        out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_spread=spread,
+                      loop_ms_per_step={v: 1e3 * median(ts) for v, ts in res_loop.items()}, loop_ratio_to_none=loop_ratio,
+                      contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds)
         print(json.dumps(out[n], indent=1), flush=True)
     os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)
     with open(OUT, 'w') as f:

@@ -217,7 +217,7 @@ bool Law2_ScGeom_RollingPhys_Rolling::forcesAndKinematics(shared_ptr<IGeom>& ig,
 	const RollingPhys& phys = static_cast<const RollingPhys&>(*ip);
 	k.s1                    = Body::byId(I->getId1(), scene)->state.get();
 	k.s2                    = Body::byId(I->getId2(), scene)->state.get();
-	k.fn                    = phys.normalForce.norm();
+	k.fn                    = phys.kn * math::max(geom.penetrationDepth, Real(0)); // = |F_n| as CundallStrack set it, without a sqrt
 	k.rel                   = kr::splitRelativeRotation<Real>(k.s1->angVel - k.s2->angVel, geom.normal);
 	if (phys.normalDampingCoefficient > 0) normalDashpot(I, phys, geom, k);
 	return true;

@@ -35,20 +35,21 @@ public:
 };
 REGISTER_SERIALIZABLE(RollingMat);
 
+// Attributes are declared hot-first (those every step reads or writes), so that they share cache lines.
 class RollingPhys : public RotStiffFrictPhys {
 public:
 	virtual ~RollingPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingPhys,RotStiffFrictPhys,"Common part of the yade-rolling interaction physics: :yref:`FrictPhys` (normal and shear as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`) plus the rolling geometry. :yref:`RotStiffFrictPhys::kr` is the rolling stiffness (zero for types without a spring), :yref:`RotStiffFrictPhys::ktw` the twisting stiffness (zero: twisting off).",
 		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m]."))
-		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
 		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]."))
+		((Real,normalDampingCoefficient,0,,"Normal dashpot $c_n$ [N s/m] (0: off)."))
+		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
 		((Real,radius1,0,,"Radius of particle 1, 0 if it is not a sphere [m]."))
 		((Real,radius2,0,,"Radius of particle 2, 0 if it is not a sphere [m]."))
-		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
 		((Real,twistingFriction,0,,"Mixed $\\mu_{tw}$ [-]; cap of the twisting torque is $\\mu_{tw}R_rf_n$."))
 		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad]."))
 		((Real,twistTorque,0,,"Stored elastic twisting torque along the normal, acting on particle 1 [N m]."))
-		((Real,normalDampingCoefficient,0,,"Normal dashpot $c_n$ [N s/m] (0: off)."))
 		((Vector3r,omegaPrev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping (only with O.trackEnergy): the rolling velocity seen at the previous step (particle 1's own for type D) [rad/s]. The work of a step's dissipative torque is counted one step later with the mean of the velocities before and after it, so that chatter (a torque flipping a near-zero spin) is not counted as dissipation."))
 		,
 		createIndex();
@@ -86,10 +87,10 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(EpsdPhys,RollingPhys,"Interaction physics of the type C (elastic-plastic spring-dashpot, EPSD) rolling resistance, see :yref:`Law2_ScGeom_EpsdPhys_Epsd`. The spring torque is stored per contact and reset when the contact is created.",
 		((Vector3r,springTorque,Vector3r::Zero(),,"Stored elastic rolling torque $M^k$ acting on particle 1, kept in the tangent plane [N m]."))
 		((Real,dampingCoefficient,0,,"Rolling dashpot coefficient $C_r=\\eta_r 2\\sqrt{I_rk_r}$ [N m s/rad]."))
-		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
 		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation."))
 		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
 		((Vector3r,dampingTorque,Vector3r::Zero(),(Attr::readonly),"Dashpot torque $M^d$ on particle 1 at the last step [N m]."))
+		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
 		,
 		createIndex();
 	);

@@ -260,15 +260,16 @@ def bench_markdown(bench, title=''):
     md = ['## Cost per step%s (whole YADE steps, same scene, same Δt)\n' % title,
           'Measured by `yade -n -j1 -x scripts/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
           '`--scaling --out=results/bench_scaling.json` for the growth with size): a dense hexagonal packing in a rigid box settling under '
-          'gravity; best of 2 rounds x 2 repeats of 200 steps; the two rounds differ by up to ~10 % on this shared machine, so '
-          'differences below that are noise. '
+          'gravity; rounds of all variants interleaved, each a best of 2 x 200 steps; ratios are medians over rounds of the '
+          'ratio to that round\'s no-rolling time (spread = max - min over rounds). '
           'Ratio to Law2_ScGeom_FrictPhys_CundallStrack (no rolling); `cohfrict` is YADE\'s '
           'Law2_ScGeom6D_CohFrictPhys_CohesionMoment with rolling resistance on.\n']
     for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
         md.append('**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)**\n' % (n, d['contacts'], d['dt'], d['threads']))
-        md.append('| law | ms per step | ratio to no rolling | InteractionLoop ms per step | its ratio |')
-        md.append('|---|---|---|---|---|')
+        md.append('| law | ms per step | ratio to no rolling | spread of the ratio | InteractionLoop ms per step | its ratio |')
+        md.append('|---|---|---|---|---|---|')
         for v, t in d['ms_per_step'].items():
-            md.append('| %s | %.3f | %.3f | %.3f | %.3f |' % (v, t, d['ratio_to_none'][v], d['loop_ms_per_step'][v], d['loop_ratio_to_none'][v]))
+            md.append('| %s | %.3f | %.3f | %s | %.3f | %.3f |' % (v, t, d['ratio_to_none'][v], '%.3f' % d['ratio_spread'][v] if 'ratio_spread' in d else '—',
+                                                           d['loop_ms_per_step'][v], d['loop_ratio_to_none'][v]))
         md.append('')
     return '\n'.join(md) + '\n'
