@@ -54,6 +54,14 @@ namespace {
 		        + "' is not one of 'objective', 'radiusWeighted', 'slidingRotational'.");
 	}
 
+	// Two inertias in series, where an infinite one (wall, fixed body) drops out; inf if both are.
+	Real inSeries(Real a, Real b)
+	{
+		if (std::isinf(static_cast<double>(a))) return b;
+		if (std::isinf(static_cast<double>(b))) return a;
+		return kr::rollingInertia(a, b);
+	}
+
 	// Radius of a body if it is a sphere, 0 otherwise (facet, box, wall).
 	Real sphereRadius(const Body& b)
 	{
@@ -126,8 +134,7 @@ void Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const 
 		if (r <= 0 || !b.isDynamic()) return inf;
 		return kr::inertiaAboutContact<Real>(b.state->inertia.maxCoeff(), b.state->mass, r);
 	};
-	const Real I1 = contactInertia(b1, phys.radius1), I2 = contactInertia(b2, phys.radius2);
-	phys.rollingInertia = std::isinf(static_cast<double>(I1)) ? I2 : (std::isinf(static_cast<double>(I2)) ? I1 : kr::rollingInertia(I1, I2));
+	phys.rollingInertia = inSeries(contactInertia(b1, phys.radius1), contactInertia(b2, phys.radius2));
 	if (std::isinf(static_cast<double>(phys.rollingInertia))) phys.rollingInertia = 0; // two fixed bodies: nothing rolls
 
 	phys.rollingFriction = math::min(m1.rollingFriction, m2.rollingFriction);
@@ -142,8 +149,7 @@ void Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const 
 		phys.twistingFriction = math::min(m1.twistingFriction, m2.twistingFriction);
 		// twisting turns both particles about the common normal through their centres: centroidal inertias in series
 		auto centroidal = [](const Body& b, Real r) -> Real { return (r <= 0 || !b.isDynamic()) ? inf : b.state->inertia.maxCoeff(); };
-		const Real J1 = centroidal(b1, phys.radius1), J2 = centroidal(b2, phys.radius2);
-		const Real J  = std::isinf(static_cast<double>(J1)) ? J2 : (std::isinf(static_cast<double>(J2)) ? J1 : kr::rollingInertia(J1, J2));
+		const Real J   = inSeries(centroidal(b1, phys.radius1), centroidal(b2, phys.radius2));
 		const Real eta = math::min(m1.twistingDamping, m2.twistingDamping);
 		phys.twistDampingCoefficient = std::isinf(static_cast<double>(J)) ? 0 : kr::rollingDampingCoefficient<Real>(eta, J, phys.ktw);
 	}

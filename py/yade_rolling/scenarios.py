@@ -82,8 +82,9 @@ def _engines(model, p, gravity, bound_functors, geom_functors):
     ]
 
 
-def _choose_dt(p, prepare):
-    """p.dt, or p.safety x the scene's stable step measured after one tiny step creating contacts."""
+def _choose_dt(p):
+    """p.dt, or p.safety x the stable step of the current scene, measured after one tiny step that
+    creates its contacts (the scene is then no longer pristine: rebuild it before the run)."""
     if p.dt is not None:
         if not (p.dt > 0 and math.isfinite(p.dt)):
             raise ValueError("Params.dt must be a finite time step > 0 [s], got %r" % (p.dt,))
@@ -92,9 +93,7 @@ def _choose_dt(p, prepare):
         raise ValueError("Params.safety must be in (0, 2], got %r" % (p.safety,))
     O.dt = 1e-12
     O.step()
-    dt = p.safety * stable_dt(O)['stable']
-    prepare()
-    return dt
+    return p.safety * stable_dt(O)['stable']
 
 
 class _Recorder:
@@ -127,6 +126,21 @@ def record():
     _Recorder.current()
 
 
+def particle_on_wall(model, p, slope=0.0, lift=0.0):
+    """One particle resting on a wall at z = 0 in its equilibrium overlap (raised by `lift` [m]),
+    gravity tilted by `slope` [rad] towards -x; only the engines this needs. Returns (wall id, particle id)."""
+    g = analytic.G
+    O.reset()
+    mat = O.materials.append(material(p))
+    wid = O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+    m, _ = _particle_mass_inertia(p)
+    overlap = m * g * math.cos(slope) / (p.young * p.radius)   # k_n = harmonic mean of E r and E r
+    pid = add_particle(p, (0, 0, p.radius - overlap + lift), mat)
+    O.engines = _engines(model, p, (-g * math.sin(slope), 0, -g * math.cos(slope)),
+                         [W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()], [W.Ig2_Wall_Sphere_ScGeom()])
+    return wid, pid
+
+
 # ---------------------------------------------------------------------------------------------
 # Cases 1 and 2: a particle launched along a wall, flat or inclined by `slope_deg`
 
@@ -142,25 +156,14 @@ def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=9, track_e
     p = p or Params()
     a = math.radians(slope_deg)
     g = analytic.G
-    gravity = (-g * math.sin(a), 0, -g * math.cos(a))
     case = 'case1' if slope_deg == 0 else 'case2'
 
-    def build():
-        O.reset()
-        mat = O.materials.append(material(p))
-        wid = O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
-        m, _ = _particle_mass_inertia(p)
-        kn = p.young * p.radius   # harmonic mean of E r and E r
-        overlap = m * g * math.cos(a) / kn
-        pid = add_particle(p, (0, 0, p.radius - overlap), mat)
-        O.engines = _engines(model, p, gravity, [W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()], [W.Ig2_Wall_Sphere_ScGeom()])
-        O.bodies[pid].state.vel = (p.v0, 0, 0)
-        O.bodies[pid].state.angVel = (0, omega0, 0)
-        return wid, pid
-
-    wid, pid = build()
-    dt = _choose_dt(p, build)
-    wid, pid = build() if p.dt is None else (wid, pid)
+    wid, pid = particle_on_wall(model, p, a)
+    dt = _choose_dt(p)
+    if p.dt is None:
+        wid, pid = particle_on_wall(model, p, a)   # pristine again after the probing step
+    O.bodies[pid].state.vel = (p.v0, 0, 0)
+    O.bodies[pid].state.angVel = (0, omega0, 0)
     O.dt = dt
     O.trackEnergy = track_energy
     rec = _Recorder(pid, wid)
@@ -242,27 +245,13 @@ def critical_angle(model, p=None, t_hold=0.3, v_roll=1e-3, iterations=10):
     g = analytic.G
 
     def rolls(beta):
-        q = Params(**dict(p.as_dict(), v0=0.0))
-        O.reset()
-        mat = O.materials.append(material(q))
-        O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
-        m, _ = _particle_mass_inertia(q)
-        pid = add_particle(q, (0, 0, q.radius - m * g * math.cos(beta) / (q.young * q.radius)), mat)
-        O.engines = _engines(model, q, (-g * math.sin(beta), 0, -g * math.cos(beta)),
-                             [W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()], [W.Ig2_Wall_Sphere_ScGeom()])
+        _, pid = particle_on_wall(model, p, beta)   # starts at rest: no velocity is set
         O.dt = dt
         O.run(int(t_hold / dt), True)
         return abs(O.bodies[pid].state.vel[0]) > v_roll
 
-    # time step from the steepest trial's scene
-    O.reset()
-    mat = O.materials.append(material(p))
-    O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
-    add_particle(p, (0, 0, p.radius * 0.999), mat)
-    O.engines = _engines(model, p, (0, 0, -g), [W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()], [W.Ig2_Wall_Sphere_ScGeom()])
-    O.dt = 1e-12
-    O.step()
-    dt = p.dt or p.safety * stable_dt(O)['stable']
+    particle_on_wall(model, p)
+    dt = _choose_dt(p)
 
     t0 = time.time()
     lo, hi = 0.0, 2 * math.atan(max(p.mu_r, 1e-3))

@@ -138,16 +138,7 @@ class SaveLoadAndThreads(unittest.TestCase):
 
 class Twisting(unittest.TestCase):
     def spin_on_wall(self, model, twisting):
-        p = Params(twisting=twisting, mu_tw=0.2)
-        O.reset()
-        mat = O.materials.append(material(p))
-        O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
-        m = 1056 * 4 / 3 * math.pi * 0.005 ** 3
-        b = O.bodies.append(utils.sphere((0, 0, 0.005 - m * 9.81 / (1e7 * 0.005)), 0.005, material=mat))
-        ip2, law2 = functors(model, p)
-        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
-                     W.InteractionLoop([W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
-                     W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
+        _, b = scenarios.particle_on_wall(model, Params(twisting=twisting, mu_tw=0.2))
         O.bodies[b].state.angVel = (0, 0, 50.0)   # spin about the contact normal
         O.dt = 1e-5
         O.run(5000, True)

@@ -25,14 +25,7 @@ I_C = 0.4 * MASS * R * R
 
 
 def sphere_on_wall(model, p, omega0=0.0, v0=0.0, lift=0.0):
-    O.reset()
-    mat = O.materials.append(material(p))
-    O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
-    b = O.bodies.append(utils.sphere((0, 0, R - MASS * 9.81 / (p.young * R) + lift), R, material=mat))
-    ip2, law2 = functors(model, p)
-    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
-                 W.InteractionLoop([W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
-                 W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
+    _, b = scenarios.particle_on_wall(model, p, lift=lift)
     O.bodies[b].state.angVel = (0, omega0, 0)
     O.bodies[b].state.vel = (v0, 0, 0)
     return b
