@@ -3,6 +3,8 @@
 #   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--steps=200] [--repeats=3] [--out=results/bench_step.json]
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
 #   --variants=none,A,C  only these (none A A-limiter B C C-nodashpot C-twist C-energy D cohfrict)
+#   --instructions: count instructions per step instead of timing (repeatable on a noisy machine); run
+#     under callgrind, see scripts/bench_instructions.sh
 import json
 import math
 import os
@@ -73,10 +75,36 @@ def settle(pts, width, steps):
     return [(b.state.pos[0], b.state.pos[1], b.state.pos[2], b.shape.radius) for b in O.bodies if isinstance(b.shape, W.Sphere)]
 
 
+def count_instructions(steps):
+    """Instructions executed by `steps` steps (all engines), from callgrind: counters zeroed, the
+    steps run, counters dumped and read back. Needs valgrind's callgrind with
+    --collect-atstart=no --toggle-collect=*moveToNextTimeStep* (scripts/bench_instructions.sh)."""
+    import glob
+    import subprocess
+    pid = str(os.getpid())
+    subprocess.run(['callgrind_control', '-z', pid], check=True, capture_output=True)
+    O.run(steps, True)
+    before = set(glob.glob(os.path.join(opt['cgdir'], 'callgrind.out.*')))
+    subprocess.run(['callgrind_control', '-d', pid], check=True, capture_output=True)
+    for _ in range(100):
+        new = set(glob.glob(os.path.join(opt['cgdir'], 'callgrind.out.*'))) - before
+        if new:
+            break
+        time.sleep(0.1)
+    with open(new.pop()) as f:
+        for line in f:
+            if line.startswith('summary:'):
+                return int(line.split()[1])
+    raise RuntimeError('no summary line in the callgrind dump')
+
+
 def time_variant(variant, pts, width, dt):
     build(variant, pts, width)
     O.dt = dt
     O.run(20, True)      # contacts created, caches warm
+    if 'instructions' in opt:
+        n = count_instructions(STEPS)
+        return n / STEPS, n / STEPS, O.interactions.countReal()
     O.timingEnabled = True
     loop = [e for e in O.engines if isinstance(e, W.InteractionLoop)][0]
     samples, loops = [], []
@@ -99,12 +127,21 @@ def main():
     for n in sizes:
         pts, width = positions(n)
         t0 = time.time()
-        settled = settle(pts, width, int(opt.get('settle', 300)))
+        cache = opt.get('positions', '').replace('{n}', str(n))
+        if cache and os.path.exists(cache):      # settled once natively, reused under callgrind
+            with open(cache) as f:
+                settled = [tuple(p) for p in json.load(f)]
+        else:
+            settled = settle(pts, width, int(opt.get('settle', 300)))
+            if cache:
+                with open(cache, 'w') as f:
+                    json.dump(settled, f)
         build('none', settled, width)
         dt = O.dt
         print('[bench] n=%d settled in %.0f s, dt=%.3g s' % (n, time.time() - t0, dt), flush=True)
         res, res_loop = {}, {}
-        rounds = int(opt.get('rounds', 3))
+        instr = 'instructions' in opt
+        rounds = 1 if instr else int(opt.get('rounds', 3))
         # interleave the variants round by round; each round's ratios are taken against that round's
         # no-rolling time, so that drift of this shared machine between rounds cancels
         for rnd in range(rounds):
@@ -112,7 +149,10 @@ def main():
                 t, tl, contacts = time_variant(v, settled, width, dt)
                 res.setdefault(v, []).append(t)
                 res_loop.setdefault(v, []).append(tl)
-                print('[bench] n=%d round %d %-12s %.3f ms/step (InteractionLoop %.3f ms), %d contacts' % (n, rnd, v, 1e3 * t, 1e3 * tl, contacts), flush=True)
+                if instr:
+                    print('[bench] n=%d %-12s %.4g instructions/step, %d contacts' % (n, v, t, contacts), flush=True)
+                else:
+                    print('[bench] n=%d round %d %-12s %.3f ms/step (InteractionLoop %.3f ms), %d contacts' % (n, rnd, v, 1e3 * t, 1e3 * tl, contacts), flush=True)
 
         def median(xs):
             xs = sorted(xs)
@@ -120,9 +160,14 @@ def main():
         ratio = {v: median([a / b for a, b in zip(res[v], res['none'])]) for v in variants}
         loop_ratio = {v: median([a / b for a, b in zip(res_loop[v], res_loop['none'])]) for v in variants}
         spread = {v: max(a / b for a, b in zip(res[v], res['none'])) - min(a / b for a, b in zip(res[v], res['none'])) for v in variants}
-        out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_spread=spread,
-                      loop_ms_per_step={v: 1e3 * median(ts) for v, ts in res_loop.items()}, loop_ratio_to_none=loop_ratio,
-                      contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds)
+        if instr:
+            out[n] = dict(instructions_per_step={v: res[v][0] for v in variants}, ratio_to_none=ratio,
+                          instructions_per_contact_over_none={v: (res[v][0] - res['none'][0]) / contacts for v in variants},
+                          contacts=contacts, dt=dt, steps=STEPS, threads=O.numThreads)
+        else:
+            out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_spread=spread,
+                          loop_ms_per_step={v: 1e3 * median(ts) for v, ts in res_loop.items()}, loop_ratio_to_none=loop_ratio,
+                          contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds)
         print(json.dumps(out[n], indent=1), flush=True)
     os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)
     with open(OUT, 'w') as f:

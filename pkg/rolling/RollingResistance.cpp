@@ -1,5 +1,6 @@
 // YADE adapters of the rolling-resistance kernels; see RollingResistance.hpp.
 #include "RollingResistance.hpp"
+#include <core/Cell.hpp>
 #include <core/Omega.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
@@ -216,36 +217,92 @@ bool Law2_ScGeom_RollingPhys_Rolling::go(shared_ptr<IGeom>&, shared_ptr<IPhys>&,
 	        "Law2_ScGeom_ViscousRollingPhys_ViscousRolling (B), Law2_ScGeom_EpsdPhys_Epsd (C) or Law2_ScGeom_ParticleTorquePhys_ParticleTorque (D).");
 }
 
-bool Law2_ScGeom_RollingPhys_Rolling::forcesAndKinematics(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I, Kinematics& k)
+bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c)
 {
-	if (!Law2_ScGeom_FrictPhys_CundallStrack::go(ig, ip, I)) return false;
-	const ScGeom&      geom = static_cast<const ScGeom&>(*ig);
-	const RollingPhys& phys = static_cast<const RollingPhys&>(*ip);
-	k.s1                    = Body::byId(I->getId1(), scene)->state.get();
-	k.s2                    = Body::byId(I->getId2(), scene)->state.get();
-	k.fn                    = phys.kn * math::max(geom.penetrationDepth, Real(0)); // = |F_n| as CundallStrack set it, without a sqrt
-	k.rel                   = kr::splitRelativeRotation<Real>(k.s1->angVel - k.s2->angVel, geom.normal);
-	if (phys.normalDampingCoefficient > 0) normalDashpot(I, phys, geom, k);
+	// Normal and shear forces: the same arithmetic, in the same order, as
+	// Law2_ScGeom_FrictPhys_CundallStrack::go, so that with no rolling resistance the trajectory is
+	// bit-for-bit that of YADE's linear law (tested); done here so that the rolling torque joins the
+	// shear torque in a single addTorque per particle.
+	if (geom.penetrationDepth < 0) {
+		if (!neverErase) return false;
+		phys.shearForce  = Vector3r::Zero();
+		phys.normalForce = Vector3r::Zero();
+	}
+	const Real un    = math::max(geom.penetrationDepth, Real(0));
+	c.fn             = phys.kn * un; // = |F_n|
+	phys.normalForce = c.fn * geom.normal;
+
+	Vector3r& shearForce = geom.rotate(phys.shearForce);
+	shearForce -= phys.ks * geom.shearIncrement();
+	const Real maxFs = phys.normalForce.squaredNorm() * math::pow(phys.tangensOfFrictionAngle, 2);
+	if (shearForce.squaredNorm() > maxFs) {
+		const Real ratio = math::sqrt(maxFs) / shearForce.norm();
+		if (scene->trackEnergy || traceEnergy) {
+			const Vector3r trial = shearForce;
+			shearForce *= ratio;
+			const Real dissip = ((1 / phys.ks) * (trial - shearForce)).dot(shearForce); // plastic slip times the force
+			if (traceEnergy) plasticDissipation += dissip;
+			else if (dissip > 0)
+				scene->energy->add(dissip, "plastDissip", plastDissipIx, /*reset*/ false);
+		} else
+			shearForce *= ratio;
+	}
+	if (scene->trackEnergy || traceEnergy) // as the linear law does
+		scene->energy->add(
+		        0.5 * (phys.normalForce.squaredNorm() / phys.kn + shearForce.squaredNorm() / phys.ks), "elastPotential", elastPotentialIx, /*reset*/ true);
+
+	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
+	c.s1                 = Body::byId(id1, scene)->state.get();
+	c.s2                 = Body::byId(id2, scene)->state.get();
+	c.force              = -phys.normalForce - shearForce;
+	if (sphericalBodies) {
+		c.torque1 = (geom.radius1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
+		c.torque2 = (geom.radius2 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
+	} else {
+		const Vector3r pos2 = scene->isPeriodic ? Vector3r(c.s2->se3.position + scene->cell->hSize * I->cellDist.cast<Real>()) : c.s2->se3.position;
+		c.torque1           = (geom.contactPoint - c.s1->se3.position).cross(c.force);
+		c.torque2           = -(geom.contactPoint - pos2).cross(c.force);
+	}
+	c.rel = kr::splitRelativeRotation<Real>(c.s1->angVel - c.s2->angVel, geom.normal);
+
+	if (phys.normalDampingCoefficient > 0) {
+		// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n.
+		// The dashpot acts along n through the centres (no torque), never pulling harder than the
+		// elastic push (no tensile normal force).
+		const Real vn = (c.s2->vel - c.s1->vel).dot(geom.normal);
+		const Real fd = math::max(-phys.normalDampingCoefficient * vn, -c.fn); // on 2, along n
+		c.force -= fd * geom.normal;
+		if (scene->trackEnergy) scene->energy->add(-fd * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
+	}
 	return true;
 }
 
-void Law2_ScGeom_RollingPhys_Rolling::normalDashpot(const Interaction* I, const RollingPhys& phys, const ScGeom& geom, const Kinematics& k)
-{
-	// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n
-	const Real vn = (k.s2->vel - k.s1->vel).dot(geom.normal);
-	// force on 2 along n; never pull harder than the elastic push (no tensile normal force)
-	const Real     fd = math::max(-phys.normalDampingCoefficient * vn, -k.fn);
-	const Vector3r F  = fd * geom.normal;
-	scene->forces.addForce(I->getId2(), F);
-	scene->forces.addForce(I->getId1(), -F);
-	if (scene->trackEnergy) scene->energy->add(-fd * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
-}
-
-void Law2_ScGeom_RollingPhys_Rolling::applyTorquePair(const Interaction* I, RollingPhys& phys, const Vector3r& torqueOn1)
+void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1)
 {
 	phys.rollingTorque = torqueOn1;
-	scene->forces.addTorque(I->getId1(), torqueOn1);
-	scene->forces.addTorque(I->getId2(), -torqueOn1);
+	c.torque1 += torqueOn1;
+	c.torque2 -= torqueOn1;
+}
+
+void Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, RollingPhys& phys, const ScGeom& geom, Contact& c)
+{
+	if (phys.ktw > 0) {
+		const Real cap  = phys.twistingFriction * phys.rollingRadius * c.fn;
+		const auto step = kr::twistUpdate<Real>(phys.twistTorque, c.rel.twistRate, phys.ktw, cap, phys.twistDampingCoefficient, scene->dt);
+		const Vector3r torque = (phys.twistTorque + step.dampingTorque) * geom.normal;
+		c.torque1 += torque;
+		c.torque2 -= torque;
+		if (scene->trackEnergy) {
+			const Real dissip = step.plasticWork - step.dampingTorque * c.rel.twistRate * scene->dt;
+			if (dissip != 0) scene->energy->add(dissip, "twistDissip", twistDissipIx, false);
+			scene->energy->add(phys.twistTorque * phys.twistTorque / (2 * phys.ktw), "twistElastic", twistElasticIx, /*reset*/ true);
+		}
+	}
+	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
+	scene->forces.addForce(id1, c.force);
+	scene->forces.addForce(id2, -c.force);
+	scene->forces.addTorque(id1, c.torque1);
+	scene->forces.addTorque(id2, c.torque2);
 }
 
 void Law2_ScGeom_RollingPhys_Rolling::addRollingDissipation(Real work)
@@ -261,32 +318,18 @@ Real Law2_ScGeom_RollingPhys_Rolling::lastStepWork(const Vector3r& lastTorque, V
 	return w;
 }
 
-void Law2_ScGeom_RollingPhys_Rolling::twist(const Interaction* I, RollingPhys& phys, const ScGeom& geom, const Kinematics& k)
-{
-	const Real cap = phys.twistingFriction * phys.rollingRadius * k.fn;
-	const auto step = kr::twistUpdate<Real>(phys.twistTorque, k.rel.twistRate, phys.ktw, cap, phys.twistDampingCoefficient, scene->dt);
-	const Vector3r torque = (phys.twistTorque + step.dampingTorque) * geom.normal;
-	scene->forces.addTorque(I->getId1(), torque);
-	scene->forces.addTorque(I->getId2(), -torque);
-	if (scene->trackEnergy) {
-		const Real dissip = step.plasticWork - step.dampingTorque * k.rel.twistRate * scene->dt;
-		if (dissip != 0) scene->energy->add(dissip, "twistDissip", twistDissipIx, false);
-		scene->energy->add(
-		        phys.ktw > 0 ? phys.twistTorque * phys.twistTorque / (2 * phys.ktw) : Real(0), "twistElastic", twistElasticIx, /*reset*/ true);
-	}
-}
-
 // Type A ------------------------------------------------------------------------------------------
 bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	Kinematics k;
-	if (!forcesAndKinematics(ig, ip, I, k)) return false;
-	auto&          phys = static_cast<ConstantTorquePhys&>(*ip);
-	const Vector3r M    = kr::constantTorque<Real>(
-                k.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * k.fn, omegaThreshold, limitToStep, phys.rollingInertia, scene->dt);
-	if (scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, k.rel.omegaRolling));
-	applyTorquePair(I, phys, M);
-	if (phys.ktw > 0) twist(I, phys, static_cast<const ScGeom&>(*ig), k);
+	auto&   geom = static_cast<ScGeom&>(*ig);
+	auto&   phys = static_cast<ConstantTorquePhys&>(*ip);
+	Contact c;
+	if (!linearContact(geom, phys, I, c)) return false;
+	const Vector3r M = kr::constantTorque<Real>(
+	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, limitToStep, phys.rollingInertia, scene->dt);
+	if (scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
+	addTorquePair(phys, c, M);
+	finish(I, phys, geom, c);
 	return true;
 }
 
@@ -299,59 +342,59 @@ void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_Viscous
 
 bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	Kinematics k;
-	if (!forcesAndKinematics(ig, ip, I, k)) return false;
-	auto&       phys  = static_cast<ViscousRollingPhys&>(*ip);
-	const auto& geom  = static_cast<const ScGeom&>(*ig);
-	const Real  speed = kr::rollingSpeed<Real>(
-                speedDef, k.rel.omegaRolling, phys.rollingRadius, k.s1->angVel, phys.radius1, k.s2->angVel, phys.radius2, geom.normal);
-	const Vector3r M = kr::viscousTorque<Real>(k.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, k.fn, speed, omegaThreshold);
-	if (scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, k.rel.omegaRolling));
-	applyTorquePair(I, phys, M);
-	if (phys.ktw > 0) twist(I, phys, geom, k);
+	auto&   geom = static_cast<ScGeom&>(*ig);
+	auto&   phys = static_cast<ViscousRollingPhys&>(*ip);
+	Contact c;
+	if (!linearContact(geom, phys, I, c)) return false;
+	const Real speed = kr::rollingSpeed<Real>(
+	        speedDef, c.rel.omegaRolling, phys.rollingRadius, c.s1->angVel, phys.radius1, c.s2->angVel, phys.radius2, geom.normal);
+	const Vector3r M = kr::viscousTorque<Real>(c.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, c.fn, speed, omegaThreshold);
+	if (scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
+	addTorquePair(phys, c, M);
+	finish(I, phys, geom, c);
 	return true;
 }
 
 // Type C ------------------------------------------------------------------------------------------
 bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	Kinematics k;
-	if (!forcesAndKinematics(ig, ip, I, k)) return false;
-	auto&       phys = static_cast<EpsdPhys&>(*ip);
-	const auto& geom = static_cast<const ScGeom&>(*ig);
-	const Real  cap  = phys.rollingFriction * phys.rollingRadius * k.fn;
-	const auto  step = kr::epsdUpdate<Real>(
-                phys.springTorque, geom.normal, k.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
+	auto&   geom = static_cast<ScGeom&>(*ig);
+	auto&   phys = static_cast<EpsdPhys&>(*ip);
+	Contact c;
+	if (!linearContact(geom, phys, I, c)) return false;
+	const Real cap  = phys.rollingFriction * phys.rollingRadius * c.fn;
+	const auto step = kr::epsdUpdate<Real>(
+	        phys.springTorque, geom.normal, c.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
 	if (scene->trackEnergy) {
-		addRollingDissipation(step.plasticWork + lastStepWork(phys.dampingTorque, phys.omegaPrev, k.rel.omegaRolling));
+		addRollingDissipation(step.plasticWork + lastStepWork(phys.dampingTorque, phys.omegaPrev, c.rel.omegaRolling));
 		scene->energy->add(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
 	phys.dampingTorque = step.dampingTorque;
-	applyTorquePair(I, phys, phys.springTorque + step.dampingTorque);
-	if (phys.ktw > 0) twist(I, phys, geom, k);
+	addTorquePair(phys, c, phys.springTorque + step.dampingTorque);
+	finish(I, phys, geom, c);
 	return true;
 }
 
 // Type D ------------------------------------------------------------------------------------------
 bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	Kinematics k;
-	if (!forcesAndKinematics(ig, ip, I, k)) return false;
-	auto&           phys = static_cast<ParticleTorquePhys&>(*ip);
-	const auto&     geom = static_cast<const ScGeom&>(*ig);
-	const Real      c    = phys.rollingFriction * k.fn;
+	auto&   geom = static_cast<ScGeom&>(*ig);
+	auto&   phys = static_cast<ParticleTorquePhys&>(*ip);
+	Contact c;
+	if (!linearContact(geom, phys, I, c)) return false;
+	const Real k = phys.rollingFriction * c.fn;
 	// each sphere's torque from its own angular velocity and its own radius; no reaction
-	const Vector3r M1 = phys.radius1 > 0 ? kr::particleTorque<Real>(k.s1->angVel, geom.normal, c * phys.radius1, omegaThreshold) : Vector3r::Zero();
-	const Vector3r M2 = phys.radius2 > 0 ? kr::particleTorque<Real>(k.s2->angVel, geom.normal, c * phys.radius2, omegaThreshold) : Vector3r::Zero();
+	const Vector3r M1 = phys.radius1 > 0 ? kr::particleTorque<Real>(c.s1->angVel, geom.normal, k * phys.radius1, omegaThreshold) : Vector3r::Zero();
+	const Vector3r M2 = phys.radius2 > 0 ? kr::particleTorque<Real>(c.s2->angVel, geom.normal, k * phys.radius2, omegaThreshold) : Vector3r::Zero();
 	if (scene->trackEnergy)
 		addRollingDissipation(
-		        lastStepWork(phys.rollingTorque, phys.omegaPrev, k.s1->angVel) + lastStepWork(phys.torque2, phys.omega2Prev, k.s2->angVel));
+		        lastStepWork(phys.rollingTorque, phys.omegaPrev, c.s1->angVel) + lastStepWork(phys.torque2, phys.omega2Prev, c.s2->angVel));
 	phys.rollingTorque = M1;
 	phys.torque2       = M2;
-	scene->forces.addTorque(I->getId1(), M1);
-	scene->forces.addTorque(I->getId2(), M2);
-	if (phys.ktw > 0) twist(I, phys, geom, k);
+	c.torque1 += M1;
+	c.torque2 += M2;
+	finish(I, phys, geom, c);
 	return true;
 }
 

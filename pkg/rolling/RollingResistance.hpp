@@ -173,31 +173,37 @@ public:
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ParticleTorquePhys);
 
 // ------------------------------------------------------------------------------------------------
-// Law2: the base runs CundallStrack, computes the shared kinematics once, applies torque pairs,
-// optional twisting and energy terms; each class's go() is its kernel call.
+// Law2: the base computes the linear law's normal and shear forces (the arithmetic of
+// Law2_ScGeom_FrictPhys_CundallStrack) and the shared kinematics once; each class's go() adds its
+// rolling torque to the contact's torques, and the base applies force and torques with one addForce
+// and one addTorque per particle, as the linear law alone does.
 class Law2_ScGeom_RollingPhys_Rolling : public Law2_ScGeom_FrictPhys_CundallStrack {
 protected:
-	struct Kinematics {
-		State*                              s1;
-		State*                              s2;
-		Real                                fn;     // |F_n| >= 0 [N]
-		rolling::kernel::ContactKinematics<Real> rel; // rolling part and twist rate of omega_1 - omega_2
+	struct Contact {
+		State*                                   s1;
+		State*                                   s2;
+		Real                                     fn;      // |F_n| >= 0 [N]
+		rolling::kernel::ContactKinematics<Real> rel;     // rolling part and twist rate of omega_1 - omega_2
+		Vector3r                                 force;   // force on particle 1 (particle 2: the opposite) [N]
+		Vector3r                                 torque1; // torques on particles 1 and 2 [N m]
+		Vector3r                                 torque2;
 	};
-	// Normal and shear forces (CundallStrack), then the kinematics; false: the contact is gone.
-	bool forcesAndKinematics(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I, Kinematics& k);
-	void applyTorquePair(const Interaction* I, RollingPhys& phys, const Vector3r& torqueOn1);
-	void addRollingDissipation(Real work);
+	// Normal and shear forces of the linear law, optional normal dashpot, kinematics; false: the contact is gone.
+	bool linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c);
+	// Optional twisting (when phys.ktw > 0), then force and torques applied to both particles.
+	void finish(const Interaction* I, RollingPhys& phys, const ScGeom& geom, Contact& c);
+	// Rolling torque on 1, its reaction on 2 (types A, B, C).
+	static void addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1);
+	void        addRollingDissipation(Real work);
 	// work dissipated by last step's torque on particle 1 (pair: on the relative rotation), counted
 	// with the mean velocity over that step; stores the current velocity for the next call
 	Real lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const;
-	void twist(const Interaction* I, RollingPhys& phys, const ScGeom& geom, const Kinematics& k);
-	void normalDashpot(const Interaction* I, const RollingPhys& phys, const ScGeom& geom, const Kinematics& k);
 
 public:
 	void postLoad(Law2_ScGeom_RollingPhys_Rolling&);
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,RollingPhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Forces as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. Optional normal dashpot when :yref:`RollingPhys::normalDampingCoefficient` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``normDampDissip``, ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Normal and shear forces are those of :yref:`Law2_ScGeom_FrictPhys_CundallStrack` (same arithmetic, same attributes :yref:`neverErase<Law2_ScGeom_FrictPhys_CundallStrack.neverErase>`, :yref:`sphericalBodies<Law2_ScGeom_FrictPhys_CundallStrack.sphericalBodies>`, :yref:`traceEnergy<Law2_ScGeom_FrictPhys_CundallStrack.traceEnergy>`, same energy keys ``plastDissip`` and ``elastPotential``), computed in one pass with the rolling torque; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. Optional normal dashpot when :yref:`RollingPhys::normalDampingCoefficient` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``normDampDissip``, ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
 		((Real,omegaThreshold,1e-12,Attr::triggerPostLoad,"Zero-velocity guard [rad/s]: types A, B and D apply no torque while $|\\omega_t|$ is at most this value (their direction $\\omega_t/|\\omega_t|$ is undefined at rest). Must be >= 0."))
 		((int,rollDissipIx,-1,(Attr::hidden|Attr::noSave),"Energy index (rolling dissipation)"))
 		((int,rollElasticIx,-1,(Attr::hidden|Attr::noSave),"Energy index (rolling spring)"))

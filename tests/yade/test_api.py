@@ -136,6 +136,60 @@ class SaveLoadAndThreads(unittest.TestCase):
                 self.assertAlmostEqual(a, b, delta=1e-12 * max(1.0, abs(a)), msg=model)
 
 
+def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0):
+    """Spheres with random spins dropped into a box (a Box floor, Facet and Wall sides): sphere-sphere,
+    sphere-box, sphere-facet and sphere-wall contacts that slide, roll and open and close again."""
+    import random
+    rnd = random.Random(7)
+    p = Params(mu_r=mu_r)
+    O.reset()
+    mat = O.materials.append(material(p))
+    O.bodies.append(utils.box((0.02, 0.02, -0.005), (0.03, 0.03, 0.005), fixed=True, material=mat))
+    O.bodies.append(utils.wall(0.0, axis=0, sense=1, material=mat))
+    O.bodies.append(utils.wall(0.0, axis=1, sense=1, material=mat))
+    O.bodies.append(utils.box((0.02, 0.05, 0.03), (0.03, 0.005, 0.04), fixed=True, material=mat))
+    O.bodies.append(utils.facet(((0.04, -0.01, -0.01), (0.04, 0.06, -0.01), (0.04, 0.02, 0.1)), material=mat))
+    for i in range(n):
+        # a loose grid (3 x 4 per layer, 11 mm apart) with jitter: no overlap at the start
+        x, y, z = 0.006 + 0.0105 * (i % 3), 0.005 + 0.011 * ((i // 3) % 4), 0.006 + 0.011 * (i // 12)
+        j = lambda: rnd.uniform(-5e-4, 5e-4)
+        b = O.bodies.append(utils.sphere((x + j(), y + j(), z + j()), 0.003 + 0.0015 * rnd.random(), material=mat))
+        O.bodies[b].state.vel = (rnd.uniform(-0.2, 0.2), rnd.uniform(-0.2, 0.2), 0)
+        O.bodies[b].state.angVel = (rnd.uniform(-20, 20), rnd.uniform(-20, 20), rnd.uniform(-20, 20))
+    ip2, _ = functors(model, p)
+    law2.sphericalBodies = spherical
+    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb(), W.Bo1_Wall_Aabb(), W.Bo1_Facet_Aabb()]),
+                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom(), W.Ig2_Facet_Sphere_ScGeom()],
+                                   [ip2], [law2]),
+                 W.NewtonIntegrator(damping=0.3, gravity=(0, 0, -9.81))]   # local damping: the pile settles, contacts persist
+    O.dt = 1e-5
+    O.trackEnergy = energy
+
+
+class LinearLaw(unittest.TestCase):
+    """Our laws compute the normal and shear forces themselves (in one pass with the rolling torque);
+    with no rolling resistance they must give YADE's linear law bit for bit."""
+
+    def run_scene(self, model, law2, **kw):
+        _spheres_in_box(model, law2, **kw)
+        O.run(20000, True)
+        contacts = O.interactions.countReal()
+        state = [tuple(b.state.pos) + tuple(b.state.angVel) for b in O.bodies]
+        return state, contacts, dict(O.energy.items()) if O.trackEnergy else {}
+
+    def test_no_rolling_resistance_is_cundall_strack_bit_for_bit(self):
+        for spherical in (True, False):
+            for model in ROLLING_MODELS:
+                # the same Ip2 (our phys is a FrictPhys) for both runs: only the Law2 differs
+                ref, contacts, e_ref = self.run_scene(model, W.Law2_ScGeom_FrictPhys_CundallStrack(), spherical=spherical, energy=True)
+                self.assertGreater(contacts, 20)
+                self.assertGreater(e_ref['plastDissip'], 0)
+                got, _, e_got = self.run_scene(model, functors(model, Params(mu_r=0.0))[1], spherical=spherical, energy=True)
+                msg = '%s, sphericalBodies=%s' % (model, spherical)
+                self.assertEqual(got, ref, msg)
+                for key in ('elastPotential', 'plastDissip'):
+                    self.assertEqual(e_got[key], e_ref[key], key + ' ' + msg)
+
 class Twisting(unittest.TestCase):
     def spin_on_wall(self, model, twisting):
         _, b = scenarios.particle_on_wall(model, Params(twisting=twisting, mu_tw=0.2))

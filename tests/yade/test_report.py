@@ -9,13 +9,24 @@ from yade_rolling.models import Params
 
 
 class Sandpile(unittest.TestCase):
-    def test_reduced_pile_ordering_C_above_A_above_B(self):
+    def test_reduced_pile_C_rests_A_creeps_B_flattens(self):
         spec = sandpile.SandpileSpec(n_discs=300, t_flow=4.0)   # the report's reduced default
-        h = {m: sandpile.run(m, spec, progress=False).measured['final_height'] for m in ('C', 'A', 'B')}
-        # a pile exists at all (several disc diameters high), then Ai's ordering
-        self.assertGreater(h['C'], 5 * spec.d_small, h)
-        self.assertGreater(h['C'], h['A'], h)
-        self.assertGreater(h['A'], h['B'], h)
+        r = {m: sandpile.run(m, spec, progress=False).measured for m in ('C', 'A', 'B')}
+        h = {m: r[m]['final_height'] for m in r}
+        # a pile exists at all (several disc diameters high)
+        self.assertGreater(h['C'], 5 * spec.d_small, r)
+        # Ai's ordering C > A > B of the final heights comes from A's pile creeping on: at this size and
+        # time C and A are within the scatter between seeds (seed 1: C 0.0663 m, A 0.0669 m; seed 2:
+        # C 0.0759 m, A 0.0755 m), so what is asserted is the mechanism. C's pile is at rest (its
+        # kinetic energy is ~1e-29 J, the height does not move in the last quarter of the run) ...
+        self.assertLess(r['C']['kinetic'], 1e-20, r['C'])
+        self.assertLess(abs(r['C']['height_drift']), 1e-9, r['C'])
+        # ... while A's still sinks (measured -1.2e-4 and -9.7e-5 m in the last quarter) and moves
+        self.assertLess(r['A']['height_drift'], -2e-5, r['A'])
+        self.assertGreater(r['A']['kinetic'], 1e-12, r['A'])
+        # B has no resistance at rest: a much flatter heap (measured 0.57 and 0.53 of C's height)
+        self.assertLess(h['B'], 0.75 * min(h['A'], h['C']), h)
+        self.assertLess(r['B']['angle_deg'], 0.5 * min(r['A']['angle_deg'], r['C']['angle_deg']), r)
 
 
 class Report(unittest.TestCase):
