@@ -12,7 +12,7 @@
 
 namespace yade {
 
-YADE_PLUGIN((RollingMat)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
+YADE_PLUGIN((RollingInputError)(RollingMat)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
         Ip2_RollingMat_RollingMat_ConstantTorquePhys)(Ip2_RollingMat_RollingMat_ViscousRollingPhys)(Ip2_RollingMat_RollingMat_EpsdPhys)(
         Ip2_RollingMat_RollingMat_ParticleTorquePhys)(Law2_ScGeom_RollingPhys_Rolling)(Law2_ScGeom_ConstantTorquePhys_ConstantTorque)(
         Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque));
@@ -72,6 +72,32 @@ namespace {
 } // namespace
 
 // ------------------------------------------------------------------------------------------------
+void RollingInputError::schedule(Scene* scene, const std::string& message)
+{
+#pragma omp critical(yade_rolling_input_error)
+	{
+		// engines of the next step: those already scheduled (O.engines set during this step) or the current ones
+		std::vector<shared_ptr<Engine>> next = scene->_nextEngines.empty() ? scene->engines : scene->_nextEngines;
+		if (next.empty() || !dynamic_cast<RollingInputError*>(next.front().get())) {
+			auto raiser     = shared_ptr<RollingInputError>(new RollingInputError);
+			raiser->message = message;
+			next.insert(next.begin(), raiser);
+			scene->_nextEngines = next;
+		}
+	}
+}
+
+void RollingInputError::action()
+{
+	// out of the engines again from the next step on (O.engines shows the user's list), then raise
+	std::vector<shared_ptr<Engine>> rest;
+	for (const auto& e : scene->engines)
+		if (e.get() != this) rest.push_back(e);
+	scene->_nextEngines = rest;
+	throw std::invalid_argument("yade-rolling: " + message);
+}
+
+// ------------------------------------------------------------------------------------------------
 void RollingMat::postLoad(RollingMat&)
 {
 	requireRange("RollingMat", "rollingFriction", rollingFriction, 0, inf);
@@ -89,27 +115,39 @@ void Ip2_RollingMat_RollingMat_RollingPhys::postLoad(Ip2_RollingMat_RollingMat_R
 	requireRange("Ip2_RollingMat_RollingMat_*", "twistStiffnessFactor", twistStiffnessFactor, 0, inf, true);
 }
 
-void Ip2_RollingMat_RollingMat_RollingPhys::go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&)
+void Ip2_RollingMat_RollingMat_RollingPhys::go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>& I)
 {
-	throw std::runtime_error(
-	        "Ip2_RollingMat_RollingMat_RollingPhys is a base class: use Ip2_RollingMat_RollingMat_ConstantTorquePhys (A), _ViscousRollingPhys (B), "
-	        "_EpsdPhys (C) or _ParticleTorquePhys (D).");
+	putAside(*I,
+	         "Ip2_RollingMat_RollingMat_RollingPhys is a base class: use Ip2_RollingMat_RollingMat_ConstantTorquePhys (A), _ViscousRollingPhys (B), "
+	         "_EpsdPhys (C) or _ParticleTorquePhys (D).");
 }
 
-void Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
+namespace {
+	// Law of a contact put aside after an input error: applies nothing, asks for the contact to go.
+	class DiscardLaw : public LawFunctor {
+	public:
+		bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override { return false; }
+	};
+} // namespace
+
+void Ip2_RollingMat_RollingMat_RollingPhys::putAside(Interaction& I, const std::string& message) const
+{
+	// a phys so that the loop can go on, and a law that applies nothing, so that YADE's law dispatch
+	// (which would stop the process for a geometry no law accepts) is not reached; then the error
+	// is raised at the start of the next step, outside the OpenMP region
+	static const shared_ptr<LawFunctor> discard(new DiscardLaw);
+	if (!I.phys) I.phys = shared_ptr<RollingPhys>(new RollingPhys);
+	I.functorCache.constLaw = discard;
+	RollingInputError::schedule(scene, message);
+}
+
+std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
 {
 	const ScGeom* geom = dynamic_cast<const ScGeom*>(I.geom.get());
-	if (!geom) {
-		// We are inside InteractionLoop's OpenMP region, where an exception cannot reach Python (it
-		// would terminate the process). Say what is wrong; YADE's LawDispatcher then stops the run
-		// with its own FATAL message and exit code 1. yade_rolling.models.check_engines() raises a
-		// Python ValueError for the same mistake before the run.
-		std::cerr << "yade-rolling ERROR: the rolling laws need an ScGeom contact geometry (Ig2_Sphere_Sphere_ScGeom, "
-		             "Ig2_Facet_Sphere_ScGeom, Ig2_Box_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom or their ScGeom6D variants); contact #"
-		          << I.getId1() << "+#" << I.getId2() << " has " << (I.geom ? I.geom->getClassName() : std::string("no geometry")) << "."
-		          << std::endl;
-		return;
-	}
+	if (!geom)
+		return "the rolling laws need an ScGeom contact geometry (Ig2_Sphere_Sphere_ScGeom, Ig2_Facet_Sphere_ScGeom, "
+		       "Ig2_Box_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom or their ScGeom6D variants); contact #"
+		        + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()) + " has " + I.geom->getClassName() + ".";
 	// Normal/shear stiffness and friction exactly as Ip2_FrictMat_FrictMat_FrictPhys, so that the
 	// comparison against Law2_ScGeom_FrictPhys_CundallStrack differs only by the rolling torque.
 	const Real Ra = geom->refR1 > 0 ? geom->refR1 : geom->refR2;
@@ -125,7 +163,8 @@ void Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const 
 	phys.radius1   = sphereRadius(b1);
 	phys.radius2   = sphereRadius(b2);
 	if (phys.radius1 <= 0 && phys.radius2 <= 0)
-		throw std::runtime_error("yade-rolling: contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()) + " has no sphere.");
+		return "the rolling laws need a sphere in every contact; contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2())
+		        + " has none.";
 	phys.rollingRadius = (phys.radius1 > 0 && phys.radius2 > 0) ? kr::rollingRadius(phys.radius1, phys.radius2) : math::max(phys.radius1, phys.radius2);
 
 	// A sphere that is not dynamic (held by the user) acts like a wall: infinite inertia. The
@@ -154,24 +193,29 @@ void Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const 
 		const Real eta = math::min(m1.twistingDamping, m2.twistingDamping);
 		phys.twistDampingCoefficient = std::isinf(static_cast<double>(J)) ? 0 : kr::rollingDampingCoefficient<Real>(eta, J, phys.ktw);
 	}
+	return std::string();
 }
 
-template <class PhysT> shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makePhys(const Material& a, const Material& b, const Interaction& I) const
+template <class PhysT> shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makePhys(const Material& a, const Material& b, Interaction& I) const
 {
-	auto phys = shared_ptr<PhysT>(new PhysT);
-	fillCommon(*phys, static_cast<const RollingMat&>(a), static_cast<const RollingMat&>(b), I);
-	return phys;
+	auto              phys  = shared_ptr<PhysT>(new PhysT);
+	const std::string error = fillCommon(*phys, static_cast<const RollingMat&>(a), static_cast<const RollingMat&>(b), I);
+	if (error.empty()) return phys;
+	putAside(I, error);
+	return nullptr;
 }
 
 void Ip2_RollingMat_RollingMat_ConstantTorquePhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
 {
-	if (!I->phys) I->phys = makePhys<ConstantTorquePhys>(*a, *b, *I);
+	if (I->phys) return;
+	if (auto phys = makePhys<ConstantTorquePhys>(*a, *b, *I)) I->phys = phys;
 }
 
 void Ip2_RollingMat_RollingMat_ViscousRollingPhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
 {
 	if (I->phys) return;
 	auto phys                    = makePhys<ViscousRollingPhys>(*a, *b, *I);
+	if (!phys) return;
 	phys->viscousRollingFriction = math::min(static_cast<const RollingMat&>(*a).viscousRollingFriction, static_cast<const RollingMat&>(*b).viscousRollingFriction);
 	I->phys                      = phys;
 }
@@ -191,6 +235,7 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::go(const shared_ptr<Material>& a, const
 	const auto& m1   = static_cast<const RollingMat&>(*a);
 	const auto& m2   = static_cast<const RollingMat&>(*b);
 	auto        phys = makePhys<EpsdPhys>(*a, *b, *I);
+	if (!phys) return;
 	phys->kr         = kr::rollingStiffness<Real>(
                 parseStiffnessRule(stiffnessRule, twoD), phys->kn, phys->ks, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
 	phys->rollingDamping     = math::min(m1.rollingDamping, m2.rollingDamping);
@@ -201,7 +246,8 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::go(const shared_ptr<Material>& a, const
 
 void Ip2_RollingMat_RollingMat_ParticleTorquePhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
 {
-	if (!I->phys) I->phys = makePhys<ParticleTorquePhys>(*a, *b, *I);
+	if (I->phys) return;
+	if (auto phys = makePhys<ParticleTorquePhys>(*a, *b, *I)) I->phys = phys;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -212,9 +258,11 @@ void Law2_ScGeom_RollingPhys_Rolling::postLoad(Law2_ScGeom_RollingPhys_Rolling&)
 
 bool Law2_ScGeom_RollingPhys_Rolling::go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*)
 {
-	throw std::runtime_error(
+	RollingInputError::schedule(
+	        scene,
 	        "Law2_ScGeom_RollingPhys_Rolling is a base class: use Law2_ScGeom_ConstantTorquePhys_ConstantTorque (A), "
 	        "Law2_ScGeom_ViscousRollingPhys_ViscousRolling (B), Law2_ScGeom_EpsdPhys_Epsd (C) or Law2_ScGeom_ParticleTorquePhys_ParticleTorque (D).");
+	return false;
 }
 
 bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c)

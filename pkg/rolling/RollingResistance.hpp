@@ -6,6 +6,7 @@
 #pragma once
 
 #include <core/Dispatching.hpp>
+#include <core/GlobalEngine.hpp>
 #include <pkg/common/ElastMat.hpp>
 #include <pkg/dem/ElasticContactLaw.hpp>
 #include <pkg/dem/FrictPhys.hpp>
@@ -112,13 +113,32 @@ public:
 REGISTER_SERIALIZABLE(ParticleTorquePhys);
 
 // ------------------------------------------------------------------------------------------------
+// A mistake found by a functor inside InteractionLoop's OpenMP region cannot travel out of it as an
+// exception (the process would terminate). The functor puts the contact aside and schedules this
+// engine at the front of the next step, where it takes itself out of the engines again and raises
+// the error as a Python exception from O.step() / O.run().
+class RollingInputError : public GlobalEngine {
+public:
+	// Called from inside the loop (any thread): schedule the error once for this step.
+	static void schedule(Scene* scene, const std::string& message);
+	void        action() override;
+	YADE_CLASS_BASE_DOC_ATTRS(RollingInputError,GlobalEngine,"Raises an input error found by a yade-rolling functor inside :yref:`InteractionLoop` (for instance a rolling law given a contact geometry it cannot use) as a Python ``ValueError`` from ``O.step()`` (``RuntimeError`` with the same message from ``O.run(..., wait=True)``/``O.wait()``, which is how YADE reports errors of a running simulation). Inserted by the functors themselves at the front of the next step and removed again when it fires; never needed in a script.",
+		((string,message,"",,"The error to raise."))
+	);
+};
+REGISTER_SERIALIZABLE(RollingInputError);
+
+// ------------------------------------------------------------------------------------------------
 // Ip2: the shared part (stiffnesses as Ip2_FrictMat_FrictMat_FrictPhys, rolling radius and inertia,
 // mixed coefficients, optional twisting) lives in the base; each class adds its own few lines.
 class Ip2_RollingMat_RollingMat_RollingPhys : public IPhysFunctor {
 protected:
-	void fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
-	// a new phys of the class's type with the common part filled in
-	template <class PhysT> shared_ptr<PhysT> makePhys(const Material& a, const Material& b, const Interaction& I) const;
+	// the common part of the phys; an error message if the contact cannot be used, else empty
+	std::string fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
+	// a new phys of the class's type with the common part filled in; null after an input error
+	template <class PhysT> shared_ptr<PhysT> makePhys(const Material& a, const Material& b, Interaction& I) const;
+	// a contact that cannot be used: no force on it, the error raised from the next step (RollingInputError)
+	void putAside(Interaction& I, const std::string& message) const;
 
 public:
 	void postLoad(Ip2_RollingMat_RollingMat_RollingPhys&);

@@ -148,16 +148,24 @@ SCGEOM_IG2 = ('Ig2_Sphere_Sphere_ScGeom', 'Ig2_Sphere_Sphere_ScGeom6D', 'Ig2_Fac
 
 
 def check_engines(O=None):
-    """Raise ValueError if an InteractionLoop pairs a yade-rolling law with an Ig2 functor whose
-    geometry it cannot use. Inside the run such a mistake cannot become a Python exception (YADE's
-    InteractionLoop is an OpenMP region), so call this before O.run; the scenarios do."""
+    """Raise ValueError before the run if an InteractionLoop pairs a yade-rolling law with an Ig2
+    functor whose geometry it cannot use, or lists one of the base classes
+    Ip2_RollingMat_RollingMat_RollingPhys / Law2_ScGeom_RollingPhys_Rolling. The same mistakes met
+    during the run are raised from O.step()/O.run() at the step after they are met (the functors
+    put the contact aside and schedule RollingInputError); this finds them before any step."""
     import yade
     O = O or yade.Omega()
     ours = set(m[1] for k, m in MODELS.items() if k in ROLLING_MODELS)
+    bases = ('Ip2_RollingMat_RollingMat_RollingPhys', 'Law2_ScGeom_RollingPhys_Rolling')
     for e in O.engines:
         if not isinstance(e, W.InteractionLoop):
             continue
         laws = [f.__class__.__name__ for f in e.lawDispatcher.functors]
+        listed = laws + [f.__class__.__name__ for f in e.physDispatcher.functors]
+        for base in bases:
+            if base in listed:
+                raise ValueError("InteractionLoop: %s is a base class; use one of the classes A-D: %s"
+                                 % (base, ', '.join(MODELS[k][0 if base.startswith('Ip2') else 1] for k in ROLLING_MODELS)))
         if not ours.intersection(laws):
             continue
         bad = [f.__class__.__name__ for f in e.geomDispatcher.functors if f.__class__.__name__ not in SCGEOM_IG2]

@@ -51,22 +51,55 @@ class BadInput(unittest.TestCase):
         self.assertRaisesNaming(ValueError, ['omegaThreshold'], W.Law2_ScGeom_EpsdPhys_Epsd, omegaThreshold=-1)
         self.assertRaisesNaming(ValueError, ['stiffnessFactor'], W.Ip2_RollingMat_RollingMat_EpsdPhys, stiffnessFactor=float('nan'))
 
+    def bad_scene(self, ig2, ip2, law2):
+        O.reset()
+        mat = O.materials.append(W.RollingMat(rollingFriction=0.2))
+        O.bodies.append([utils.sphere((0, 0, 0), 1, material=mat), utils.sphere((0, 0, 1.9), 1, material=mat)])
+        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]), W.InteractionLoop([ig2], [ip2], [law2]),
+                     W.NewtonIntegrator(gravity=(0, 0, -10))]
+        O.dt = 1e-6
+        return [e.__class__.__name__ for e in O.engines]
+
+    def assertRaisedInRun(self, words, *functors):
+        """The mistake is met inside InteractionLoop's OpenMP region; it must come out of O.step() as
+        a ValueError and out of O.run() as YADE's RuntimeError, leave the engines as they were and
+        put no force (let alone NaN) on the bodies."""
+        engines = self.bad_scene(*functors)
+
+        def steps(n):
+            for _ in range(n):
+                O.step()
+        # met in step 0, raised at the start of step 1
+        self.assertRaisesNaming(ValueError, words, steps, 2)
+        self.assertEqual(O.iter, 1)
+        self.assertEqual([e.__class__.__name__ for e in O.engines], engines)
+        self.assertRaisesNaming(ValueError, words, steps, 3)     # continuing: still wrong, raised again
+        self.bad_scene(*functors)
+        self.assertRaisesNaming(RuntimeError, words, O.run, 10, True)
+        self.assertLess(O.iter, 3)
+        self.assertEqual([e.__class__.__name__ for e in O.engines], engines)
+        for b in O.bodies:
+            self.assertTrue(all(math.isfinite(x) for x in tuple(b.state.pos) + tuple(b.state.vel)))
+            self.assertEqual(tuple(O.forces.f(b.id)), (0, 0, 0))
+
     def test_geometry_the_law_cannot_use(self):
         # L6Geom (Ig2_Sphere_Sphere_L6Geom) is not an ScGeom: check_engines raises before the run ...
         from yade_rolling.models import check_engines
-        O.reset()
-        O.engines = [W.InteractionLoop([W.Ig2_Sphere_Sphere_L6Geom()], [W.Ip2_RollingMat_RollingMat_EpsdPhys()],
-                                       [W.Law2_ScGeom_EpsdPhys_Epsd()])]
+        self.bad_scene(W.Ig2_Sphere_Sphere_L6Geom(), W.Ip2_RollingMat_RollingMat_EpsdPhys(), W.Law2_ScGeom_EpsdPhys_Epsd())
         self.assertRaisesNaming(ValueError, ['Ig2_Sphere_Sphere_L6Geom', 'Law2_ScGeom_EpsdPhys_Epsd'], check_engines, O)
-        O.engines = [W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [W.Ip2_RollingMat_RollingMat_EpsdPhys()],
-                                       [W.Law2_ScGeom_EpsdPhys_Epsd()])]
+        self.bad_scene(W.Ig2_Sphere_Sphere_ScGeom(), W.Ip2_RollingMat_RollingMat_EpsdPhys(), W.Law2_ScGeom_EpsdPhys_Epsd())
         check_engines(O)
-        # ... and a script that runs it anyway ends with our message and YADE's exit code 1, not a crash
-        exe = os.environ.get('YADE_EXE') or sys.argv[0]
-        r = subprocess.run([exe, '-n', '-x', os.path.join(HERE, 'bad_geometry_probe.py')], capture_output=True, text=True, timeout=300)
-        self.assertEqual(r.returncode, 1, r.stdout[-1000:] + r.stderr[-1000:])
-        self.assertIn('yade-rolling ERROR', r.stdout + r.stderr)
-        self.assertIn('L6Geom', r.stdout + r.stderr)
+        # ... and a script that runs it anyway gets the error from O.step() / O.run()
+        self.assertRaisedInRun(['L6Geom', 'ScGeom'], W.Ig2_Sphere_Sphere_L6Geom(), W.Ip2_RollingMat_RollingMat_EpsdPhys(),
+                               W.Law2_ScGeom_EpsdPhys_Epsd())
+
+    def test_base_classes_are_refused(self):
+        from yade_rolling.models import check_engines
+        for ip2, law2, word in ((W.Ip2_RollingMat_RollingMat_RollingPhys(), W.Law2_ScGeom_EpsdPhys_Epsd(), 'Ip2_RollingMat_RollingMat_RollingPhys'),
+                                (W.Ip2_RollingMat_RollingMat_EpsdPhys(), W.Law2_ScGeom_RollingPhys_Rolling(), 'Law2_ScGeom_RollingPhys_Rolling')):
+            self.bad_scene(W.Ig2_Sphere_Sphere_ScGeom(), ip2, law2)
+            self.assertRaisesNaming(ValueError, [word, 'base class'], check_engines, O)
+            self.assertRaisedInRun([word, 'base class'], W.Ig2_Sphere_Sphere_ScGeom(), ip2, law2)
 
     def test_rolling_stable_dt_validates(self):
         self.assertRaisesNaming(ValueError, ['kr'], rolling_stable_dt, -1.0, 1.0, 0.0)
@@ -94,6 +127,26 @@ def _two_sphere_pile(model, n=6):
                  W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
     O.dt = 2e-6
 
+
+
+def _pyramid(model):
+    """Four spheres at rest as a tetrahedron on a wall: every sphere has three or four contacts, so
+    that the order in which YADE sums per-thread forces matters (with at most two terms per body, as
+    in a column, any order gives the same bits)."""
+    p = Params(mu_r=0.3, eta_r=0.3)
+    O.reset()
+    mat = O.materials.append(material(p))
+    O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
+    r, d = 0.005, 0.00999      # centre distance slightly below 2r: the spheres touch
+    base = [(d / math.sqrt(3) * math.cos(a), d / math.sqrt(3) * math.sin(a), r - 1e-6) for a in (0, 2 * math.pi / 3, 4 * math.pi / 3)]
+    for i, c in enumerate(base + [(0, 0, r - 1e-6 + d * math.sqrt(2 / 3))]):
+        b = O.bodies.append(utils.sphere(c, r, material=mat))
+        O.bodies[b].state.angVel = (0.3 * math.cos(i), 0.2 * math.sin(3 * i), 0.05)
+    ip2, law2 = functors(model, p)
+    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                 W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
+    O.dt = 2e-6
 
 class SaveLoadAndThreads(unittest.TestCase):
     def test_save_load_resumes_same_trajectory(self):
@@ -124,17 +177,18 @@ class SaveLoadAndThreads(unittest.TestCase):
                                capture_output=True, text=True, timeout=600)
             line = [l for l in r.stdout.splitlines() if l.startswith('PROBE')]
             self.assertTrue(line, r.stdout[-2000:] + r.stderr[-2000:])
-            outs.append([float(v) for l in line for v in l.split()[1:]])
-        # B and C are smooth: the two thread counts agree to round-off. A and D chatter at rest
-        # (their torque flips with the sign of a near-zero spin), which amplifies the order of the
-        # per-thread force sums; their agreement is reported by the stability suite, not asserted here.
-        n = len(outs[0]) // 4
-        for k, model in enumerate(('A', 'B', 'C', 'D')):
-            if model not in ('B', 'C'):
-                continue
-            for a, b in zip(outs[0][k * n:(k + 1) * n], outs[1][k * n:(k + 1) * n]):
-                self.assertAlmostEqual(a, b, delta=1e-12 * max(1.0, abs(a)), msg=model)
-
+            outs.append([[float(v) for v in l.split()[1:]] for l in line])
+        # Every class agrees to round-off on both scenes (column: at most two contacts per body, so the
+        # bits are the same; pyramid: three or four, measured differences <= 3.6e-15 rad/s on spins of
+        # ~15 rad/s). Each contact adds its force and its torque (shear + rolling) once per body, so
+        # the per-thread sums have as few terms as the contacts. A or D sitting in chatter at rest could
+        # still turn a round-off difference into one chatter kick (mu_r R f_n dt / I, see the
+        # stability suite); these scenes do not reach it within the run.
+        self.assertEqual([len(x) for x in outs[0]], [len(x) for x in outs[1]])
+        self.assertEqual(len(outs[0]), 8)
+        for name, one, two in zip(['column ' + m for m in 'ABCD'] + ['pyramid ' + m for m in 'ABCD'], outs[0], outs[1]):
+            for a, b in zip(one, two):
+                self.assertAlmostEqual(a, b, delta=1e-12 * max(1.0, abs(a)), msg=name)
 
 def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0):
     """Spheres with random spins dropped into a box (a Box floor, Facet and Wall sides): sphere-sphere,
