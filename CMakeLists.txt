@@ -64,6 +64,10 @@ if(YADE_BUILD_DIR)
 
   add_library(yade_rolling SHARED pkg/rolling/RollingResistance.cpp)
   target_compile_options(yade_rolling PRIVATE ${YADE_COMPILE_ARGS})
+  # YADE compiles with -fPIC, under which GCC keeps every non-inline member function callable through
+  # the PLT (semantic interposition) and will not inline the per-contact helpers of our Law2 into go();
+  # nothing interposes them, so let it (measured: callgrind instruction counts, scripts/bench_instructions.sh)
+  target_compile_options(yade_rolling PRIVATE -fno-semantic-interposition --param=large-function-growth=400 --param=inline-unit-growth=100)
   # YADE's start-up scan dlopens every lib*.so in its libDir; depending on the libraries that hold
   # our base classes makes the load order irrelevant.
   if(NOT YADE_LIBDIR)

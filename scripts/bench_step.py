@@ -2,7 +2,8 @@
 # positions, Delta t and thread count for every law, time per step (median of repeats).
 #   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--steps=200] [--repeats=3] [--out=results/bench_step.json]
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
-#   --variants=none,A,C  only these (none A A-limiter B C C-nodashpot C-twist C-energy D cohfrict)
+#   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-twist C-energy D cohfrict;
+#     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off)
 #   --instructions: count instructions per step instead of timing (repeatable on a noisy machine); run
 #     under callgrind, see scripts/bench_instructions.sh
 import json
@@ -38,7 +39,7 @@ def positions(n, seed=1):
 
 def build(variant, pts, width):
     O.reset()
-    p = Params(mu_r=0.2, eta_r=0.3 if variant != 'C-nodashpot' else 0.0, twisting=(variant == 'C-twist'), mu_tw=0.1)
+    p = Params(mu_r=0.2, eta_r=0.0 if variant in ('C-nodashpot', 'C-bare') else 0.3, twisting=(variant == 'C-twist'), mu_tw=0.1)
     model = variant.split('-')[0]
     if model == 'cohfrict':
         mat = O.materials.append(W.CohFrictMat(young=p.young, poisson=p.poisson, frictionAngle=math.atan(p.mu_s), density=p.density,
@@ -50,6 +51,8 @@ def build(variant, pts, width):
         mat = O.materials.append(material(p))
         ig = [W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom()]
         ip2, law2 = functors(model, p)
+        if variant.endswith('-bare'):   # optional effects compiled out: what the off switches cost
+            law2 = {'A': W.Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare, 'C': W.Law2_ScGeom_EpsdPhys_EpsdBare}[model]()
     for x, y, z, r in pts:
         O.bodies.append(utils.sphere((x, y, z), r, material=mat))
     # rigid box flush with the lattice (same overlap as between spheres) so that the uniformly
@@ -121,7 +124,8 @@ def time_variant(variant, pts, width, dt):
 def main():
     out = {}
     sizes = [1000, 3000, 10000, 30000] if 'scaling' in opt else [N]
-    variants = ['none', 'C'] if 'scaling' in opt else ['none', 'A', 'A-limiter', 'B', 'C', 'C-nodashpot', 'C-twist', 'C-energy', 'D', 'cohfrict']
+    variants = ['none', 'C'] if 'scaling' in opt else ['none', 'A', 'A-limiter', 'A-bare', 'B', 'C', 'C-nodashpot', 'C-bare', 'C-twist', 'C-energy', 'D',
+                                                        'cohfrict']
     if 'variants' in opt:
         variants = opt['variants'].split(',')
     for n in sizes:

@@ -126,7 +126,8 @@ namespace rolling { namespace kernel {
 		if (newMag2 > 0) v *= std::sqrt(mag2 / newMag2);
 	}
 
-	template <class S>
+	// Dashpot = false compiles the dashpot out (a benchmark reference for what the dashpot costs when off).
+	template <class S, bool Dashpot = true>
 	inline EpsdStep<S> epsdUpdate(Vec3<S>& springTorque, const Vec3<S>& n, const Vec3<S>& omegaT, S kr, S capTorque, S Cr, S f, S dt)
 	{
 		reprojectToTangentPlane(springTorque, n);
@@ -142,7 +143,7 @@ namespace rolling { namespace kernel {
 				springTorque *= capTorque / m;
 			}
 		}
-		if (Cr != 0) out.dampingTorque = (out.fullyMobilised ? -f * Cr : -Cr) * omegaT;
+		if (Dashpot && Cr != 0) out.dampingTorque = (out.fullyMobilised ? -f * Cr : -Cr) * omegaT;
 		return out;
 	}
 

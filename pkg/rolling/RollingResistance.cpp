@@ -15,9 +15,14 @@ namespace yade {
 YADE_PLUGIN((RollingInputError)(RollingMat)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
         Ip2_RollingMat_RollingMat_ConstantTorquePhys)(Ip2_RollingMat_RollingMat_ViscousRollingPhys)(Ip2_RollingMat_RollingMat_EpsdPhys)(
         Ip2_RollingMat_RollingMat_ParticleTorquePhys)(Law2_ScGeom_RollingPhys_Rolling)(Law2_ScGeom_ConstantTorquePhys_ConstantTorque)(
-        Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque));
+        Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque)(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare)(Law2_ScGeom_EpsdPhys_EpsdBare));
 
 namespace kr = rolling::kernel;
+
+// The per-contact helpers of the laws, inlined into each class's go(): GCC declines on size (four
+// callers), and the out-of-line calls go through the PLT of this shared library (measured with
+// callgrind: ~40 instructions per contact).
+#define ROLLING_ALWAYS_INLINE inline __attribute__((always_inline))
 
 namespace {
 	// Parameter checks shared by every class: a clear ValueError naming the parameter and its range.
@@ -265,7 +270,7 @@ bool Law2_ScGeom_RollingPhys_Rolling::go(shared_ptr<IGeom>&, shared_ptr<IPhys>&,
 	return false;
 }
 
-bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c)
+template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c)
 {
 	// Normal and shear forces: the same arithmetic, in the same order, as
 	// Law2_ScGeom_FrictPhys_CundallStrack::go, so that with no rolling resistance the trajectory is
@@ -299,9 +304,10 @@ bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& p
 		scene->energy->add(
 		        0.5 * (phys.normalForce.squaredNorm() / phys.kn + shearForce.squaredNorm() / phys.ks), "elastPotential", elastPotentialIx, /*reset*/ true);
 
-	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
-	c.s1                 = Body::byId(id1, scene)->state.get();
-	c.s2                 = Body::byId(id2, scene)->state.get();
+	// the body vector read directly: Body::byId is an out-of-line call into libyade (two per contact)
+	const auto& bodies = scene->bodies->body;
+	c.s1               = bodies[I->getId1()]->state.get();
+	c.s2               = bodies[I->getId2()]->state.get();
 	c.force              = -phys.normalForce - shearForce;
 	if (sphericalBodies) {
 		c.torque1 = (geom.radius1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
@@ -313,7 +319,7 @@ bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& p
 	}
 	c.rel = kr::splitRelativeRotation<Real>(c.s1->angVel - c.s2->angVel, geom.normal);
 
-	if (phys.normalDampingCoefficient > 0) {
+	if (Options && phys.normalDampingCoefficient > 0) {
 		// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n.
 		// The dashpot acts along n through the centres (no torque), never pulling harder than the
 		// elastic push (no tensile normal force).
@@ -325,16 +331,16 @@ bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& p
 	return true;
 }
 
-void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1)
+ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1)
 {
 	phys.rollingTorque = torqueOn1;
 	c.torque1 += torqueOn1;
 	c.torque2 -= torqueOn1;
 }
 
-void Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, RollingPhys& phys, const ScGeom& geom, Contact& c)
+template <bool Options> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, RollingPhys& phys, const ScGeom& geom, Contact& c)
 {
-	if (phys.ktw > 0) {
+	if (Options && phys.ktw > 0) {
 		const Real cap  = phys.twistingFriction * phys.rollingRadius * c.fn;
 		const auto step = kr::twistUpdate<Real>(phys.twistTorque, c.rel.twistRate, phys.ktw, cap, phys.twistDampingCoefficient, scene->dt);
 		const Vector3r torque = (phys.twistTorque + step.dampingTorque) * geom.normal;
@@ -367,18 +373,25 @@ Real Law2_ScGeom_RollingPhys_Rolling::lastStepWork(const Vector3r& lastTorque, V
 }
 
 // Type A ------------------------------------------------------------------------------------------
-bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <bool Options> bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ConstantTorquePhys&>(*ip);
 	Contact c;
-	if (!linearContact(geom, phys, I, c)) return false;
+	if (!linearContact<Options>(geom, phys, I, c)) return false;
 	const Vector3r M = kr::constantTorque<Real>(
-	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, limitToStep, phys.rollingInertia, scene->dt);
-	if (scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
+	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
+	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
 	addTorquePair(phys, c, M);
-	finish(I, phys, geom, c);
+	finish<Options>(I, phys, geom, c);
 	return true;
+}
+
+bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goImpl<true>(ig, ip, I); }
+
+bool Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return goImpl<false>(ig, ip, I);
 }
 
 // Type B ------------------------------------------------------------------------------------------
@@ -393,36 +406,43 @@ bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, sh
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ViscousRollingPhys&>(*ip);
 	Contact c;
-	if (!linearContact(geom, phys, I, c)) return false;
+	if (!linearContact<true>(geom, phys, I, c)) return false;
 	const Real speed = kr::rollingSpeed<Real>(
 	        speedDef, c.rel.omegaRolling, phys.rollingRadius, c.s1->angVel, phys.radius1, c.s2->angVel, phys.radius2, geom.normal);
 	const Vector3r M = kr::viscousTorque<Real>(c.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, c.fn, speed, omegaThreshold);
 	if (scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
 	addTorquePair(phys, c, M);
-	finish(I, phys, geom, c);
+	finish<true>(I, phys, geom, c);
 	return true;
 }
 
 // Type C ------------------------------------------------------------------------------------------
-bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <bool Options> bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<EpsdPhys&>(*ip);
 	Contact c;
-	if (!linearContact(geom, phys, I, c)) return false;
+	if (!linearContact<Options>(geom, phys, I, c)) return false;
 	const Real cap  = phys.rollingFriction * phys.rollingRadius * c.fn;
-	const auto step = kr::epsdUpdate<Real>(
+	const auto step = kr::epsdUpdate<Real, Options>(
 	        phys.springTorque, geom.normal, c.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
-	if (scene->trackEnergy) {
+	if (Options && scene->trackEnergy) {
 		addRollingDissipation(step.plasticWork + lastStepWork(phys.dampingTorque, phys.omegaPrev, c.rel.omegaRolling));
 		scene->energy->add(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
-	phys.dampingTorque = step.dampingTorque;
-	addTorquePair(phys, c, phys.springTorque + step.dampingTorque);
-	finish(I, phys, geom, c);
+	if (Options) {
+		phys.dampingTorque = step.dampingTorque;
+		addTorquePair(phys, c, phys.springTorque + step.dampingTorque);
+	} else
+		addTorquePair(phys, c, phys.springTorque);
+	finish<Options>(I, phys, geom, c);
 	return true;
 }
+
+bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goImpl<true>(ig, ip, I); }
+
+bool Law2_ScGeom_EpsdPhys_EpsdBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goImpl<false>(ig, ip, I); }
 
 // Type D ------------------------------------------------------------------------------------------
 bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
@@ -430,7 +450,7 @@ bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, sh
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ParticleTorquePhys&>(*ip);
 	Contact c;
-	if (!linearContact(geom, phys, I, c)) return false;
+	if (!linearContact<true>(geom, phys, I, c)) return false;
 	const Real k = phys.rollingFriction * c.fn;
 	// each sphere's torque from its own angular velocity and its own radius; no reaction
 	const Vector3r M1 = phys.radius1 > 0 ? kr::particleTorque<Real>(c.s1->angVel, geom.normal, k * phys.radius1, omegaThreshold) : Vector3r::Zero();
@@ -442,7 +462,7 @@ bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, sh
 	phys.torque2       = M2;
 	c.torque1 += M1;
 	c.torque2 += M2;
-	finish(I, phys, geom, c);
+	finish<true>(I, phys, geom, c);
 	return true;
 }
 

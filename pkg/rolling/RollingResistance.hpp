@@ -209,9 +209,10 @@ protected:
 		Vector3r                                 torque2;
 	};
 	// Normal and shear forces of the linear law, optional normal dashpot, kinematics; false: the contact is gone.
-	bool linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c);
+	// Options = false compiles every optional effect out (the *Bare benchmark references).
+	template <bool Options> bool linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c);
 	// Optional twisting (when phys.ktw > 0), then force and torques applied to both particles.
-	void finish(const Interaction* I, RollingPhys& phys, const ScGeom& geom, Contact& c);
+	template <bool Options> void finish(const Interaction* I, RollingPhys& phys, const ScGeom& geom, Contact& c);
 	// Rolling torque on 1, its reaction on 2 (types A, B, C).
 	static void addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1);
 	void        addRollingDissipation(Real work);
@@ -235,6 +236,9 @@ public:
 REGISTER_SERIALIZABLE(Law2_ScGeom_RollingPhys_Rolling);
 
 class Law2_ScGeom_ConstantTorquePhys_ConstantTorque : public Law2_ScGeom_RollingPhys_Rolling {
+protected:
+	template <bool Options> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,ConstantTorquePhys);
@@ -258,6 +262,9 @@ public:
 REGISTER_SERIALIZABLE(Law2_ScGeom_ViscousRollingPhys_ViscousRolling);
 
 class Law2_ScGeom_EpsdPhys_Epsd : public Law2_ScGeom_RollingPhys_Rolling {
+protected:
+	template <bool Options> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,EpsdPhys);
@@ -265,6 +272,26 @@ public:
 	);
 };
 REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_Epsd);
+
+// Benchmark references: the same laws with every optional effect compiled out, to measure what the
+// options cost when they are off (scripts/bench_step.py, variants A-bare and C-bare).
+class Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare : public Law2_ScGeom_ConstantTorquePhys_ConstantTorque {
+public:
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	FUNCTOR2D(ScGeom,ConstantTorquePhys);
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,"Benchmark reference, not for production: :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque` with the optional effects (limiter, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare);
+
+class Law2_ScGeom_EpsdPhys_EpsdBare : public Law2_ScGeom_EpsdPhys_Epsd {
+public:
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	FUNCTOR2D(ScGeom,EpsdPhys);
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_EpsdPhys_EpsdBare,Law2_ScGeom_EpsdPhys_Epsd,"Benchmark reference, not for production: :yref:`Law2_ScGeom_EpsdPhys_Epsd` with the optional effects (rolling dashpot, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_EpsdBare);
 
 class Law2_ScGeom_ParticleTorquePhys_ParticleTorque : public Law2_ScGeom_RollingPhys_Rolling {
 public:

@@ -190,12 +190,12 @@ class SaveLoadAndThreads(unittest.TestCase):
             for a, b in zip(one, two):
                 self.assertAlmostEqual(a, b, delta=1e-12 * max(1.0, abs(a)), msg=name)
 
-def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0):
+def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0, eta_r=0.3):
     """Spheres with random spins dropped into a box (a Box floor, Facet and Wall sides): sphere-sphere,
     sphere-box, sphere-facet and sphere-wall contacts that slide, roll and open and close again."""
     import random
     rnd = random.Random(7)
-    p = Params(mu_r=mu_r)
+    p = Params(mu_r=mu_r, eta_r=eta_r)
     O.reset()
     mat = O.materials.append(material(p))
     O.bodies.append(utils.box((0.02, 0.02, -0.005), (0.03, 0.03, 0.005), fixed=True, material=mat))
@@ -243,6 +243,18 @@ class LinearLaw(unittest.TestCase):
                 self.assertEqual(got, ref, msg)
                 for key in ('elastPotential', 'plastDissip'):
                     self.assertEqual(e_got[key], e_ref[key], key + ' ' + msg)
+
+    def test_bare_references_equal_the_laws_with_options_off(self):
+        # the benchmark references (optional effects compiled out) must be the same law, or timing
+        # them against the real ones would not measure the cost of the switches
+        for model, bare in (('A', W.Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare), ('C', W.Law2_ScGeom_EpsdPhys_EpsdBare)):
+            runs = []
+            for law2 in (functors(model, Params())[1], bare()):
+                _spheres_in_box(model, law2, mu_r=0.3, eta_r=0.0)
+                O.run(20000, True)
+                runs.append([tuple(b.state.pos) + tuple(b.state.angVel) for b in O.bodies])
+            self.assertEqual(runs[0], runs[1], model)
+            self.assertGreater(max(abs(I.phys.rollingTorque.norm()) for I in O.interactions if I.isReal), 0, model)
 
 class Twisting(unittest.TestCase):
     def spin_on_wall(self, model, twisting):
