@@ -41,6 +41,9 @@ for name, title in (('bench_step.json', ', 1 thread'), ('bench_step_2threads.jso
     bench = os.path.join(args.out, name)
     if os.path.exists(bench):   # written by scripts/bench_step.py (a benchmark, not part of this run)
         extra_md += report.bench_markdown(json.load(open(bench)), title)
+instructions = os.path.join(args.out, 'bench_instructions.json')
+if os.path.exists(instructions):   # written by scripts/bench_instructions.sh
+    extra_md += report.instructions_markdown(json.load(open(instructions)))
 report.write(results, args.out, extra_md, extra_figs)
 report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))
 os._exit(0)

@@ -273,3 +273,22 @@ def bench_markdown(bench, title=''):
                                                            d['loop_ms_per_step'][v], d['loop_ratio_to_none'][v]))
         md.append('')
     return '\n'.join(md) + '\n'
+
+
+def instructions_markdown(bench):
+    """Table of the instruction counts (scripts/bench_instructions.sh output), if it was run."""
+    md = ['## Instructions per step (callgrind; repeatable on a busy machine)
+',
+          'Measured by `bash scripts/bench_instructions.sh --n=3000`: the packing of the timed benchmark, 20 steps after 20 of '
+          'warm-up, all engines counted by valgrind\'s callgrind. Instructions are not seconds (memory traffic is not in them), '
+          'but they do not move with the load of the machine, so they resolve differences of a per cent: `A-bare` and `C-bare` '
+          'are the laws with their optional effects compiled out, to be compared with `A` and `C-nodashpot`, which have them '
+          'switched off.\n']
+    for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
+        md.append('**%s spheres, %d contacts, %d steps counted**\n' % (n, d['contacts'], d['steps']))
+        md.append('| law | instructions per step | ratio to no rolling | extra instructions per contact |')
+        md.append('|---|---|---|---|')
+        for v, i in d['instructions_per_step'].items():
+            md.append('| %s | %.4g | %.4f | %.0f |' % (v, i, d['ratio_to_none'][v], d['instructions_per_contact_over_none'][v]))
+        md.append('')
+    return '\n'.join(md) + '\n'
