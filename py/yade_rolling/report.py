@@ -277,8 +277,7 @@ def bench_markdown(bench, title=''):
 
 def instructions_markdown(bench):
     """Table of the instruction counts (scripts/bench_instructions.sh output), if it was run."""
-    md = ['## Instructions per step (callgrind; repeatable on a busy machine)
-',
+    md = ['## Instructions per step (callgrind; repeatable on a busy machine)\n',
           'Measured by `bash scripts/bench_instructions.sh --n=3000`: the packing of the timed benchmark, 20 steps after 20 of '
           'warm-up, all engines counted by valgrind\'s callgrind. Instructions are not seconds (memory traffic is not in them), '
           'but they do not move with the load of the machine, so they resolve differences of a per cent: `A-bare` and `C-bare` '

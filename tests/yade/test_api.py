@@ -106,6 +106,15 @@ class BadInput(unittest.TestCase):
         self.assertRaisesNaming(ValueError, ['eta'], rolling_stable_dt, 1.0, 1.0, float('nan'))
 
 
+def _engines_on_wall(model, p):
+    """Engines of the small scenes on a wall (spheres and one wall), no damping, Δt = 2e-6 s."""
+    ip2, law2 = functors(model, p)
+    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                 W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
+    O.dt = 2e-6
+
+
 def _two_sphere_pile(model, n=6):
     """A small column of spheres with off-centre contacts so that stored torques are non-trivial."""
     p = Params(mu_r=0.3, eta_r=0.3)
@@ -121,11 +130,7 @@ def _two_sphere_pile(model, n=6):
             z += 0.01 - (n - i) * w / (1e7 * 0.005)
         b = O.bodies.append(utils.sphere((2e-6 * math.sin(i), 1.5e-6 * math.cos(2 * i), z), 0.005, material=mat))
         O.bodies[b].state.angVel = (0.3 * math.cos(i), 0.2 * math.sin(3 * i), 0.05)
-    ip2, law2 = functors(model, p)
-    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
-                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
-                 W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
-    O.dt = 2e-6
+    _engines_on_wall(model, p)
 
 
 
@@ -142,11 +147,7 @@ def _pyramid(model):
     for i, c in enumerate(base + [(0, 0, r - 1e-6 + d * math.sqrt(2 / 3))]):
         b = O.bodies.append(utils.sphere(c, r, material=mat))
         O.bodies[b].state.angVel = (0.3 * math.cos(i), 0.2 * math.sin(3 * i), 0.05)
-    ip2, law2 = functors(model, p)
-    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
-                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
-                 W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
-    O.dt = 2e-6
+    _engines_on_wall(model, p)
 
 class SaveLoadAndThreads(unittest.TestCase):
     def test_save_load_resumes_same_trajectory(self):
