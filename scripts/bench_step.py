@@ -169,7 +169,10 @@ def main():
                           instructions_per_contact_over_none={v: (res[v][0] - res['none'][0]) / contacts for v in variants},
                           contacts=contacts, dt=dt, steps=STEPS, threads=O.numThreads)
         else:
+            # noise only adds time: the ratio of the fastest rounds is the other robust estimate
+            min_ratio = {v: min(res[v]) / min(res['none']) for v in variants}
             out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_spread=spread,
+                          ratio_of_minima=min_ratio,
                           loop_ms_per_step={v: 1e3 * median(ts) for v, ts in res_loop.items()}, loop_ratio_to_none=loop_ratio,
                           contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds)
         print(json.dumps(out[n], indent=1), flush=True)

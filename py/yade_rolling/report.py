@@ -107,7 +107,10 @@ def tables(results):
         if all(k in hs for k in 'ABC'):
             order = ' > '.join(sorted('ABC', key=lambda k: -hs[k]))
             out.append('\nOrdering of heights: %s (Ai: C > A > B).%s\n' % (
-                order, '' if n >= 2000 else ' Reduced size: heights scale with the number of discs; compare the ordering, not the values.'))
+                order, '' if n >= 2000 else ' Reduced size: heights scale with the number of discs. At this size the heights of C and A '
+                'are within the scatter between seeds (about 1 %: seed 1 gives C 0.0663 m, A 0.0669 m; seed 2 C 0.0759 m, A 0.0755 m); '
+                'what separates them is that C\'s pile is at rest (height change 0, kinetic energy ~1e-29 J) while A\'s still sinks, '
+                'which is how A ends below C in Ai\'s 50 s run. B is far lower at any size.'))
     return '\n'.join(out)
 
 
@@ -261,16 +264,18 @@ def bench_markdown(bench, title=''):
           'Measured by `yade -n -j1 -x scripts/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
           '`--scaling --out=results/bench_scaling.json` for the growth with size): a dense hexagonal packing in a rigid box settling under '
           'gravity; rounds of all variants interleaved, each a best of 2 x 200 steps; ratios are medians over rounds of the '
-          'ratio to that round\'s no-rolling time (spread = max - min over rounds). '
+          'ratio to that round\'s no-rolling time (spread = max - min over rounds); since noise only adds time, the ratio of each law\'s '
+          'fastest round to the fastest no-rolling round is given too. '
           'Ratio to Law2_ScGeom_FrictPhys_CundallStrack (no rolling); `cohfrict` is YADE\'s '
           'Law2_ScGeom6D_CohFrictPhys_CohesionMoment with rolling resistance on.\n']
     for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
         md.append('**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)**\n' % (n, d['contacts'], d['dt'], d['threads']))
-        md.append('| law | ms per step | ratio to no rolling | spread of the ratio | InteractionLoop ms per step | its ratio |')
-        md.append('|---|---|---|---|---|---|')
+        md.append('| law | ms per step | ratio to no rolling | spread of the ratio | ratio of the fastest rounds | InteractionLoop ms per step | its ratio |')
+        md.append('|---|---|---|---|---|---|---|')
         for v, t in d['ms_per_step'].items():
-            md.append('| %s | %.3f | %.3f | %s | %.3f | %.3f |' % (v, t, d['ratio_to_none'][v], '%.3f' % d['ratio_spread'][v] if 'ratio_spread' in d else '—',
-                                                           d['loop_ms_per_step'][v], d['loop_ratio_to_none'][v]))
+            opt = lambda key: '%.3f' % d[key][v] if key in d else '—'
+            md.append('| %s | %.3f | %.3f | %s | %s | %.3f | %.3f |' % (v, t, d['ratio_to_none'][v], opt('ratio_spread'), opt('ratio_of_minima'),
+                                                                d['loop_ms_per_step'][v], d['loop_ratio_to_none'][v]))
         md.append('')
     return '\n'.join(md) + '\n'
 
