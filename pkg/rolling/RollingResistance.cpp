@@ -227,7 +227,7 @@ void Ip2_RollingMat_RollingMat_ViscousRollingPhys::go(const shared_ptr<Material>
 
 void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_EpsdPhys&)
 {
-	parseStiffnessRule(stiffnessRule, twoD);
+	rule = parseStiffnessRule(stiffnessRule, twoD);
 	requireRange("Ip2_RollingMat_RollingMat_EpsdPhys", "stiffnessFactor", stiffnessFactor, 0, inf, true);
 	requireRange("Ip2_RollingMat_RollingMat_EpsdPhys", "rollingStiffness", rollingStiffness, 0, inf);
 	if (stiffnessRule == "given" && !(rollingStiffness > 0))
@@ -242,7 +242,7 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::go(const shared_ptr<Material>& a, const
 	auto        phys = makePhys<EpsdPhys>(*a, *b, *I);
 	if (!phys) return;
 	phys->kr         = kr::rollingStiffness<Real>(
-                parseStiffnessRule(stiffnessRule, twoD), phys->kn, phys->ks, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
+                rule, phys->kn, phys->ks, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
 	phys->rollingDamping     = math::min(m1.rollingDamping, m2.rollingDamping);
 	phys->plasticDamping     = math::min(m1.plasticDamping, m2.plasticDamping);
 	phys->dampingCoefficient = kr::rollingDampingCoefficient<Real>(phys->rollingDamping, phys->rollingInertia, phys->kr);
@@ -423,18 +423,19 @@ template <bool Options> bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(shared_ptr<IGeom>
 	auto&   phys = static_cast<EpsdPhys&>(*ip);
 	Contact c;
 	if (!linearContact<Options>(geom, phys, I, c)) return false;
+	const bool energy = Options && scene->trackEnergy;
+	Vector3r   lastDamping; // last step's dashpot torque: what was applied minus its spring part (energy only)
+	if (energy) lastDamping = phys.rollingTorque - phys.springTorque;
 	const Real cap  = phys.rollingFriction * phys.rollingRadius * c.fn;
 	const auto step = kr::epsdUpdate<Real, Options>(
 	        phys.springTorque, geom.normal, c.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
-	if (Options && scene->trackEnergy) {
-		addRollingDissipation(step.plasticWork + lastStepWork(phys.dampingTorque, phys.omegaPrev, c.rel.omegaRolling));
+	if (energy) {
+		addRollingDissipation(step.plasticWork + lastStepWork(lastDamping, phys.omegaPrev, c.rel.omegaRolling));
 		scene->energy->add(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
-	if (Options) {
-		phys.dampingTorque = step.dampingTorque;
-		addTorquePair(phys, c, phys.springTorque + step.dampingTorque);
-	} else
+	if (Options) addTorquePair(phys, c, phys.springTorque + step.dampingTorque);
+	else
 		addTorquePair(phys, c, phys.springTorque);
 	finish<Options>(I, phys, geom, c);
 	return true;

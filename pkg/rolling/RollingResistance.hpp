@@ -85,12 +85,11 @@ REGISTER_SERIALIZABLE(ViscousRollingPhys);
 class EpsdPhys : public RollingPhys {
 public:
 	virtual ~EpsdPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(EpsdPhys,RollingPhys,"Interaction physics of the type C (elastic-plastic spring-dashpot, EPSD) rolling resistance, see :yref:`Law2_ScGeom_EpsdPhys_Epsd`. The spring torque is stored per contact and reset when the contact is created.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(EpsdPhys,RollingPhys,"Interaction physics of the type C (elastic-plastic spring-dashpot, EPSD) rolling resistance, see :yref:`Law2_ScGeom_EpsdPhys_Epsd`. The spring torque is stored per contact and reset when the contact is created. The dashpot torque of the last step is :yref:`RollingPhys::rollingTorque` minus :yref:`springTorque<EpsdPhys.springTorque>`.",
 		((Vector3r,springTorque,Vector3r::Zero(),,"Stored elastic rolling torque $M^k$ acting on particle 1, kept in the tangent plane [N m]."))
 		((Real,dampingCoefficient,0,,"Rolling dashpot coefficient $C_r=\\eta_r 2\\sqrt{I_rk_r}$ [N m s/rad]."))
 		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation."))
 		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
-		((Vector3r,dampingTorque,Vector3r::Zero(),(Attr::readonly),"Dashpot torque $M^d$ on particle 1 at the last step [N m]."))
 		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
 		,
 		createIndex();
@@ -170,6 +169,9 @@ public:
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ViscousRollingPhys);
 
 class Ip2_RollingMat_RollingMat_EpsdPhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+	// stiffnessRule and twoD, parsed once when they are set
+	rolling::kernel::StiffnessRule rule = rolling::kernel::StiffnessRule::Aigner3D;
+
 public:
 	void postLoad(Ip2_RollingMat_RollingMat_EpsdPhys&);
 	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
