@@ -39,9 +39,13 @@ void B(benchmark::State& st, RollingSpeed def)
 	Contacts c(N);
 	for (auto _ : st)
 		for (size_t i = 0; i < N; ++i) {
-			auto         k = splitRelativeRotation<double>(c.w[i], c.n[i]);
-			const double s = rollingSpeed<double>(def, k.omegaRolling, 0.0025, c.w1[i], 0.005, c.w2[i], 0.005, c.n[i]);
-			benchmark::DoNotOptimize(viscousTorque<double>(k.omegaRolling, 0.3, 0.0025, 0.01, s, thr));
+			auto k = splitRelativeRotation<double>(c.w[i], c.n[i]);
+			if (def == RollingSpeed::Objective) // as the law does: |omega_t| cancels
+				benchmark::DoNotOptimize(viscousTorqueObjective<double>(k.omegaRolling, 0.3, 0.0025, 0.01, thr));
+			else {
+				const double s = rollingSpeed<double>(def, k.omegaRolling, 0.0025, c.w1[i], 0.005, c.w2[i], 0.005, c.n[i]);
+				benchmark::DoNotOptimize(viscousTorque<double>(k.omegaRolling, 0.3, 0.0025, 0.01, s, thr));
+			}
 		}
 	st.SetItemsProcessed(st.iterations() * N);
 }
@@ -53,6 +57,7 @@ void C(benchmark::State& st, double damping, bool twist)
 			auto k    = splitRelativeRotation<double>(c.w[i], c.n[i]);
 			auto step = epsdUpdate<double>(c.Mk[i], c.n[i], k.omegaRolling, kr, cap, damping, 0.0, dt);
 			benchmark::DoNotOptimize(step);
+			if (damping != 0) benchmark::DoNotOptimize(Eigen::Vector3d(c.Mk[i] + step.dashpot * k.omegaRolling)); // the applied torque, as the law
 			if (twist) benchmark::DoNotOptimize(twistUpdate<double>(c.Mt[i], k.twistRate, kr, cap, damping, dt));
 		}
 	st.SetItemsProcessed(st.iterations() * N);

@@ -39,7 +39,8 @@ def positions(n, seed=1):
 
 def build(variant, pts, width):
     O.reset()
-    p = Params(mu_r=0.2, eta_r=0.0 if variant in ('C-nodashpot', 'C-bare') else 0.3, twisting=(variant == 'C-twist'), mu_tw=0.1)
+    p = Params(mu_r=0.2, eta_r=0.0 if variant in ('C-nodashpot', 'C-bare') else 0.3, twisting=(variant == 'C-twist'), mu_tw=0.1,
+               limiter=(variant == 'A-limiter'))
     model = variant.split('-')[0]
     if model == 'cohfrict':
         mat = O.materials.append(W.CohFrictMat(young=p.young, poisson=p.poisson, frictionAngle=math.atan(p.mu_s), density=p.density,

@@ -108,10 +108,18 @@ namespace rolling { namespace kernel {
 		return (-murv * Rr * fn * speed / w) * omegaT;
 	}
 
+	// The same with the objective speed R_r|omega_t|, whose |omega_t| cancels: M = -mu_rv R_r^2 f_n omega_t,
+	// no square root. The guard compares squares (equal to |omega_t| > threshold unless |omega_t|^2 underflows).
+	template <class S> inline Vec3<S> viscousTorqueObjective(const Vec3<S>& omegaT, S murv, S Rr, S fn, S omegaThreshold)
+	{
+		if (!(omegaT.squaredNorm() > omegaThreshold * omegaThreshold)) return Vec3<S>::Zero();
+		return (-murv * Rr * Rr * fn) * omegaT;
+	}
+
 	// ---------------------------------------------------------------------------------------------
 	// Type C: elastic-plastic spring-dashpot. springTorque (M^k) is the per-contact history.
 	template <class S> struct EpsdStep {
-		Vec3<S> dampingTorque;   // M^d
+		S       dashpot;         // M^d = dashpot * omega_t: -C_r below the cap, -f C_r at it [N m s/rad]
 		bool    fullyMobilised;  // |M^k| reached the cap this step
 		S       plasticWork;     // energy dissipated by the radial return this step [J]
 	};
@@ -126,13 +134,13 @@ namespace rolling { namespace kernel {
 		if (newMag2 > 0) v *= std::sqrt(mag2 / newMag2);
 	}
 
-	// Dashpot = false compiles the dashpot out (a benchmark reference for what the dashpot costs when off).
+	// Dashpot = false compiles the dashpot out (the law runs that copy for contacts with C_r = 0).
 	template <class S, bool Dashpot = true>
 	inline EpsdStep<S> epsdUpdate(Vec3<S>& springTorque, const Vec3<S>& n, const Vec3<S>& omegaT, S kr, S capTorque, S Cr, S f, S dt)
 	{
 		reprojectToTangentPlane(springTorque, n);
 		springTorque -= (kr * dt) * omegaT;
-		EpsdStep<S> out { Vec3<S>::Zero(), false, 0 };
+		EpsdStep<S> out { 0, false, 0 };
 		const S     m2 = springTorque.squaredNorm();
 		if (m2 >= capTorque * capTorque) {
 			out.fullyMobilised = true;
@@ -143,7 +151,8 @@ namespace rolling { namespace kernel {
 				springTorque *= capTorque / m;
 			}
 		}
-		if (Dashpot && Cr != 0) out.dampingTorque = (out.fullyMobilised ? -f * Cr : -Cr) * omegaT;
+		// a coefficient, not a torque vector: the caller adds dashpot * omega_t straight to the spring torque
+		if (Dashpot) out.dashpot = out.fullyMobilised ? -f * Cr : -Cr;
 		return out;
 	}
 

@@ -120,9 +120,16 @@ void Ip2_RollingMat_RollingMat_RollingPhys::postLoad(Ip2_RollingMat_RollingMat_R
 	requireRange("Ip2_RollingMat_RollingMat_*", "twistStiffnessFactor", twistStiffnessFactor, 0, inf, true);
 }
 
-void Ip2_RollingMat_RollingMat_RollingPhys::go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>& I)
+// Called for every contact at every step: nothing but the test, so that an existing contact costs
+// a few instructions (creating the phys has a stack frame of its own).
+void Ip2_RollingMat_RollingMat_RollingPhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
 {
-	putAside(*I,
+	if (!I->phys) createPhys(static_cast<const RollingMat&>(*a), static_cast<const RollingMat&>(*b), *I);
+}
+
+void Ip2_RollingMat_RollingMat_RollingPhys::createPhys(const RollingMat&, const RollingMat&, Interaction& I) const
+{
+	putAside(I,
 	         "Ip2_RollingMat_RollingMat_RollingPhys is a base class: use Ip2_RollingMat_RollingMat_ConstantTorquePhys (A), _ViscousRollingPhys (B), "
 	         "_EpsdPhys (C) or _ParticleTorquePhys (D).");
 }
@@ -201,28 +208,26 @@ std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys,
 	return std::string();
 }
 
-template <class PhysT> shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makePhys(const Material& a, const Material& b, Interaction& I) const
+template <class PhysT> shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makePhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
 {
 	auto              phys  = shared_ptr<PhysT>(new PhysT);
-	const std::string error = fillCommon(*phys, static_cast<const RollingMat&>(a), static_cast<const RollingMat&>(b), I);
+	const std::string error = fillCommon(*phys, m1, m2, I);
 	if (error.empty()) return phys;
 	putAside(I, error);
 	return nullptr;
 }
 
-void Ip2_RollingMat_RollingMat_ConstantTorquePhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
+void Ip2_RollingMat_RollingMat_ConstantTorquePhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
 {
-	if (I->phys) return;
-	if (auto phys = makePhys<ConstantTorquePhys>(*a, *b, *I)) I->phys = phys;
+	if (auto phys = makePhys<ConstantTorquePhys>(m1, m2, I)) I.phys = phys;
 }
 
-void Ip2_RollingMat_RollingMat_ViscousRollingPhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
+void Ip2_RollingMat_RollingMat_ViscousRollingPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
 {
-	if (I->phys) return;
-	auto phys                    = makePhys<ViscousRollingPhys>(*a, *b, *I);
+	auto phys = makePhys<ViscousRollingPhys>(m1, m2, I);
 	if (!phys) return;
-	phys->viscousRollingFriction = math::min(static_cast<const RollingMat&>(*a).viscousRollingFriction, static_cast<const RollingMat&>(*b).viscousRollingFriction);
-	I->phys                      = phys;
+	phys->viscousRollingFriction = math::min(m1.viscousRollingFriction, m2.viscousRollingFriction);
+	I.phys                       = phys;
 }
 
 void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_EpsdPhys&)
@@ -234,25 +239,20 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_Epsd
 		throw std::invalid_argument("Ip2_RollingMat_RollingMat_EpsdPhys.rollingStiffness must be > 0 [N m/rad] with stiffnessRule='given'.");
 }
 
-void Ip2_RollingMat_RollingMat_EpsdPhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
+void Ip2_RollingMat_RollingMat_EpsdPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
 {
-	if (I->phys) return;
-	const auto& m1   = static_cast<const RollingMat&>(*a);
-	const auto& m2   = static_cast<const RollingMat&>(*b);
-	auto        phys = makePhys<EpsdPhys>(*a, *b, *I);
+	auto phys = makePhys<EpsdPhys>(m1, m2, I);
 	if (!phys) return;
-	phys->kr         = kr::rollingStiffness<Real>(
-                rule, phys->kn, phys->ks, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
+	phys->kr = kr::rollingStiffness<Real>(rule, phys->kn, phys->ks, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
 	phys->rollingDamping     = math::min(m1.rollingDamping, m2.rollingDamping);
 	phys->plasticDamping     = math::min(m1.plasticDamping, m2.plasticDamping);
 	phys->dampingCoefficient = kr::rollingDampingCoefficient<Real>(phys->rollingDamping, phys->rollingInertia, phys->kr);
-	I->phys                  = phys;
+	I.phys                   = phys;
 }
 
-void Ip2_RollingMat_RollingMat_ParticleTorquePhys::go(const shared_ptr<Material>& a, const shared_ptr<Material>& b, const shared_ptr<Interaction>& I)
+void Ip2_RollingMat_RollingMat_ParticleTorquePhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
 {
-	if (I->phys) return;
-	if (auto phys = makePhys<ParticleTorquePhys>(*a, *b, *I)) I->phys = phys;
+	if (auto phys = makePhys<ParticleTorquePhys>(m1, m2, I)) I.phys = phys;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -317,7 +317,6 @@ template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolli
 		c.torque1           = (geom.contactPoint - c.s1->se3.position).cross(c.force);
 		c.torque2           = -(geom.contactPoint - pos2).cross(c.force);
 	}
-	c.rel = kr::splitRelativeRotation<Real>(c.s1->angVel - c.s2->angVel, geom.normal);
 
 	if (Options && phys.normalDampingCoefficient > 0) {
 		// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n.
@@ -329,6 +328,11 @@ template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolli
 		if (scene->trackEnergy) scene->energy->add(-fd * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
 	}
 	return true;
+}
+
+ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::splitRelativeRotation(const ScGeom& geom, Contact& c)
+{
+	c.rel = kr::splitRelativeRotation<Real>(c.s1->angVel - c.s2->angVel, geom.normal);
 }
 
 ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1)
@@ -379,6 +383,7 @@ template <bool Options> bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goIm
 	auto&   phys = static_cast<ConstantTorquePhys&>(*ip);
 	Contact c;
 	if (!linearContact<Options>(geom, phys, I, c)) return false;
+	splitRelativeRotation(geom, c);
 	const Vector3r M = kr::constantTorque<Real>(
 	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
 	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
@@ -387,7 +392,10 @@ template <bool Options> bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goIm
 	return true;
 }
 
-bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goImpl<true>(ig, ip, I); }
+bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return (limitToStep || optionsOn(static_cast<const RollingPhys&>(*ip))) ? goImpl<true>(ig, ip, I) : goImpl<false>(ig, ip, I);
+}
 
 bool Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
@@ -401,70 +409,94 @@ void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_Viscous
 	speedDef = parseRollingSpeed(rollingSpeed);
 }
 
-bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <bool Options> bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ViscousRollingPhys&>(*ip);
 	Contact c;
-	if (!linearContact<true>(geom, phys, I, c)) return false;
-	const Real speed = kr::rollingSpeed<Real>(
-	        speedDef, c.rel.omegaRolling, phys.rollingRadius, c.s1->angVel, phys.radius1, c.s2->angVel, phys.radius2, geom.normal);
-	const Vector3r M = kr::viscousTorque<Real>(c.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, c.fn, speed, omegaThreshold);
-	if (scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
+	if (!linearContact<Options>(geom, phys, I, c)) return false;
+	splitRelativeRotation(geom, c);
+	Vector3r M;
+	if (speedDef == kr::RollingSpeed::Objective)
+		M = kr::viscousTorqueObjective<Real>(c.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, c.fn, omegaThreshold);
+	else {
+		const Real speed = kr::rollingSpeed<Real>(
+		        speedDef, c.rel.omegaRolling, phys.rollingRadius, c.s1->angVel, phys.radius1, c.s2->angVel, phys.radius2, geom.normal);
+		M = kr::viscousTorque<Real>(c.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, c.fn, speed, omegaThreshold);
+	}
+	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
 	addTorquePair(phys, c, M);
-	finish<true>(I, phys, geom, c);
+	finish<Options>(I, phys, geom, c);
 	return true;
 }
 
+bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return optionsOn(static_cast<const RollingPhys&>(*ip)) ? goImpl<true>(ig, ip, I) : goImpl<false>(ig, ip, I);
+}
+
 // Type C ------------------------------------------------------------------------------------------
-template <bool Options> bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <bool Options, bool Dashpot> bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<EpsdPhys&>(*ip);
 	Contact c;
 	if (!linearContact<Options>(geom, phys, I, c)) return false;
+	splitRelativeRotation(geom, c);
 	const bool energy = Options && scene->trackEnergy;
 	Vector3r   lastDamping; // last step's dashpot torque: what was applied minus its spring part (energy only)
 	if (energy) lastDamping = phys.rollingTorque - phys.springTorque;
 	const Real cap  = phys.rollingFriction * phys.rollingRadius * c.fn;
-	const auto step = kr::epsdUpdate<Real, Options>(
+	const auto step = kr::epsdUpdate<Real, Dashpot>(
 	        phys.springTorque, geom.normal, c.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
 	if (energy) {
 		addRollingDissipation(step.plasticWork + lastStepWork(lastDamping, phys.omegaPrev, c.rel.omegaRolling));
 		scene->energy->add(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
-	if (Options) addTorquePair(phys, c, phys.springTorque + step.dampingTorque);
+	if (Dashpot) addTorquePair(phys, c, phys.springTorque + step.dashpot * c.rel.omegaRolling);
 	else
 		addTorquePair(phys, c, phys.springTorque);
 	finish<Options>(I, phys, geom, c);
 	return true;
 }
 
-bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goImpl<true>(ig, ip, I); }
+bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	const auto& phys = static_cast<const EpsdPhys&>(*ip);
+	if (optionsOn(phys)) return goImpl<true, true>(ig, ip, I); // the dashpot tested per contact inside
+	return phys.dampingCoefficient != 0 ? goImpl<false, true>(ig, ip, I) : goImpl<false, false>(ig, ip, I);
+}
 
-bool Law2_ScGeom_EpsdPhys_EpsdBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goImpl<false>(ig, ip, I); }
+bool Law2_ScGeom_EpsdPhys_EpsdBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goImpl<false, false>(ig, ip, I); }
 
 // Type D ------------------------------------------------------------------------------------------
-bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <bool Options> bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ParticleTorquePhys&>(*ip);
 	Contact c;
-	if (!linearContact<true>(geom, phys, I, c)) return false;
+	if (!linearContact<Options>(geom, phys, I, c)) return false;
+	// no relative rolling here: each sphere's own spin; the relative twist only if twisting is on
+	if (Options && phys.ktw > 0) c.rel.twistRate = (c.s1->angVel - c.s2->angVel).dot(geom.normal);
 	const Real k = phys.rollingFriction * c.fn;
 	// each sphere's torque from its own angular velocity and its own radius; no reaction
 	const Vector3r M1 = phys.radius1 > 0 ? kr::particleTorque<Real>(c.s1->angVel, geom.normal, k * phys.radius1, omegaThreshold) : Vector3r::Zero();
 	const Vector3r M2 = phys.radius2 > 0 ? kr::particleTorque<Real>(c.s2->angVel, geom.normal, k * phys.radius2, omegaThreshold) : Vector3r::Zero();
-	if (scene->trackEnergy)
+	if (Options && scene->trackEnergy)
 		addRollingDissipation(
 		        lastStepWork(phys.rollingTorque, phys.omegaPrev, c.s1->angVel) + lastStepWork(phys.torque2, phys.omega2Prev, c.s2->angVel));
 	phys.rollingTorque = M1;
 	phys.torque2       = M2;
 	c.torque1 += M1;
 	c.torque2 += M2;
-	finish<true>(I, phys, geom, c);
+	finish<Options>(I, phys, geom, c);
 	return true;
+}
+
+bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return optionsOn(static_cast<const RollingPhys&>(*ip)) ? goImpl<true>(ig, ip, I) : goImpl<false>(ig, ip, I);
 }
 
 } // namespace yade

@@ -135,13 +135,15 @@ protected:
 	// the common part of the phys; an error message if the contact cannot be used, else empty
 	std::string fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
 	// a new phys of the class's type with the common part filled in; null after an input error
-	template <class PhysT> shared_ptr<PhysT> makePhys(const Material& a, const Material& b, Interaction& I) const;
+	template <class PhysT> shared_ptr<PhysT> makePhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const;
+	// the phys of a new contact, once per contact (the base class refuses: it is not usable by itself)
+	virtual void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const;
 	// a contact that cannot be used: no force on it, the error raised from the next step (RollingInputError)
 	void putAside(Interaction& I, const std::string& message) const;
 
 public:
 	void postLoad(Ip2_RollingMat_RollingMat_RollingPhys&);
-	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
+	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) final;
 	FUNCTOR2D(RollingMat,RollingMat);
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_RollingPhys,IPhysFunctor,"Base of the yade-rolling Ip2 functors; not usable by itself (use one of Ip2_RollingMat_RollingMat_ConstantTorquePhys, _ViscousRollingPhys, _EpsdPhys, _ParticleTorquePhys). Normal and shear stiffness and friction as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` (harmonic average of $E_iR_i$, of $E_i\\nu_iR_i$, minimum friction angle).",
 		((bool,twisting,false,,"Add the optional twisting resistance (3D; not part of [Ai2011]_): elastic-plastic spring about the normal with $k_{tw}$ = :yref:`twistStiffnessFactor<Ip2_RollingMat_RollingMat_RollingPhys.twistStiffnessFactor>` $k_sR_r^2$, cap $\\mu_{tw}R_rf_n$ and damping ratio :yref:`RollingMat::twistingDamping`. Off by default: a sphere spinning about the contact normal is then not slowed at all."))
@@ -151,8 +153,9 @@ public:
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_RollingPhys);
 
 class Ip2_RollingMat_RollingMat_ConstantTorquePhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+	void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
+
 public:
-	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
 	FUNCTOR2D(RollingMat,RollingMat);
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ConstantTorquePhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create a :yref:`ConstantTorquePhys` (type A) from two :yref:`RollingMat`.",
 	);
@@ -160,8 +163,9 @@ public:
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ConstantTorquePhys);
 
 class Ip2_RollingMat_RollingMat_ViscousRollingPhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+	void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
+
 public:
-	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
 	FUNCTOR2D(RollingMat,RollingMat);
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ViscousRollingPhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create a :yref:`ViscousRollingPhys` (type B) from two :yref:`RollingMat`.",
 	);
@@ -172,9 +176,10 @@ class Ip2_RollingMat_RollingMat_EpsdPhys : public Ip2_RollingMat_RollingMat_Roll
 	// stiffnessRule and twoD, parsed once when they are set
 	rolling::kernel::StiffnessRule rule = rolling::kernel::StiffnessRule::Aigner3D;
 
+	void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
+
 public:
 	void postLoad(Ip2_RollingMat_RollingMat_EpsdPhys&);
-	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
 	FUNCTOR2D(RollingMat,RollingMat);
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_EpsdPhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create an :yref:`EpsdPhys` (type C) from two :yref:`RollingMat`: rolling stiffness by :yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>`, rolling inertia by the series formula, dashpot $C_r=\\eta_r2\\sqrt{I_rk_r}$.",
 		((bool,twoD,false,Attr::triggerPostLoad,"The scene is 2D (discs): selects the 2D rule of [Ai2011]_ when :yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>` is ``'auto'``."))
@@ -186,8 +191,9 @@ public:
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_EpsdPhys);
 
 class Ip2_RollingMat_RollingMat_ParticleTorquePhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+	void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
+
 public:
-	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) override;
 	FUNCTOR2D(RollingMat,RollingMat);
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ParticleTorquePhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create a :yref:`ParticleTorquePhys` (type D) from two :yref:`RollingMat`.",
 	);
@@ -205,14 +211,20 @@ protected:
 		State*                                   s1;
 		State*                                   s2;
 		Real                                     fn;      // |F_n| >= 0 [N]
-		rolling::kernel::ContactKinematics<Real> rel;     // rolling part and twist rate of omega_1 - omega_2
+		rolling::kernel::ContactKinematics<Real> rel;     // rolling part and twist rate of omega_1 - omega_2 (D: twist rate only)
 		Vector3r                                 force;   // force on particle 1 (particle 2: the opposite) [N]
 		Vector3r                                 torque1; // torques on particles 1 and 2 [N m]
 		Vector3r                                 torque2;
 	};
-	// Normal and shear forces of the linear law, optional normal dashpot, kinematics; false: the contact is gone.
-	// Options = false compiles every optional effect out (the *Bare benchmark references).
+	// Normal and shear forces of the linear law, optional normal dashpot, bodies' states; false: the contact is gone.
+	// Options = false compiles every optional effect out: run when none is on (optionsOn), and by the *Bare references.
 	template <bool Options> bool linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c);
+	// Whether an optional effect of the base is on for this contact (energy tracing, normal dashpot, twisting).
+	// Each law has a copy compiled without them (goImpl<false>) that runs when none is: an effect
+	// switched off then costs this one test per contact, not a test at every place it acts.
+	bool optionsOn(const RollingPhys& phys) const { return scene->trackEnergy || phys.normalDampingCoefficient > 0 || phys.ktw > 0; }
+	// Rolling part and twist rate of omega_1 - omega_2 into c.rel (types A, B, C; D uses each sphere's own spin).
+	static void splitRelativeRotation(const ScGeom& geom, Contact& c);
 	// Optional twisting (when phys.ktw > 0), then force and torques applied to both particles.
 	template <bool Options> void finish(const Interaction* I, RollingPhys& phys, const ScGeom& geom, Contact& c);
 	// Rolling torque on 1, its reaction on 2 (types A, B, C).
@@ -252,6 +264,7 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorque);
 
 class Law2_ScGeom_ViscousRollingPhys_ViscousRolling : public Law2_ScGeom_RollingPhys_Rolling {
 	rolling::kernel::RollingSpeed speedDef = rolling::kernel::RollingSpeed::Objective;
+	template <bool Options> bool  goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	void postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&);
@@ -265,7 +278,7 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ViscousRollingPhys_ViscousRolling);
 
 class Law2_ScGeom_EpsdPhys_Epsd : public Law2_ScGeom_RollingPhys_Rolling {
 protected:
-	template <bool Options> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	template <bool Options, bool Dashpot> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
@@ -296,6 +309,8 @@ public:
 REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_EpsdBare);
 
 class Law2_ScGeom_ParticleTorquePhys_ParticleTorque : public Law2_ScGeom_RollingPhys_Rolling {
+	template <bool Options> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,ParticleTorquePhys);

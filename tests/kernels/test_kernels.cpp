@@ -92,6 +92,21 @@ TEST(TypeB, LinearInOmegaAndSmoothThroughZero)
 	EXPECT_NEAR(M2.x(), 0.5 * M1.x(), 1e-20);
 }
 
+TEST(TypeB, ObjectiveShortcutEqualsTheGeneralForm)
+{
+	// the law uses the square-root-free form for the default speed; it must be the same torque
+	const double murv = 0.3, Rr = 0.005, fn = 0.01, thr = 1e-12;
+	for (const V& w : { V(2, 0, 0), V(-1e-3, 4e-4, 0), V(3e2, -7e1, 0) }) {
+		const V general  = viscousTorque<double>(w, murv, Rr, fn, rollingSpeed<double>(RollingSpeed::Objective, w, Rr, V::Zero(), 0, V::Zero(), 0, ez), thr);
+		const V shortcut = viscousTorqueObjective<double>(w, murv, Rr, fn, thr);
+		EXPECT_LE((shortcut - general).norm(), 4e-16 * general.norm());
+	}
+	// the zero-velocity guard at the same place: just above it a torque, at it none
+	EXPECT_GT(viscousTorqueObjective<double>(V(1.01e-12, 0, 0), murv, Rr, fn, thr).norm(), 0.0);
+	EXPECT_EQ(viscousTorqueObjective<double>(V(1e-12, 0, 0), murv, Rr, fn, thr).norm(), 0.0);
+	EXPECT_EQ(viscousTorque<double>(V(1e-12, 0, 0), murv, Rr, fn, Rr * 1e-12, thr).norm(), 0.0);
+}
+
 TEST(TypeB, SpeedDefinitionsAgreeAgainstAWall)
 {
 	const double r = 0.005;
@@ -113,7 +128,7 @@ TEST(TypeC, ElasticIncrementAndDashpotBelowCap)
 	const auto   step = epsdUpdate<double>(Mk, ez, w, kr, cap, Cr, 0.0, dt);
 	EXPECT_NEAR(Mk.x(), -kr * dt, 1e-18);
 	EXPECT_FALSE(step.fullyMobilised);
-	EXPECT_NEAR(step.dampingTorque.x(), -Cr, 1e-18);
+	EXPECT_NEAR((step.dashpot * w).x(), -Cr, 1e-18);
 	EXPECT_EQ(step.plasticWork, 0.0);
 }
 
@@ -139,7 +154,7 @@ TEST(TypeC, FSwitchAtFullMobilisation)
 		V          Mk   = V(-cap, 0, 0);
 		const auto step = epsdUpdate<double>(Mk, ez, w, kr, cap, Cr, f, dt);
 		EXPECT_TRUE(step.fullyMobilised);
-		EXPECT_NEAR(step.dampingTorque.x(), -f * Cr * 5, 1e-14) << "f=" << f;
+		EXPECT_NEAR((step.dashpot * w).x(), -f * Cr * 5, 1e-14) << "f=" << f;
 	}
 }
 
