@@ -5,7 +5,7 @@
 #   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-twist C-energy D cohfrict;
 #     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off)
 #   --instructions: count instructions per step instead of timing (repeatable on a noisy machine); run
-#     under callgrind, see scripts/bench_instructions.sh
+#     under callgrind, see scripts/bench_instructions.sh (--cache there: simulated cache misses too)
 import json
 import math
 import os
@@ -25,6 +25,7 @@ N = int(opt.get('n', 10000))
 STEPS = int(opt.get('steps', 200))
 REPEATS = int(opt.get('repeats', 2))
 OUT = opt.get('out', 'results/bench_step.json')
+CACHE_MODEL = opt.get('cache-model', '')   # the cache callgrind simulated (bench_instructions.sh --cache)
 R = 0.005
 
 
@@ -79,10 +80,11 @@ def settle(pts, width, steps):
     return [(b.state.pos[0], b.state.pos[1], b.state.pos[2], b.shape.radius) for b in O.bodies if isinstance(b.shape, W.Sphere)]
 
 
-def count_instructions(steps):
-    """Instructions executed by `steps` steps (all engines), from callgrind: counters zeroed, the
-    steps run, counters dumped and read back. Needs valgrind's callgrind with
-    --collect-atstart=no --toggle-collect=*moveToNextTimeStep* (scripts/bench_instructions.sh)."""
+def callgrind_counts(steps):
+    """Callgrind's counts for `steps` steps (all engines) as {event: count}: Ir (instructions), and
+    with --cache-sim=yes the simulated cache misses too; counters zeroed, the steps run, counters
+    dumped and read back. Needs valgrind's callgrind with --collect-atstart=no
+    --toggle-collect=*moveToNextTimeStep* (scripts/bench_instructions.sh)."""
     import glob
     import subprocess
     pid = str(os.getpid())
@@ -95,10 +97,13 @@ def count_instructions(steps):
         if new:
             break
         time.sleep(0.1)
+    events = None
     with open(new.pop()) as f:
         for line in f:
-            if line.startswith('summary:'):
-                return int(line.split()[1])
+            if line.startswith('events:'):
+                events = line.split()[1:]
+            elif line.startswith('summary:'):
+                return dict(zip(events, (int(x) for x in line.split()[1:])))
     raise RuntimeError('no summary line in the callgrind dump')
 
 
@@ -107,8 +112,8 @@ def time_variant(variant, pts, width, dt):
     O.dt = dt
     O.run(20, True)      # contacts created, caches warm
     if 'instructions' in opt:
-        n = count_instructions(STEPS)
-        return n / STEPS, n / STEPS, O.interactions.countReal()
+        counts = callgrind_counts(STEPS)
+        return counts['Ir'] / STEPS, counts, O.interactions.countReal()
     O.timingEnabled = True
     loop = [e for e in O.engines if isinstance(e, W.InteractionLoop)][0]
     samples, loops = [], []
@@ -163,13 +168,23 @@ def main():
             xs = sorted(xs)
             return xs[len(xs) // 2] if len(xs) % 2 else 0.5 * (xs[len(xs) // 2 - 1] + xs[len(xs) // 2])
         ratio = {v: median([a / b for a, b in zip(res[v], res['none'])]) for v in variants}
-        loop_ratio = {v: median([a / b for a, b in zip(res_loop[v], res_loop['none'])]) for v in variants}
         spread = {v: max(a / b for a, b in zip(res[v], res['none'])) - min(a / b for a, b in zip(res[v], res['none'])) for v in variants}
         if instr:
             out[n] = dict(instructions_per_step={v: res[v][0] for v in variants}, ratio_to_none=ratio,
                           instructions_per_contact_over_none={v: (res[v][0] - res['none'][0]) / contacts for v in variants},
                           contacts=contacts, dt=dt, steps=STEPS, threads=O.numThreads)
+            if 'D1mr' in res_loop['none'][0]:   # --cache-sim=yes: memory traffic, which instructions leave out
+                def per_step(v, keys):
+                    return sum(res_loop[v][0][k] for k in keys) / STEPS
+                l1 = {v: per_step(v, ('I1mr', 'D1mr', 'D1mw')) for v in variants}
+                ll = {v: per_step(v, ('ILmr', 'DLmr', 'DLmw')) for v in variants}
+                # callgrind's usual cycle estimate: an L1 miss costs 10 instructions' time, a last-level miss 100
+                cycles = {v: res[v][0] + 10 * l1[v] + 100 * ll[v] for v in variants}
+                out[n].update(cache_model=CACHE_MODEL, l1_misses_per_step=l1, ll_misses_per_step=ll,
+                              ll_misses_per_contact_over_none={v: (ll[v] - ll['none']) / contacts for v in variants},
+                              cycle_estimate_per_step=cycles, cycle_estimate_ratio_to_none={v: cycles[v] / cycles['none'] for v in variants})
         else:
+            loop_ratio = {v: median([a / b for a, b in zip(res_loop[v], res_loop['none'])]) for v in variants}
             # noise only adds time: the ratio of the fastest rounds is the other robust estimate
             min_ratio = {v: min(res[v]) / min(res['none']) for v in variants}
             out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_spread=spread,

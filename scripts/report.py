@@ -44,6 +44,9 @@ for name, title in (('bench_step.json', ', 1 thread'), ('bench_step_2threads.jso
 instructions = os.path.join(args.out, 'bench_instructions.json')
 if os.path.exists(instructions):   # written by scripts/bench_instructions.sh
     extra_md += report.instructions_markdown(json.load(open(instructions)))
+cache = os.path.join(args.out, 'bench_cache.json')
+if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
+    extra_md += report.cache_markdown(json.load(open(cache)))
 report.write(results, args.out, extra_md, extra_figs)
 report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))
 os._exit(0)

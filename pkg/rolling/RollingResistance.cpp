@@ -153,7 +153,7 @@ void Ip2_RollingMat_RollingMat_RollingPhys::putAside(Interaction& I, const std::
 	RollingInputError::schedule(scene, message);
 }
 
-std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
+template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
 {
 	const ScGeom* geom = dynamic_cast<const ScGeom*>(I.geom.get());
 	if (!geom)
@@ -342,7 +342,7 @@ ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(Rollin
 	c.torque2 -= torqueOn1;
 }
 
-template <bool Options> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, RollingPhys& phys, const ScGeom& geom, Contact& c)
+template <bool Options, class PhysT> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c)
 {
 	if (Options && phys.ktw > 0) {
 		const Real cap  = phys.twistingFriction * phys.rollingRadius * c.fn;

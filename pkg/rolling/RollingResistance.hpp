@@ -36,22 +36,18 @@ public:
 };
 REGISTER_SERIALIZABLE(RollingMat);
 
-// Attributes are declared hot-first (those every step reads or writes), so that they share cache lines.
+// Only what every law reads or writes at every step is declared here; the attributes that few steps
+// touch (radii, rolling inertia, twisting, energy bookkeeping) are listed by each phys class after its
+// own, so that the attributes a step reads share cache lines (measured with callgrind's cache model:
+// the type C phys touched two cache lines more than FrictPhys per contact and step, now one).
 class RollingPhys : public RotStiffFrictPhys {
 public:
 	virtual ~RollingPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingPhys,RotStiffFrictPhys,"Common part of the yade-rolling interaction physics: :yref:`FrictPhys` (normal and shear as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`) plus the rolling geometry. :yref:`RotStiffFrictPhys::kr` is the rolling stiffness (zero for types without a spring), :yref:`RotStiffFrictPhys::ktw` the twisting stiffness (zero: twisting off).",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingPhys,RotStiffFrictPhys,"Common part of the yade-rolling interaction physics: :yref:`FrictPhys` (normal and shear as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`) plus the rolling geometry. :yref:`RotStiffFrictPhys::kr` is the rolling stiffness (zero for types without a spring), :yref:`RotStiffFrictPhys::ktw` the twisting stiffness (zero: twisting off). Every class derived from it also has ``radius1``, ``radius2``, ``rollingInertia``, ``twistingFriction``, ``twistDampingCoefficient``, ``twistTorque`` and ``omegaPrev``.",
 		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m]."))
 		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]."))
 		((Real,normalDampingCoefficient,0,,"Normal dashpot $c_n$ [N s/m] (0: off)."))
 		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
-		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
-		((Real,radius1,0,,"Radius of particle 1, 0 if it is not a sphere [m]."))
-		((Real,radius2,0,,"Radius of particle 2, 0 if it is not a sphere [m]."))
-		((Real,twistingFriction,0,,"Mixed $\\mu_{tw}$ [-]; cap of the twisting torque is $\\mu_{tw}R_rf_n$."))
-		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad]."))
-		((Real,twistTorque,0,,"Stored elastic twisting torque along the normal, acting on particle 1 [N m]."))
-		((Vector3r,omegaPrev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping (only with O.trackEnergy): the rolling velocity seen at the previous step (particle 1's own for type D) [rad/s]. The work of a step's dissipative torque is counted one step later with the mean of the velocities before and after it, so that chatter (a torque flipping a near-zero spin) is not counted as dissipation."))
 		,
 		createIndex();
 	);
@@ -59,10 +55,22 @@ public:
 };
 REGISTER_SERIALIZABLE(RollingPhys);
 
+// The attributes of every rolling phys that few steps read (see above), for the attribute list of
+// each class derived from RollingPhys, after the class's own.
+#define YADE_ROLLING_PHYS_COLD_ATTRS \
+		((Real,radius1,0,,"Radius of particle 1, 0 if it is not a sphere [m].")) \
+		((Real,radius2,0,,"Radius of particle 2, 0 if it is not a sphere [m].")) \
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²].")) \
+		((Real,twistingFriction,0,,"Mixed $\\mu_{tw}$ [-]; cap of the twisting torque is $\\mu_{tw}R_rf_n$.")) \
+		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad].")) \
+		((Real,twistTorque,0,,"Stored elastic twisting torque along the normal, acting on particle 1 [N m].")) \
+		((Vector3r,omegaPrev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping (only with O.trackEnergy): the rolling velocity seen at the previous step (particle 1's own for type D) [rad/s]. The work of a step's dissipative torque is counted one step later with the mean of the velocities before and after it, so that chatter (a torque flipping a near-zero spin) is not counted as dissipation."))
+
 class ConstantTorquePhys : public RollingPhys {
 public:
 	virtual ~ConstantTorquePhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ConstantTorquePhys,RollingPhys,"Interaction physics of the type A (directional constant torque) rolling resistance, see :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`.",
+		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
 	);
@@ -75,6 +83,7 @@ public:
 	virtual ~ViscousRollingPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ViscousRollingPhys,RollingPhys,"Interaction physics of the type B (viscous) rolling resistance, see :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`.",
 		((Real,viscousRollingFriction,0,,"Mixed $\\mu_{rv}$ [s/m]."))
+		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
 	);
@@ -90,6 +99,7 @@ public:
 		((Real,dampingCoefficient,0,,"Rolling dashpot coefficient $C_r=\\eta_r 2\\sqrt{I_rk_r}$ [N m s/rad]."))
 		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation."))
 		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
+		YADE_ROLLING_PHYS_COLD_ATTRS
 		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
 		,
 		createIndex();
@@ -103,6 +113,7 @@ public:
 	virtual ~ParticleTorquePhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParticleTorquePhys,RollingPhys,"Interaction physics of the type D (contact-independent, particle-based) rolling resistance, see :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`. :yref:`RollingPhys::rollingTorque` holds the torque on particle 1; particle 2's own torque is in ``torque2``.",
 		((Vector3r,torque2,Vector3r::Zero(),(Attr::readonly),"Torque applied to particle 2 at the last step [N m]."))
+		YADE_ROLLING_PHYS_COLD_ATTRS
 		((Vector3r,omega2Prev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping: particle 2's tangential spin at the previous step [rad/s]."))
 		,
 		createIndex();
@@ -133,7 +144,7 @@ REGISTER_SERIALIZABLE(RollingInputError);
 class Ip2_RollingMat_RollingMat_RollingPhys : public IPhysFunctor {
 protected:
 	// the common part of the phys; an error message if the contact cannot be used, else empty
-	std::string fillCommon(RollingPhys& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
+	template <class PhysT> std::string fillCommon(PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
 	// a new phys of the class's type with the common part filled in; null after an input error
 	template <class PhysT> shared_ptr<PhysT> makePhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const;
 	// the phys of a new contact, once per contact (the base class refuses: it is not usable by itself)
@@ -226,7 +237,7 @@ protected:
 	// Rolling part and twist rate of omega_1 - omega_2 into c.rel (types A, B, C; D uses each sphere's own spin).
 	static void splitRelativeRotation(const ScGeom& geom, Contact& c);
 	// Optional twisting (when phys.ktw > 0), then force and torques applied to both particles.
-	template <bool Options> void finish(const Interaction* I, RollingPhys& phys, const ScGeom& geom, Contact& c);
+	template <bool Options, class PhysT> void finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c);
 	// Rolling torque on 1, its reaction on 2 (types A, B, C).
 	static void addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1);
 	void        addRollingDissipation(Real work);

@@ -296,3 +296,20 @@ def instructions_markdown(bench):
             md.append('| %s | %.4g | %.4f | %.0f |' % (v, i, d['ratio_to_none'][v], d['instructions_per_contact_over_none'][v]))
         md.append('')
     return '\n'.join(md) + '\n'
+
+
+def cache_markdown(bench):
+    """Table of the simulated cache misses (scripts/bench_instructions.sh --cache output), if it was run."""
+    md = ['## Memory traffic per step (callgrind\'s cache model; repeatable on a busy machine)\n',
+          'Measured by `bash scripts/bench_instructions.sh --cache --n=10000`: as the instruction counts, with valgrind simulating '
+          'the caches. The cycle estimate is callgrind\'s usual one, instructions + 10 x L1 misses + 100 x last-level misses: a model '
+          '(hardware prefetch hides part of the misses), but one that does not move with the load of the machine, unlike the timings.\n']
+    for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
+        md.append('**%s spheres, %d contacts, %d steps counted; %s**\n' % (n, d['contacts'], d['steps'], d.get('cache_model', '')))
+        md.append('| law | instructions: ratio to no rolling | L1 misses per step | last-level misses per step | extra last-level misses per contact | cycle estimate: ratio to no rolling |')
+        md.append('|---|---|---|---|---|---|')
+        for v in d['instructions_per_step']:
+            md.append('| %s | %.4f | %.4g | %.4g | %.2f | %.4f |' % (v, d['ratio_to_none'][v], d['l1_misses_per_step'][v], d['ll_misses_per_step'][v],
+                                                            d['ll_misses_per_contact_over_none'][v], d['cycle_estimate_ratio_to_none'][v]))
+        md.append('')
+    return '\n'.join(md) + '\n'

@@ -56,6 +56,11 @@ class Report(unittest.TestCase):
         counted = {'3000': dict(instructions_per_step={'none': 1.7e7, 'C-bare': 1.9e7}, ratio_to_none={'none': 1.0, 'C-bare': 1.1176},
                                 instructions_per_contact_over_none={'none': 0.0, 'C-bare': 146.0}, contacts=13700, dt=1.5e-5, steps=20, threads=1)}
         self.assertIn('| C-bare | 1.9e+07 | 1.1176 | 146 |', report.instructions_markdown(counted))
+        counted['3000'].update(cache_model='test cache', l1_misses_per_step={'none': 1e6, 'C-bare': 1.1e6}, ll_misses_per_step={'none': 5e5, 'C-bare': 5.2e5},
+                               ll_misses_per_contact_over_none={'none': 0.0, 'C-bare': 1.46}, cycle_estimate_ratio_to_none={'none': 1.0, 'C-bare': 1.1})
+        table = report.cache_markdown(counted)
+        self.assertIn('test cache', table)
+        self.assertIn('| C-bare | 1.1176 | 1.1e+06 | 5.2e+05 | 1.46 | 1.1000 |', table)
 
 
 if __name__ == '__main__':
