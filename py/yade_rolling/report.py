@@ -301,7 +301,7 @@ def instructions_markdown(bench):
 def cache_markdown(bench):
     """Table of the simulated cache misses (scripts/bench_instructions.sh --cache output), if it was run."""
     md = ['## Memory traffic per step (callgrind\'s cache model; repeatable on a busy machine)\n',
-          'Measured by `bash scripts/bench_instructions.sh --cache --n=10000`: as the instruction counts, with valgrind simulating '
+          'Measured by `bash scripts/bench_instructions.sh --cache --n=10000 --steps=10`: as the instruction counts, with valgrind simulating '
           'the caches. The cycle estimate is callgrind\'s usual one, instructions + 10 x L1 misses + 100 x last-level misses: a model '
           '(hardware prefetch hides part of the misses), but one that does not move with the load of the machine, unlike the timings.\n']
     for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):

@@ -257,6 +257,19 @@ class LinearLaw(unittest.TestCase):
             self.assertEqual(runs[0], runs[1], model)
             self.assertGreater(max(abs(I.phys.rollingTorque.norm()) for I in O.interactions if I.isReal), 0, model)
 
+    def test_tracing_energy_does_not_change_the_trajectory(self):
+        # with O.trackEnergy each law runs its copy with the optional effects compiled in, without it
+        # the copy with them compiled out (one test per contact chooses): the same physics, bit for bit
+        for model in ROLLING_MODELS:
+            runs = []
+            for energy in (False, True):
+                _spheres_in_box(model, functors(model, Params(mu_r=0.3, eta_r=0.3))[1], mu_r=0.3, eta_r=0.3, energy=energy)
+                O.run(5000, True)
+                runs.append([tuple(b.state.pos) + tuple(b.state.angVel) for b in O.bodies])
+            self.assertEqual(runs[0], runs[1], model)
+            self.assertGreater(O.energy['rollDissip'], 0, model)
+
+
 class Twisting(unittest.TestCase):
     def spin_on_wall(self, model, twisting):
         _, b = scenarios.particle_on_wall(model, Params(twisting=twisting, mu_tw=0.2))
