@@ -1,8 +1,8 @@
 // YADE adapters for the rolling-resistance classes of Ai et al. (2011): one material, one IPhys,
 // Ip2 and Law2 per class. The arithmetic lives in RollingKernels.hpp; these classes gather the
 // contact's data, call a kernel and apply the result. Normal and tangential forces are those of
-// Law2_ScGeom_FrictPhys_CundallStrack (every Law2 here calls it first), so the only difference
-// between the classes, and against YADE's own linear law, is the rolling resistance.
+// Law2_ScGeom_FrictPhys_CundallStrack (the same arithmetic, bit for bit, in the base Law2), so the
+// only difference between the classes, and against YADE's own linear law, is the rolling resistance.
 #pragma once
 
 #include <core/Dispatching.hpp>
