@@ -149,7 +149,7 @@ def main():
         build('none', settled, width)
         dt = O.dt
         print('[bench] n=%d settled in %.0f s, dt=%.3g s' % (n, time.time() - t0, dt), flush=True)
-        res, res_loop = {}, {}
+        res, res_loop = {}, {}   # res_loop: InteractionLoop times, or with --instructions callgrind's counts
         instr = 'instructions' in opt
         rounds = 1 if instr else int(opt.get('rounds', 3))
         # interleave the variants round by round; each round's ratios are taken against that round's

@@ -7,7 +7,6 @@
 #include <pkg/common/Sphere.hpp>
 
 #include <cmath>
-#include <iostream>
 #include <stdexcept>
 
 namespace yade {

@@ -258,58 +258,63 @@ def _html(md, out, figs):
     return '<!DOCTYPE html><html><head><meta charset="utf-8"><title>yade-rolling report</title></head><body>%s</body></html>' % '\n'.join(html)
 
 
-def bench_markdown(bench, title=''):
-    """Table of the whole-step benchmark (scripts/bench_step.py output), if it was run."""
-    md = ['## Cost per step%s (whole YADE steps, same scene, same Δt)\n' % title,
-          'Measured by `yade -n -j1 -x scripts/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
-          '`--scaling --out=results/bench_scaling.json` for the growth with size): a dense hexagonal packing in a rigid box settling under '
-          'gravity; rounds of all variants interleaved, each a best of 2 x 200 steps; ratios are medians over rounds of the '
-          'ratio to that round\'s no-rolling time (spread = max - min over rounds); since noise only adds time, the ratio of each law\'s '
-          'fastest round to the fastest no-rolling round is given too. '
-          'Ratio to Law2_ScGeom_FrictPhys_CundallStrack (no rolling); `cohfrict` is YADE\'s '
-          'Law2_ScGeom6D_CohFrictPhys_CohesionMoment with rolling resistance on.\n']
+def _benchmark_tables(heading, method, bench, caption, columns, row):
+    """One section of benchmark tables: a heading, how it was measured, then for each scene size a
+    caption(n, d) line and a table with `columns`, one row(d, variant) list of cells per variant."""
+    md = [heading + '\n', method + '\n']
     for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
-        md.append('**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)**\n' % (n, d['contacts'], d['dt'], d['threads']))
-        md.append('| law | ms per step | ratio to no rolling | spread of the ratio | ratio of the fastest rounds | InteractionLoop ms per step | its ratio |')
-        md.append('|---|---|---|---|---|---|---|')
-        for v, t in d['ms_per_step'].items():
-            opt = lambda key: '%.3f' % d[key][v] if key in d else '—'
-            md.append('| %s | %.3f | %.3f | %s | %s | %.3f | %.3f |' % (v, t, d['ratio_to_none'][v], opt('ratio_spread'), opt('ratio_of_minima'),
-                                                                d['loop_ms_per_step'][v], d['loop_ratio_to_none'][v]))
+        md.append(caption(n, d) + '\n')
+        md.append('| ' + ' | '.join(columns) + ' |')
+        md.append('|' + '---|' * len(columns))
+        for v in d['ratio_to_none']:
+            md.append('| ' + ' | '.join([v] + row(d, v)) + ' |')
         md.append('')
     return '\n'.join(md) + '\n'
+
+
+def bench_markdown(bench, title=''):
+    """Table of the whole-step benchmark (scripts/bench_step.py output), if it was run."""
+    def row(d, v):
+        opt = lambda key: '%.3f' % d[key][v] if key in d else '—'
+        return ['%.3f' % d['ms_per_step'][v], '%.3f' % d['ratio_to_none'][v], opt('ratio_spread'), opt('ratio_of_minima'),
+                '%.3f' % d['loop_ms_per_step'][v], '%.3f' % d['loop_ratio_to_none'][v]]
+    return _benchmark_tables(
+        '## Cost per step%s (whole YADE steps, same scene, same Δt)' % title,
+        'Measured by `yade -n -j1 -x scripts/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
+        '`--scaling --out=results/bench_scaling.json` for the growth with size): a dense hexagonal packing in a rigid box settling under '
+        'gravity; rounds of all variants interleaved, each a best of 2 x 200 steps; ratios are medians over rounds of the '
+        'ratio to that round\'s no-rolling time (spread = max - min over rounds); since noise only adds time, the ratio of each law\'s '
+        'fastest round to the fastest no-rolling round is given too. '
+        'Ratio to Law2_ScGeom_FrictPhys_CundallStrack (no rolling); `cohfrict` is YADE\'s '
+        'Law2_ScGeom6D_CohFrictPhys_CohesionMoment with rolling resistance on.',
+        bench, lambda n, d: '**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)**' % (n, d['contacts'], d['dt'], d['threads']),
+        ['law', 'ms per step', 'ratio to no rolling', 'spread of the ratio', 'ratio of the fastest rounds', 'InteractionLoop ms per step', 'its ratio'],
+        row)
 
 
 def instructions_markdown(bench):
     """Table of the instruction counts (scripts/bench_instructions.sh output), if it was run."""
-    md = ['## Instructions per step (callgrind; repeatable on a busy machine)\n',
-          'Measured by `bash scripts/bench_instructions.sh --n=3000`: the packing of the timed benchmark, 20 steps after 20 of '
-          'warm-up, all engines counted by valgrind\'s callgrind. Instructions are not seconds (memory traffic is not in them), '
-          'but they do not move with the load of the machine, so they resolve differences of a per cent: `A-bare` and `C-bare` '
-          'are the laws with their optional effects compiled out, to be compared with `A` and `C-nodashpot`, which have them '
-          'switched off.\n']
-    for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
-        md.append('**%s spheres, %d contacts, %d steps counted**\n' % (n, d['contacts'], d['steps']))
-        md.append('| law | instructions per step | ratio to no rolling | extra instructions per contact |')
-        md.append('|---|---|---|---|')
-        for v, i in d['instructions_per_step'].items():
-            md.append('| %s | %.4g | %.4f | %.0f |' % (v, i, d['ratio_to_none'][v], d['instructions_per_contact_over_none'][v]))
-        md.append('')
-    return '\n'.join(md) + '\n'
+    return _benchmark_tables(
+        '## Instructions per step (callgrind; repeatable on a busy machine)',
+        'Measured by `bash scripts/bench_instructions.sh --n=3000`: the packing of the timed benchmark, 20 steps after 20 of '
+        'warm-up, all engines counted by valgrind\'s callgrind. Instructions are not seconds (memory traffic is not in them), '
+        'but they do not move with the load of the machine, so they resolve differences of a per cent: `A-bare` and `C-bare` '
+        'are the laws with their optional effects compiled out, to be compared with `A` and `C-nodashpot`, which have them '
+        'switched off.',
+        bench, lambda n, d: '**%s spheres, %d contacts, %d steps counted**' % (n, d['contacts'], d['steps']),
+        ['law', 'instructions per step', 'ratio to no rolling', 'extra instructions per contact'],
+        lambda d, v: ['%.4g' % d['instructions_per_step'][v], '%.4f' % d['ratio_to_none'][v], '%.0f' % d['instructions_per_contact_over_none'][v]])
 
 
 def cache_markdown(bench):
     """Table of the simulated cache misses (scripts/bench_instructions.sh --cache output), if it was run."""
-    md = ['## Memory traffic per step (callgrind\'s cache model; repeatable on a busy machine)\n',
-          'Measured by `bash scripts/bench_instructions.sh --cache --n=10000 --steps=10`: as the instruction counts, with valgrind simulating '
-          'the caches. The cycle estimate is callgrind\'s usual one, instructions + 10 x L1 misses + 100 x last-level misses: a model '
-          '(hardware prefetch hides part of the misses), but one that does not move with the load of the machine, unlike the timings.\n']
-    for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
-        md.append('**%s spheres, %d contacts, %d steps counted; %s**\n' % (n, d['contacts'], d['steps'], d.get('cache_model', '')))
-        md.append('| law | instructions: ratio to no rolling | L1 misses per step | last-level misses per step | extra last-level misses per contact | cycle estimate: ratio to no rolling |')
-        md.append('|---|---|---|---|---|---|')
-        for v in d['instructions_per_step']:
-            md.append('| %s | %.4f | %.4g | %.4g | %.2f | %.4f |' % (v, d['ratio_to_none'][v], d['l1_misses_per_step'][v], d['ll_misses_per_step'][v],
-                                                            d['ll_misses_per_contact_over_none'][v], d['cycle_estimate_ratio_to_none'][v]))
-        md.append('')
-    return '\n'.join(md) + '\n'
+    return _benchmark_tables(
+        '## Memory traffic per step (callgrind\'s cache model; repeatable on a busy machine)',
+        'Measured by `bash scripts/bench_instructions.sh --cache --n=10000 --steps=10`: as the instruction counts, with valgrind simulating '
+        'the caches. The cycle estimate is callgrind\'s usual one, instructions + 10 x L1 misses + 100 x last-level misses: a model '
+        '(hardware prefetch hides part of the misses), but one that does not move with the load of the machine, unlike the timings.',
+        bench, lambda n, d: '**%s spheres, %d contacts, %d steps counted; %s**' % (n, d['contacts'], d['steps'], d.get('cache_model', '')),
+        ['law', 'instructions: ratio to no rolling', 'L1 misses per step', 'last-level misses per step', 'extra last-level misses per contact',
+         'cycle estimate: ratio to no rolling'],
+        lambda d, v: ['%.4f' % d['ratio_to_none'][v], '%.4g' % d['l1_misses_per_step'][v], '%.4g' % d['ll_misses_per_step'][v],
+                      '%.2f' % d['ll_misses_per_contact_over_none'][v], '%.4f' % d['cycle_estimate_ratio_to_none'][v]])
