@@ -68,6 +68,9 @@ if(YADE_BUILD_DIR)
   # the PLT (semantic interposition) and will not inline the per-contact helpers of our Law2 into go();
   # nothing interposes them, so let it (measured: callgrind instruction counts, scripts/bench_instructions.sh)
   target_compile_options(yade_rolling PRIVATE -fno-semantic-interposition --param=large-function-growth=400 --param=inline-unit-growth=100)
+  # nothing here reads errno: a square root is then one instruction, not a test and a libm fallback
+  # (values unchanged: the bit-for-bit test against CundallStrack holds)
+  target_compile_options(yade_rolling PRIVATE -fno-math-errno -fno-tree-slp-vectorize)
   # YADE's start-up scan dlopens every lib*.so in its libDir; depending on the libraries that hold
   # our base classes makes the load order irrelevant.
   if(NOT YADE_LIBDIR)

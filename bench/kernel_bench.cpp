@@ -57,7 +57,7 @@ void C(benchmark::State& st, double damping, bool twist)
 			auto k    = splitRelativeRotation<double>(c.w[i], c.n[i]);
 			auto step = epsdUpdate<double>(c.Mk[i], c.n[i], k.omegaRolling, kr, cap, damping, 0.0, dt);
 			benchmark::DoNotOptimize(step);
-			if (damping != 0) benchmark::DoNotOptimize(Eigen::Vector3d(c.Mk[i] + step.dashpot * k.omegaRolling)); // the applied torque, as the law
+			if (damping != 0) benchmark::DoNotOptimize(Eigen::Vector3d(c.Mk[i] - step.dashpot * k.omegaRolling)); // the applied torque, as the law
 			if (twist) benchmark::DoNotOptimize(twistUpdate<double>(c.Mt[i], k.twistRate, kr, cap, damping, dt));
 		}
 	st.SetItemsProcessed(st.iterations() * N);

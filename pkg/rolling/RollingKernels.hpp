@@ -119,7 +119,7 @@ namespace rolling { namespace kernel {
 	// ---------------------------------------------------------------------------------------------
 	// Type C: elastic-plastic spring-dashpot. springTorque (M^k) is the per-contact history.
 	template <class S> struct EpsdStep {
-		S       dashpot;         // M^d = dashpot * omega_t: -C_r below the cap, -f C_r at it [N m s/rad]
+		S       dashpot;         // M^d = -dashpot * omega_t: C_r below the cap, f C_r at it [N m s/rad]
 		bool    fullyMobilised;  // |M^k| reached the cap this step
 		S       plasticWork;     // energy dissipated by the radial return this step [J]
 	};
@@ -127,10 +127,10 @@ namespace rolling { namespace kernel {
 	// Keep a stored tangential vector in the current tangent plane with its magnitude.
 	template <class S> inline void reprojectToTangentPlane(Vec3<S>& v, const Vec3<S>& n)
 	{
-		const S mag2 = v.squaredNorm();
-		if (mag2 == 0) return;
-		v -= v.dot(n) * n;
-		const S newMag2 = v.squaredNorm();
+		const S mag2 = v.squaredNorm(); // 0: v stays 0 (d = 0, newMag2 = 0), no test needed
+		const S d    = v.dot(n);
+		v -= d * n;
+		const S newMag2 = mag2 - d * d; // |v - (v.n)n|^2 for a unit n, without a second squared norm
 		if (newMag2 > 0) v *= std::sqrt(mag2 / newMag2);
 	}
 
@@ -140,10 +140,13 @@ namespace rolling { namespace kernel {
 	{
 		reprojectToTangentPlane(springTorque, n);
 		springTorque -= (kr * dt) * omegaT;
-		EpsdStep<S> out { 0, false, 0 };
+		// the dashpot is a coefficient, not a torque vector: the caller subtracts dashpot * omega_t
+		// straight from the spring torque
+		EpsdStep<S> out { Dashpot ? Cr : S(0), false, 0 };
 		const S     m2 = springTorque.squaredNorm();
 		if (m2 >= capTorque * capTorque) {
 			out.fullyMobilised = true;
+			if (Dashpot) out.dashpot = f * Cr;
 			const S m          = std::sqrt(m2);
 			if (m > 0) {
 				// plastic rotation (|M_trial| - M^m)/k_r done against the cap torque M^m
@@ -151,8 +154,6 @@ namespace rolling { namespace kernel {
 				springTorque *= capTorque / m;
 			}
 		}
-		// a coefficient, not a torque vector: the caller adds dashpot * omega_t straight to the spring torque
-		if (Dashpot) out.dashpot = out.fullyMobilised ? -f * Cr : -Cr;
 		return out;
 	}
 

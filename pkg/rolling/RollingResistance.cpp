@@ -22,6 +22,11 @@ namespace kr = rolling::kernel;
 // callers), and the out-of-line calls go through the PLT of this shared library (measured with
 // callgrind: ~40 instructions per contact).
 #define ROLLING_ALWAYS_INLINE inline __attribute__((always_inline))
+// The per-contact bodies of the laws: no stack canary. -fstack-protector-strong (YADE's flags) guards
+// every function that passes a local by address, here the force and torque vectors handed to the
+// ForceContainer by const reference; nothing writes through those, and the canary costs ~6
+// instructions per contact (callgrind).
+#define ROLLING_PER_CONTACT __attribute__((no_stack_protector))
 
 namespace {
 	// Parameter checks shared by every class: a clear ValueError naming the parameter and its range.
@@ -307,24 +312,18 @@ template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolli
 	const auto& bodies = scene->bodies->body;
 	c.s1               = bodies[I->getId1()]->state.get();
 	c.s2               = bodies[I->getId2()]->state.get();
-	c.force              = -phys.normalForce - shearForce;
-	if (sphericalBodies) {
-		c.torque1 = (geom.radius1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
-		c.torque2 = (geom.radius2 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
-	} else {
-		const Vector3r pos2 = scene->isPeriodic ? Vector3r(c.s2->se3.position + scene->cell->hSize * I->cellDist.cast<Real>()) : c.s2->se3.position;
-		c.torque1           = (geom.contactPoint - c.s1->se3.position).cross(c.force);
-		c.torque2           = -(geom.contactPoint - pos2).cross(c.force);
-	}
+	c.force            = -phys.normalForce - shearForce;
 
-	if (Options && phys.normalDampingCoefficient > 0) {
-		// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n.
-		// The dashpot acts along n through the centres (no torque), never pulling harder than the
-		// elastic push (no tensile normal force).
-		const Real vn = (c.s2->vel - c.s1->vel).dot(geom.normal);
-		const Real fd = math::max(-phys.normalDampingCoefficient * vn, -c.fn); // on 2, along n
-		c.force -= fd * geom.normal;
-		if (scene->trackEnergy) scene->energy->add(-fd * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
+	if (Options) {
+		c.normalDampingForce = 0;
+		if (phys.normalDampingCoefficient > 0) {
+			// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n.
+			// The dashpot acts along n through the centres (no torque), never pulling harder than the
+			// elastic push (no tensile normal force).
+			const Real vn        = (c.s2->vel - c.s1->vel).dot(geom.normal);
+			c.normalDampingForce = math::max(-phys.normalDampingCoefficient * vn, -c.fn);
+			if (scene->trackEnergy) scene->energy->add(-c.normalDampingForce * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
+		}
 	}
 	return true;
 }
@@ -337,29 +336,46 @@ ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::splitRelativeRotatio
 ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1)
 {
 	phys.rollingTorque = torqueOn1;
-	c.torque1 += torqueOn1;
-	c.torque2 -= torqueOn1;
+	c.moment1          = torqueOn1; // moment2 = -moment1 is implied (finish<Options, /*Pair*/ true>)
 }
 
-template <bool Options, class PhysT> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c)
+template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c)
 {
 	if (Options && phys.ktw > 0) {
 		const Real cap  = phys.twistingFriction * phys.rollingRadius * c.fn;
 		const auto step = kr::twistUpdate<Real>(phys.twistTorque, c.rel.twistRate, phys.ktw, cap, phys.twistDampingCoefficient, scene->dt);
 		const Vector3r torque = (phys.twistTorque + step.dampingTorque) * geom.normal;
-		c.torque1 += torque;
-		c.torque2 -= torque;
+		c.moment1 += torque;
+		if (!Pair) c.moment2 -= torque;
 		if (scene->trackEnergy) {
 			const Real dissip = step.plasticWork - step.dampingTorque * c.rel.twistRate * scene->dt;
 			if (dissip != 0) scene->energy->add(dissip, "twistDissip", twistDissipIx, false);
 			scene->energy->add(phys.twistTorque * phys.twistTorque / (2 * phys.ktw), "twistElastic", twistElasticIx, /*reset*/ true);
 		}
 	}
+	// The moments of the contact force, as Law2_ScGeom_FrictPhys_CundallStrack computes them, taken
+	// only now: the rolling arithmetic above then runs with fewer values held in registers.
+	Vector3r torque1, torque2;
+	if (sphericalBodies) {
+		torque1 = (geom.radius1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force) + c.moment1;
+		torque2 = (geom.radius2 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
+	} else {
+		const Vector3r pos2 = scene->isPeriodic ? Vector3r(c.s2->se3.position + scene->cell->hSize * I->cellDist.cast<Real>()) : c.s2->se3.position;
+		torque1             = (geom.contactPoint - c.s1->se3.position).cross(c.force) + c.moment1;
+		torque2             = -(geom.contactPoint - pos2).cross(c.force);
+	}
+	if (Pair) torque2 -= c.moment1;
+	else
+		torque2 += c.moment2;
+	// the normal dashpot acts through the centres: in the force, not in the moments
+	const Vector3r force1 = Options ? Vector3r(c.force - c.normalDampingForce * geom.normal) : c.force, force2 = -force1;
+	// The container takes references: handing it copies keeps c itself out of memory (were its
+	// address to escape, every member written above would be stored to the stack first).
 	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
-	scene->forces.addForce(id1, c.force);
-	scene->forces.addForce(id2, -c.force);
-	scene->forces.addTorque(id1, c.torque1);
-	scene->forces.addTorque(id2, c.torque2);
+	scene->forces.addForce(id1, force1);
+	scene->forces.addForce(id2, force2);
+	scene->forces.addTorque(id1, torque1);
+	scene->forces.addTorque(id2, torque2);
 }
 
 void Law2_ScGeom_RollingPhys_Rolling::addRollingDissipation(Real work)
@@ -376,7 +392,7 @@ Real Law2_ScGeom_RollingPhys_Rolling::lastStepWork(const Vector3r& lastTorque, V
 }
 
 // Type A ------------------------------------------------------------------------------------------
-template <bool Options> bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ConstantTorquePhys&>(*ip);
@@ -387,7 +403,7 @@ template <bool Options> bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goIm
 	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
 	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
 	addTorquePair(phys, c, M);
-	finish<Options>(I, phys, geom, c);
+	finish<Options, true>(I, phys, geom, c);
 	return true;
 }
 
@@ -408,7 +424,7 @@ void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_Viscous
 	speedDef = parseRollingSpeed(rollingSpeed);
 }
 
-template <bool Options> bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <bool Options, bool Objective> ROLLING_PER_CONTACT bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ViscousRollingPhys&>(*ip);
@@ -416,7 +432,7 @@ template <bool Options> bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goIm
 	if (!linearContact<Options>(geom, phys, I, c)) return false;
 	splitRelativeRotation(geom, c);
 	Vector3r M;
-	if (speedDef == kr::RollingSpeed::Objective)
+	if (Objective)
 		M = kr::viscousTorqueObjective<Real>(c.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, c.fn, omegaThreshold);
 	else {
 		const Real speed = kr::rollingSpeed<Real>(
@@ -425,17 +441,19 @@ template <bool Options> bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goIm
 	}
 	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
 	addTorquePair(phys, c, M);
-	finish<Options>(I, phys, geom, c);
+	finish<Options, true>(I, phys, geom, c);
 	return true;
 }
 
 bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	return optionsOn(static_cast<const RollingPhys&>(*ip)) ? goImpl<true>(ig, ip, I) : goImpl<false>(ig, ip, I);
+	const bool objective = speedDef == kr::RollingSpeed::Objective;
+	if (optionsOn(static_cast<const RollingPhys&>(*ip))) return objective ? goImpl<true, true>(ig, ip, I) : goImpl<true, false>(ig, ip, I);
+	return objective ? goImpl<false, true>(ig, ip, I) : goImpl<false, false>(ig, ip, I);
 }
 
 // Type C ------------------------------------------------------------------------------------------
-template <bool Options, bool Dashpot> bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<EpsdPhys&>(*ip);
@@ -453,10 +471,10 @@ template <bool Options, bool Dashpot> bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(sha
 		addRollingDissipation(step.plasticWork + lastStepWork(lastDamping, phys.omegaPrev, c.rel.omegaRolling));
 		scene->energy->add(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
-	if (Dashpot) addTorquePair(phys, c, phys.springTorque + step.dashpot * c.rel.omegaRolling);
+	if (Dashpot) addTorquePair(phys, c, phys.springTorque - step.dashpot * c.rel.omegaRolling);
 	else
 		addTorquePair(phys, c, phys.springTorque);
-	finish<Options>(I, phys, geom, c);
+	finish<Options, true>(I, phys, geom, c);
 	return true;
 }
 
@@ -464,32 +482,33 @@ bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip,
 {
 	const auto& phys = static_cast<const EpsdPhys&>(*ip);
 	if (optionsOn(phys)) return goImpl<true, true>(ig, ip, I); // the dashpot tested per contact inside
-	return phys.dampingCoefficient != 0 ? goImpl<false, true>(ig, ip, I) : goImpl<false, false>(ig, ip, I);
+	return notPlusZero(phys.dampingCoefficient) ? goImpl<false, true>(ig, ip, I) : goImpl<false, false>(ig, ip, I);
 }
 
 bool Law2_ScGeom_EpsdPhys_EpsdBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goImpl<false, false>(ig, ip, I); }
 
 // Type D ------------------------------------------------------------------------------------------
-template <bool Options> bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ParticleTorquePhys&>(*ip);
 	Contact c;
 	if (!linearContact<Options>(geom, phys, I, c)) return false;
 	// no relative rolling here: each sphere's own spin; the relative twist only if twisting is on
-	if (Options && phys.ktw > 0) c.rel.twistRate = (c.s1->angVel - c.s2->angVel).dot(geom.normal);
+	if (Options) c.rel.twistRate = phys.ktw > 0 ? (c.s1->angVel - c.s2->angVel).dot(geom.normal) : 0;
 	const Real k = phys.rollingFriction * c.fn;
-	// each sphere's torque from its own angular velocity and its own radius; no reaction
-	const Vector3r M1 = phys.radius1 > 0 ? kr::particleTorque<Real>(c.s1->angVel, geom.normal, k * phys.radius1, omegaThreshold) : Vector3r::Zero();
-	const Vector3r M2 = phys.radius2 > 0 ? kr::particleTorque<Real>(c.s2->angVel, geom.normal, k * phys.radius2, omegaThreshold) : Vector3r::Zero();
+	// each sphere's torque from its own angular velocity and its own radius; no reaction. A wall or
+	// facet has radius 0, hence a zero cap and a zero torque: no test needed.
+	const Vector3r M1 = kr::particleTorque<Real>(c.s1->angVel, geom.normal, k * phys.radius1, omegaThreshold);
+	const Vector3r M2 = kr::particleTorque<Real>(c.s2->angVel, geom.normal, k * phys.radius2, omegaThreshold);
 	if (Options && scene->trackEnergy)
 		addRollingDissipation(
 		        lastStepWork(phys.rollingTorque, phys.omegaPrev, c.s1->angVel) + lastStepWork(phys.torque2, phys.omega2Prev, c.s2->angVel));
 	phys.rollingTorque = M1;
 	phys.torque2       = M2;
-	c.torque1 += M1;
-	c.torque2 += M2;
-	finish<Options>(I, phys, geom, c);
+	c.moment1          = M1;
+	c.moment2          = M2;
+	finish<Options, false>(I, phys, geom, c);
 	return true;
 }
 

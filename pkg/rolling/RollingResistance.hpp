@@ -14,6 +14,9 @@
 
 #include "RollingKernels.hpp"
 
+#include <cstdint>
+#include <cstring>
+
 namespace yade {
 
 // clang-format off
@@ -58,8 +61,8 @@ REGISTER_SERIALIZABLE(RollingPhys);
 // The attributes of every rolling phys that few steps read (see above), for the attribute list of
 // each class derived from RollingPhys, after the class's own.
 #define YADE_ROLLING_PHYS_COLD_ATTRS \
-		((Real,radius1,0,,"Radius of particle 1, 0 if it is not a sphere [m].")) \
-		((Real,radius2,0,,"Radius of particle 2, 0 if it is not a sphere [m].")) \
+		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made.")) \
+		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made.")) \
 		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²].")) \
 		((Real,twistingFriction,0,,"Mixed $\\mu_{tw}$ [-]; cap of the twisting torque is $\\mu_{tw}R_rf_n$.")) \
 		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad].")) \
@@ -223,21 +226,37 @@ protected:
 		State*                                   s2;
 		Real                                     fn;      // |F_n| >= 0 [N]
 		rolling::kernel::ContactKinematics<Real> rel;     // rolling part and twist rate of omega_1 - omega_2 (D: twist rate only)
-		Vector3r                                 force;   // force on particle 1 (particle 2: the opposite) [N]
-		Vector3r                                 torque1; // torques on particles 1 and 2 [N m]
-		Vector3r                                 torque2;
+		Vector3r                                 force;   // elastic-frictional force on particle 1 (particle 2: the opposite) [N]
+		Real normalDampingForce;                          // normal dashpot on 2 along n [N] (set only with Options)
+		Vector3r moment1;                                 // rolling and twisting torques on particles 1 and 2 [N m]
+		Vector3r moment2;                                 // (types A, B, C: -moment1, not stored)
 	};
 	// Normal and shear forces of the linear law, optional normal dashpot, bodies' states; false: the contact is gone.
 	// Options = false compiles every optional effect out: run when none is on (optionsOn), and by the *Bare references.
 	template <bool Options> bool linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c);
-	// Whether an optional effect of the base is on for this contact (energy tracing, normal dashpot, twisting).
+	// Whether an optional effect of the base may be on for this contact (energy tracing, normal dashpot, twisting).
 	// Each law has a copy compiled without them (goImpl<false>) that runs when none is: an effect
-	// switched off then costs this one test per contact, not a test at every place it acts.
-	bool optionsOn(const RollingPhys& phys) const { return scene->trackEnergy || phys.normalDampingCoefficient > 0 || phys.ktw > 0; }
+	// switched off then costs this one test per contact, not a test at every place it acts. The test
+	// is conservative (a coefficient that is not +0 selects the full copy, which tests each effect
+	// itself), so both copies always apply the same effects.
+	bool optionsOn(const RollingPhys& phys) const { return scene->trackEnergy || notPlusZero(phys.normalDampingCoefficient, phys.ktw); }
+	// Whether a or b is anything but +0: one integer test on the OR of the bit patterns instead of
+	// two floating-point comparisons (-0, NaN, negative values all count as not +0).
+	static bool notPlusZero(const Real& a, const Real& b = Real(0))
+	{
+		if constexpr (sizeof(Real) == sizeof(std::uint64_t)) {
+			std::uint64_t x, y;
+			std::memcpy(&x, &a, sizeof x);
+			std::memcpy(&y, &b, sizeof y);
+			return (x | y) != 0;
+		} else
+			return a != 0 || b != 0;
+	}
 	// Rolling part and twist rate of omega_1 - omega_2 into c.rel (types A, B, C; D uses each sphere's own spin).
 	static void splitRelativeRotation(const ScGeom& geom, Contact& c);
 	// Optional twisting (when phys.ktw > 0), then force and torques applied to both particles.
-	template <bool Options, class PhysT> void finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c);
+	// Pair: the torque on 2 is -moment1 (types A, B, C); otherwise moment2 (D).
+	template <bool Options, bool Pair, class PhysT> void finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c);
 	// Rolling torque on 1, its reaction on 2 (types A, B, C).
 	static void addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1);
 	void        addRollingDissipation(Real work);
@@ -275,7 +294,8 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorque);
 
 class Law2_ScGeom_ViscousRollingPhys_ViscousRolling : public Law2_ScGeom_RollingPhys_Rolling {
 	rolling::kernel::RollingSpeed speedDef = rolling::kernel::RollingSpeed::Objective;
-	template <bool Options> bool  goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	// Objective = true: the default speed, compiled without the others (they would share its registers)
+	template <bool Options, bool Objective> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	void postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&);

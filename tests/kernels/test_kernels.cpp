@@ -128,7 +128,7 @@ TEST(TypeC, ElasticIncrementAndDashpotBelowCap)
 	const auto   step = epsdUpdate<double>(Mk, ez, w, kr, cap, Cr, 0.0, dt);
 	EXPECT_NEAR(Mk.x(), -kr * dt, 1e-18);
 	EXPECT_FALSE(step.fullyMobilised);
-	EXPECT_NEAR((step.dashpot * w).x(), -Cr, 1e-18);
+	EXPECT_NEAR((-step.dashpot * w).x(), -Cr, 1e-18);
 	EXPECT_EQ(step.plasticWork, 0.0);
 }
 
@@ -154,7 +154,7 @@ TEST(TypeC, FSwitchAtFullMobilisation)
 		V          Mk   = V(-cap, 0, 0);
 		const auto step = epsdUpdate<double>(Mk, ez, w, kr, cap, Cr, f, dt);
 		EXPECT_TRUE(step.fullyMobilised);
-		EXPECT_NEAR((step.dashpot * w).x(), -f * Cr * 5, 1e-14) << "f=" << f;
+		EXPECT_NEAR((-step.dashpot * w).x(), -f * Cr * 5, 1e-14) << "f=" << f;
 	}
 }
 
@@ -167,6 +167,22 @@ TEST(TypeC, StoredTorqueReprojectedWhenNormalTurns)
 	EXPECT_NEAR(Mk.dot(n), 0.0, 1e-15);  // in the new tangent plane
 	EXPECT_NEAR(Mk.norm(), 0.5, 1e-15);  // magnitude kept
 	EXPECT_GT(Mk.x(), 0);                // still pointing the same way
+}
+
+TEST(TypeC, ReprojectionKeepsZeroAndSmallTilts)
+{
+	const V n = V(0.1, -0.2, 1).normalized();
+	V       zero = V::Zero();
+	reprojectToTangentPlane<double>(zero, n);
+	EXPECT_EQ(zero, V::Zero()); // a spring at rest stays exactly at rest (no test on |v| = 0 inside)
+	// a tilt of 1e-5 rad per step, the usual size: |v - (v.n)n|^2 taken as |v|^2 - (v.n)^2 keeps
+	// the magnitude to round-off and gives the tangential direction
+	const double a = 1e-5;
+	const V      t = (V(1, 0, 0) - n.x() * n).normalized();
+	V            v = 0.7 * (std::cos(a) * t + std::sin(a) * n);
+	reprojectToTangentPlane<double>(v, n);
+	EXPECT_NEAR(v.dot(n), 0.0, 1e-16);
+	EXPECT_NEAR((v - 0.7 * t).norm(), 0.0, 4e-16);
 }
 
 TEST(TypeC, ZeroNormalForceReleasesSpring)

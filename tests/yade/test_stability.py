@@ -225,14 +225,24 @@ class HeapSettling(unittest.TestCase):
             self.assertTrue(finite, model)
             ke[model] = (k1, k)
             print('heap %s: kinetic energy %.3g J at 1.0 s, %.3g J at 1.5 s (%d steps)' % (model, k1, k, O.iter))
+            if model == 'C':
+                # on to 3 s: the largest kinetic energy sampled every 0.1 s over the last 0.5 s
+                late = []
+                for i in range(15):
+                    O.run(int(0.1 / O.dt), True)
+                    if i >= 9: late.append(utils.kineticEnergy())
+                ke['C late max'] = max(late)
+                print('heap C: largest kinetic energy over 2.5-3.0 s %.3g J' % max(late))
         pot = 120 * MASS * 9.81 * 0.01   # potential energy scale of the heap [J]
-        # C comes to rest: its kinetic energy keeps falling (by more than half over the last 0.5 s) and
-        # ends below 1e-4 of the heap's potential energy scale (measured: 8x and 1/19 of it). A's and D's
-        # residual motion is measured and printed (quoted in the notes), not asserted: at 1.5 s the
-        # heap is still settling for every class and their ordering changes with round-off (A's chatter
-        # is asserted on its own in TypeAChatter).
-        self.assertLess(ke['C'][1], 0.5 * ke['C'][0], ke)
+        # C comes to rest: below 1e-4 of the heap's potential energy scale at 1.5 s, and below 1e-6 of
+        # it at every sample of the last 0.5 s up to 3 s (measured: 1/13 and 1/14 of these bounds). The
+        # heap still rearranges now and then until ~2 s (a kinetic-energy rise between 1.2 and 1.7 s
+        # whose timing moves with round-off), so no decrease between two single samples is asserted.
+        # A's and D's residual motion is measured and printed (quoted in the notes), not asserted: at
+        # 1.5 s the heap is still settling for every class and their ordering changes with round-off
+        # (A's chatter is asserted on its own in TypeAChatter).
         self.assertLess(ke['C'][1], 1e-4 * pot, ke)
+        self.assertLess(ke['C late max'], 1e-6 * pot, ke)
 
 
 if __name__ == '__main__':
