@@ -300,12 +300,12 @@ template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolli
 			const Real dissip = ((1 / phys.ks) * (trial - shearForce)).dot(shearForce); // plastic slip times the force
 			if (traceEnergy) plasticDissipation += dissip;
 			else if (dissip > 0)
-				scene->energy->add(dissip, "plastDissip", plastDissipIx, /*reset*/ false);
+				addEnergy(dissip, "plastDissip", plastDissipIx, /*reset*/ false);
 		} else
 			shearForce *= ratio;
 	}
 	if (scene->trackEnergy || traceEnergy) // as the linear law does
-		scene->energy->add(
+		addEnergy(
 		        0.5 * (phys.normalForce.squaredNorm() / phys.kn + shearForce.squaredNorm() / phys.ks), "elastPotential", elastPotentialIx, /*reset*/ true);
 
 	// the body vector read directly: Body::byId is an out-of-line call into libyade (two per contact)
@@ -322,7 +322,7 @@ template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolli
 			// elastic push (no tensile normal force).
 			const Real vn        = (c.s2->vel - c.s1->vel).dot(geom.normal);
 			c.normalDampingForce = math::max(-phys.normalDampingCoefficient * vn, -c.fn);
-			if (scene->trackEnergy) scene->energy->add(-c.normalDampingForce * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
+			if (scene->trackEnergy) addEnergy(-c.normalDampingForce * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
 		}
 	}
 	return true;
@@ -349,8 +349,8 @@ template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE void Law2_
 		if (!Pair) c.moment2 -= torque;
 		if (scene->trackEnergy) {
 			const Real dissip = step.plasticWork - step.dampingTorque * c.rel.twistRate * scene->dt;
-			if (dissip != 0) scene->energy->add(dissip, "twistDissip", twistDissipIx, false);
-			scene->energy->add(phys.twistTorque * phys.twistTorque / (2 * phys.ktw), "twistElastic", twistElasticIx, /*reset*/ true);
+			if (dissip != 0) addEnergy(dissip, "twistDissip", twistDissipIx, false);
+			addEnergy(phys.twistTorque * phys.twistTorque / (2 * phys.ktw), "twistElastic", twistElasticIx, /*reset*/ true);
 		}
 	}
 	// The moments of the contact force, as Law2_ScGeom_FrictPhys_CundallStrack computes them, taken
@@ -378,9 +378,17 @@ template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE void Law2_
 	scene->forces.addTorque(id2, torque2);
 }
 
+void Law2_ScGeom_RollingPhys_Rolling::addEnergy(Real value, const char* name, int& index, bool reset)
+{
+	// EnergyTracker::add takes the name as a std::string, built at every call; it is needed only to
+	// find the index, the first time
+	if (index < 0) scene->energy->findId(name, index, reset);
+	scene->energy->energies.add(index, value);
+}
+
 void Law2_ScGeom_RollingPhys_Rolling::addRollingDissipation(Real work)
 {
-	if (work != 0) scene->energy->add(work, "rollDissip", rollDissipIx, /*reset*/ false);
+	if (work != 0) addEnergy(work, "rollDissip", rollDissipIx, /*reset*/ false);
 }
 
 Real Law2_ScGeom_RollingPhys_Rolling::lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const
@@ -469,7 +477,7 @@ template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdP
 	phys.fullyMobilised = step.fullyMobilised;
 	if (energy) {
 		addRollingDissipation(step.plasticWork + lastStepWork(lastDamping, phys.omegaPrev, c.rel.omegaRolling));
-		scene->energy->add(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
+		addEnergy(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
 	if (Dashpot) addTorquePair(phys, c, phys.springTorque - step.dashpot * c.rel.omegaRolling);
 	else

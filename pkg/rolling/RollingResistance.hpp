@@ -259,6 +259,8 @@ protected:
 	template <bool Options, bool Pair, class PhysT> void finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c);
 	// Rolling torque on 1, its reaction on 2 (types A, B, C).
 	static void addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1);
+	// scene->energy->add(value, name, index, reset), the name built only while the index is unknown
+	void        addEnergy(Real value, const char* name, int& index, bool reset);
 	void        addRollingDissipation(Real work);
 	// work dissipated by last step's torque on particle 1 (pair: on the relative rotation), counted
 	// with the mean velocity over that step; stores the current velocity for the next call
