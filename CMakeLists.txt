@@ -68,8 +68,10 @@ if(YADE_BUILD_DIR)
   # the PLT (semantic interposition) and will not inline the per-contact helpers of our Law2 into go();
   # nothing interposes them, so let it (measured: callgrind instruction counts, scripts/bench_instructions.sh)
   target_compile_options(yade_rolling PRIVATE -fno-semantic-interposition --param=large-function-growth=400 --param=inline-unit-growth=100)
-  # nothing here reads errno: a square root is then one instruction, not a test and a libm fallback
-  # (values unchanged: the bit-for-bit test against CundallStrack holds)
+  # Nothing here reads errno: a square root is then one instruction, not a test and a libm fallback.
+  # GCC's SLP vectoriser packs our 3-vectors into pairs with more shuffles than it saves (callgrind:
+  # type A 55 -> 46 extra instructions per contact without it). Values unchanged by either (no
+  # reassociation, no contraction): the bit-for-bit test against CundallStrack holds.
   target_compile_options(yade_rolling PRIVATE -fno-math-errno -fno-tree-slp-vectorize)
   # YADE's start-up scan dlopens every lib*.so in its libDir; depending on the libraries that hold
   # our base classes makes the load order irrelevant.

@@ -224,12 +224,12 @@ protected:
 	struct Contact {
 		State*                                   s1;
 		State*                                   s2;
-		Real                                     fn;      // |F_n| >= 0 [N]
-		rolling::kernel::ContactKinematics<Real> rel;     // rolling part and twist rate of omega_1 - omega_2 (D: twist rate only)
-		Vector3r                                 force;   // elastic-frictional force on particle 1 (particle 2: the opposite) [N]
-		Real normalDampingForce;                          // normal dashpot on 2 along n [N] (set only with Options)
-		Vector3r moment1;                                 // rolling and twisting torques on particles 1 and 2 [N m]
-		Vector3r moment2;                                 // (types A, B, C: -moment1, not stored)
+		Real                                     fn;                 // |F_n| >= 0 [N]
+		rolling::kernel::ContactKinematics<Real> rel;                // rolling part and twist rate of omega_1 - omega_2 (D: twist rate only)
+		Vector3r                                 force;              // elastic-frictional force on particle 1 (particle 2: the opposite) [N]
+		Real                                     normalDampingForce; // normal dashpot on 2 along n [N] (set only with Options)
+		Vector3r                                 moment1;            // rolling and twisting torques on particles 1 and 2 [N m]
+		Vector3r                                 moment2;            // (types A, B, C: -moment1, not stored)
 	};
 	// Normal and shear forces of the linear law, optional normal dashpot, bodies' states; false: the contact is gone.
 	// Options = false compiles every optional effect out: run when none is on (optionsOn), and by the *Bare references.
