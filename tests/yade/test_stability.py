@@ -231,18 +231,20 @@ class HeapSettling(unittest.TestCase):
                 for i in range(15):
                     O.run(int(0.1 / O.dt), True)
                     if i >= 9: late.append(utils.kineticEnergy())
-                ke['C late max'] = max(late)
-                print('heap C: largest kinetic energy over 2.5-3.0 s %.3g J' % max(late))
+                c_late = max(late)
+                print('heap C: largest kinetic energy over 2.5-3.0 s %.3g J' % c_late)
         pot = 120 * MASS * 9.81 * 0.01   # potential energy scale of the heap [J]
         # C comes to rest: below 1e-4 of the heap's potential energy scale at 1.5 s, and below 1e-6 of
-        # it at every sample of the last 0.5 s up to 3 s (measured: 1/13 and 1/14 of these bounds). The
-        # heap still rearranges now and then until ~2 s (a kinetic-energy rise between 1.2 and 1.7 s
-        # whose timing moves with round-off), so no decrease between two single samples is asserted.
+        # it at every sample of the last 0.5 s up to 3 s (measured: 1/13 and 1/14 of these bounds),
+        # having fallen by more than 10x since 1.0 s (measured 140x). The heap still rearranges now
+        # and then until ~2 s (a kinetic-energy rise between 1.2 and 1.7 s whose timing moves with
+        # round-off), so no decrease between 1.0 and 1.5 s is asserted.
         # A's and D's residual motion is measured and printed (quoted in the notes), not asserted: at
         # 1.5 s the heap is still settling for every class and their ordering changes with round-off
         # (A's chatter is asserted on its own in TypeAChatter).
         self.assertLess(ke['C'][1], 1e-4 * pot, ke)
-        self.assertLess(ke['C late max'], 1e-6 * pot, ke)
+        self.assertLess(c_late, 1e-6 * pot, (c_late, ke))
+        self.assertLess(c_late, 0.1 * ke['C'][0], (c_late, ke))
 
 
 if __name__ == '__main__':
