@@ -190,7 +190,7 @@ def main():
             out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_spread=spread,
                           ratio_of_minima=min_ratio,
                           loop_ms_per_step={v: 1e3 * median(ts) for v, ts in res_loop.items()}, loop_ratio_to_none=loop_ratio,
-                          contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds)
+                          contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds, steps=STEPS, repeats=REPEATS)
         print(json.dumps(out[n], indent=1), flush=True)
     os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)
     with open(OUT, 'w') as f:

@@ -272,6 +272,12 @@ def _benchmark_tables(heading, method, bench, caption, columns, row):
     return '\n'.join(md) + '\n'
 
 
+def _rounds(d):
+    """', 8 rounds of 2 x 100 steps' as bench_step.py recorded it (older files: the rounds only)."""
+    if 'steps' in d: return ', %d rounds of %d x %d steps' % (d['rounds'], d['repeats'], d['steps'])
+    return ', %d rounds' % d['rounds'] if 'rounds' in d else ''
+
+
 def bench_markdown(bench, title=''):
     """Table of the whole-step benchmark (scripts/bench_step.py output), if it was run."""
     def row(d, v):
@@ -282,12 +288,12 @@ def bench_markdown(bench, title=''):
         '## Cost per step%s (whole YADE steps, same scene, same Δt)' % title,
         'Measured by `yade -n -j1 -x scripts/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
         '`--scaling --out=results/bench_scaling.json` for the growth with size): a dense hexagonal packing in a rigid box settling under '
-        'gravity; rounds of all variants interleaved, each a best of 2 x 200 steps; ratios are medians over rounds of the '
+        'gravity; rounds of all variants interleaved (their number and length under each table), each variant\'s time the best of its repeats; ratios are medians over rounds of the '
         'ratio to that round\'s no-rolling time (spread = max - min over rounds); since noise only adds time, the ratio of each law\'s '
         'fastest round to the fastest no-rolling round is given too. '
         'Ratio to Law2_ScGeom_FrictPhys_CundallStrack (no rolling); `cohfrict` is YADE\'s '
         'Law2_ScGeom6D_CohFrictPhys_CohesionMoment with rolling resistance on.',
-        bench, lambda n, d: '**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)**' % (n, d['contacts'], d['dt'], d['threads']),
+        bench, lambda n, d: '**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)%s**' % (n, d['contacts'], d['dt'], d['threads'], _rounds(d)),
         ['law', 'ms per step', 'ratio to no rolling', 'spread of the ratio', 'ratio of the fastest rounds', 'InteractionLoop ms per step', 'its ratio'],
         row)
 
