@@ -72,6 +72,15 @@ void D(benchmark::State& st)
 		}
 	st.SetItemsProcessed(st.iterations() * N);
 }
+// what the law calls: both torques at once (SSE2 lanes)
+void Dpair(benchmark::State& st)
+{
+	Contacts c(N);
+	for (auto _ : st)
+		for (size_t i = 0; i < N; ++i)
+			benchmark::DoNotOptimize(particleTorques<double>(c.w1[i], c.w2[i], c.n[i], cap, 1.0, 1.0, thr));
+	st.SetItemsProcessed(st.iterations() * N);
+}
 } // namespace
 
 BENCHMARK_CAPTURE(A, plain, false);
@@ -82,4 +91,5 @@ BENCHMARK_CAPTURE(C, spring_only, 0.0, false);
 BENCHMARK_CAPTURE(C, with_dashpot, Cr, false);
 BENCHMARK_CAPTURE(C, with_dashpot_twisting, Cr, true);
 BENCHMARK(D);
+BENCHMARK(Dpair);
 BENCHMARK_MAIN();

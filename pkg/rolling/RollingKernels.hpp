@@ -11,6 +11,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace rolling { namespace kernel {
 
@@ -168,6 +171,47 @@ namespace rolling { namespace kernel {
 	{
 		return constantTorque<S>(tangentialPart<S>(omegaParticle, n), capTorque, omegaThreshold);
 	}
+
+	// Both particles' type D torques of one contact, particle i's capped at muFn r_i (muFn = mu_r f_n
+	// [N], r_i its radius [m]): particleTorque for each, the same operations in the same order, so the
+	// same values bit for bit (tested). With SSE2 and double the two particles share each instruction
+	// (one lane each): the two torques are independent and of equal shape, so D's arithmetic costs
+	// about what type A's single torque does.
+	template <class S> struct TorquePair {
+		Vec3<S> onParticle1, onParticle2;
+	};
+
+	template <class S>
+	inline TorquePair<S> particleTorques(const Vec3<S>& omega1, const Vec3<S>& omega2, const Vec3<S>& n, S muFn, S r1, S r2, S omegaThreshold)
+	{
+		return TorquePair<S> { particleTorque<S>(omega1, n, muFn * r1, omegaThreshold), particleTorque<S>(omega2, n, muFn * r2, omegaThreshold) };
+	}
+
+#if defined(__SSE2__)
+	template <>
+	inline TorquePair<double> particleTorques<double>(
+	        const Vec3<double>& omega1, const Vec3<double>& omega2, const Vec3<double>& n, double muFn, double r1, double r2, double omegaThreshold)
+	{
+		// lane 0: particle 1, lane 1: particle 2
+		const __m128d x = _mm_set_pd(omega2.x(), omega1.x()), y = _mm_set_pd(omega2.y(), omega1.y()), z = _mm_set_pd(omega2.z(), omega1.z());
+		const __m128d nx = _mm_set1_pd(n.x()), ny = _mm_set1_pd(n.y()), nz = _mm_set1_pd(n.z());
+		// tangential part omega - (omega.n) n, the dot summed as Eigen sums it: (x nx + y ny) + z nz
+		const __m128d d  = _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, nx), _mm_mul_pd(y, ny)), _mm_mul_pd(z, nz));
+		const __m128d tx = _mm_sub_pd(x, _mm_mul_pd(d, nx)), ty = _mm_sub_pd(y, _mm_mul_pd(d, ny)), tz = _mm_sub_pd(z, _mm_mul_pd(d, nz));
+		const __m128d w  = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(tx, tx), _mm_mul_pd(ty, ty)), _mm_mul_pd(tz, tz)));
+		// (-cap / w) t where w > threshold, else exactly +0. (-muFn) r_i is -(muFn r_i) exactly. The
+		// mask is applied last: a 0/0 or x/0 of a particle at rest is masked away, and a masked lane
+		// is +0 as in constantTorque.
+		const __m128d scale = _mm_div_pd(_mm_mul_pd(_mm_set1_pd(-muFn), _mm_set_pd(r2, r1)), w);
+		const __m128d moves = _mm_cmpgt_pd(w, _mm_set1_pd(omegaThreshold));
+		const __m128d mx = _mm_and_pd(moves, _mm_mul_pd(scale, tx)), my = _mm_and_pd(moves, _mm_mul_pd(scale, ty)),
+		              mz = _mm_and_pd(moves, _mm_mul_pd(scale, tz));
+		TorquePair<double> out;
+		out.onParticle1 = Vec3<double>(_mm_cvtsd_f64(mx), _mm_cvtsd_f64(my), _mm_cvtsd_f64(mz));
+		out.onParticle2 = Vec3<double>(_mm_cvtsd_f64(_mm_unpackhi_pd(mx, mx)), _mm_cvtsd_f64(_mm_unpackhi_pd(my, my)), _mm_cvtsd_f64(_mm_unpackhi_pd(mz, mz)));
+		return out;
+	}
+#endif
 
 	// ---------------------------------------------------------------------------------------------
 	// Twisting (3D, not in Ai): elastic-plastic spring about n, scalar torque stored per contact,

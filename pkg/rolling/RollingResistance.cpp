@@ -504,18 +504,16 @@ template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_
 	if (!linearContact<Options>(geom, phys, I, c)) return false;
 	// no relative rolling here: each sphere's own spin; the relative twist only if twisting is on
 	if (Options) c.rel.twistRate = phys.ktw > 0 ? (c.s1->angVel - c.s2->angVel).dot(geom.normal) : 0;
-	const Real k = phys.rollingFriction * c.fn;
 	// each sphere's torque from its own angular velocity and its own radius; no reaction. A wall or
 	// facet has radius 0, hence a zero cap and a zero torque: no test needed.
-	const Vector3r M1 = kr::particleTorque<Real>(c.s1->angVel, geom.normal, k * phys.radius1, omegaThreshold);
-	const Vector3r M2 = kr::particleTorque<Real>(c.s2->angVel, geom.normal, k * phys.radius2, omegaThreshold);
+	const auto M = kr::particleTorques<Real>(c.s1->angVel, c.s2->angVel, geom.normal, phys.rollingFriction * c.fn, phys.radius1, phys.radius2, omegaThreshold);
 	if (Options && scene->trackEnergy)
 		addRollingDissipation(
 		        lastStepWork(phys.rollingTorque, phys.omegaPrev, c.s1->angVel) + lastStepWork(phys.torque2, phys.omega2Prev, c.s2->angVel));
-	phys.rollingTorque = M1;
-	phys.torque2       = M2;
-	c.moment1          = M1;
-	c.moment2          = M2;
+	phys.rollingTorque = M.onParticle1;
+	phys.torque2       = M.onParticle2;
+	c.moment1          = M.onParticle1;
+	c.moment2          = M.onParticle2;
 	finish<Options, false>(I, phys, geom, c);
 	return true;
 }

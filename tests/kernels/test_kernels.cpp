@@ -1,6 +1,10 @@
 // Unit tests of the pure rolling-resistance kernels (no YADE).
 #include "../../pkg/rolling/RollingKernels.hpp"
 #include <gtest/gtest.h>
+#include <array>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
 
 using namespace rolling::kernel;
 using V = Vec3<double>;
@@ -206,6 +210,32 @@ TEST(TypeD, OwnAngularVelocityTangentialPartOnly)
 	const V M = particleTorque<double>(V(2, 0, 3), ez, 1.0, 1e-12);
 	EXPECT_NEAR(M.x(), -1.0, 1e-15);
 	EXPECT_NEAR(M.z(), 0.0, 1e-15);
+}
+
+// The paired (SSE2) form must be the scalar one, bit for bit: the law uses the pair, the docs and
+// the other tests describe the scalar. Covers spins at rest, below and at the threshold, about the
+// normal only, a zero radius (a wall) and random spins on random normals.
+TEST(TypeD, PairIsTheScalarBitForBit)
+{
+	const double thr = 1e-12;
+	std::vector<std::array<V, 3>> cases = { { V::Zero(), V(2, 0, 3), ez }, { V(0, 0, 5), V(1e-13, 0, 0), ez },
+		                                    { V(thr, 0, 0), V(-4, 1, 0), ez }, { V(1, -2, 3), V(-3, 2, 1), V(1, 1, 1).normalized() } };
+	std::srand(7);
+	auto uniform = [] { return 2.0 * std::rand() / RAND_MAX - 1; };
+	for (int i = 0; i < 1000; ++i)
+		cases.push_back({ V(uniform(), uniform(), uniform()) * std::pow(10.0, 6 * uniform()), V(uniform(), uniform(), uniform()),
+		                  V(uniform(), uniform(), uniform()).normalized() });
+	int compared = 0;
+	for (const auto& k : cases)
+		for (double r2 : { 0.0, 0.7 }) {
+			const double muFn = 0.3, r1 = 1.3;
+			const auto   pair = particleTorques<double>(k[0], k[1], k[2], muFn, r1, r2, thr);
+			const V      one = particleTorque<double>(k[0], k[2], muFn * r1, thr), two = particleTorque<double>(k[1], k[2], muFn * r2, thr);
+			EXPECT_EQ(std::memcmp(pair.onParticle1.data(), one.data(), sizeof(V)), 0) << k[0].transpose() << " | " << k[2].transpose();
+			EXPECT_EQ(std::memcmp(pair.onParticle2.data(), two.data(), sizeof(V)), 0) << k[1].transpose() << " | " << k[2].transpose();
+			++compared;
+		}
+	EXPECT_EQ(compared, 2008);
 }
 
 TEST(Twisting, SpringCapAndDashpot)
