@@ -1,6 +1,9 @@
 # Whole-step cost of each law on one scene: a dense 3D packing settling under gravity, the same
-# positions, Delta t and thread count for every law, time per step (median of repeats).
-#   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--steps=200] [--repeats=3] [--out=results/bench_step.json]
+# positions, Delta t and thread count for every law, time per step. Every law runs in a scene of its
+# own, built once; rounds visit the scenes in turn (forwards, then backwards), timing a few steps of
+# each, so that the laws compared are timed seconds apart, not minutes: on a shared machine the
+# speed drifts, and a ratio is taken between times of the same round.
+#   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=20] [--steps=25] [--repeats=1] [--out=results/bench_step.json]
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
 #   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-twist C-energy D cohfrict;
 #     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off)
@@ -22,8 +25,8 @@ from yade_rolling.models import Params, functors, material
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) if '=' in a else (a[2:], '1') for a in sys.argv[1:] if a.startswith('--'))
 N = int(opt.get('n', 10000))
-STEPS = int(opt.get('steps', 200))
-REPEATS = int(opt.get('repeats', 2))
+STEPS = int(opt.get('steps', 25))        # steps per variant and round (per repeat)
+REPEATS = int(opt.get('repeats', 1))     # a variant's time in a round: the best of this many
 OUT = opt.get('out', 'results/bench_step.json')
 CACHE_MODEL = opt.get('cache-model', '')   # the cache callgrind simulated (bench_instructions.sh --cache)
 R = 0.005
@@ -39,7 +42,7 @@ def positions(n, seed=1):
 
 
 def build(variant, pts, width):
-    O.reset()
+    O.resetThisScene()
     p = Params(mu_r=0.2, eta_r=0.0 if variant in ('C-nodashpot', 'C-bare') else 0.3, twisting=(variant == 'C-twist'), mu_tw=0.1,
                limiter=(variant == 'A-limiter'))
     model = variant.split('-')[0]
@@ -107,24 +110,36 @@ def callgrind_counts(steps):
     raise RuntimeError('no summary line in the callgrind dump')
 
 
-def time_variant(variant, pts, width, dt):
+def contact_counts(scene, variants):
+    counts = {}
+    for v in variants:
+        O.switchToScene(scene[v])
+        counts[v] = O.interactions.countReal()
+    return counts
+
+
+def counted_variant(variant, pts, width, dt):
+    """Callgrind's counts per step of a freshly built scene of the variant (run under callgrind)."""
     build(variant, pts, width)
     O.dt = dt
     O.run(20, True)      # contacts created, caches warm
-    if 'instructions' in opt:
-        counts = callgrind_counts(STEPS)
-        return counts['Ir'] / STEPS, counts, O.interactions.countReal()
-    O.timingEnabled = True
-    loop = [e for e in O.engines if isinstance(e, W.InteractionLoop)][0]
+    counts = callgrind_counts(STEPS)
+    return counts['Ir'] / STEPS, counts, O.interactions.countReal()
+
+
+def timed_steps(loop):
+    """Seconds per step of the current scene over STEPS steps (best of REPEATS), and its InteractionLoop's
+    share. Stepped from Python (a microsecond per step): O.run(n, True) checks for the end of the run
+    every 40 ms, which would round each time to 40 ms (4 % of 100 steps of 10 ms)."""
     samples, loops = [], []
     for _ in range(REPEATS):
         t_loop = loop.execTime
         t0 = time.perf_counter()
-        O.run(STEPS, True)
+        for _ in range(STEPS):
+            O.step()
         samples.append((time.perf_counter() - t0) / STEPS)
         loops.append((loop.execTime - t_loop) * 1e-9 / STEPS)   # execTime is in ns
-    O.timingEnabled = False
-    return min(samples), min(loops), O.interactions.countReal()
+    return min(samples), min(loops)
 
 
 def main():
@@ -151,18 +166,47 @@ def main():
         print('[bench] n=%d settled in %.0f s, dt=%.3g s' % (n, time.time() - t0, dt), flush=True)
         res, res_loop = {}, {}   # res_loop: InteractionLoop times, or with --instructions callgrind's counts
         instr = 'instructions' in opt
-        rounds = 1 if instr else int(opt.get('rounds', 3))
-        # interleave the variants round by round; each round's ratios are taken against that round's
-        # no-rolling time, so that drift of this shared machine between rounds cancels
-        for rnd in range(rounds):
+        rounds = 1 if instr else int(opt.get('rounds', 20))
+        if instr:
             for v in variants:
-                t, tl, contacts = time_variant(v, settled, width, dt)
-                res.setdefault(v, []).append(t)
-                res_loop.setdefault(v, []).append(tl)
-                if instr:
-                    print('[bench] n=%d %-12s %.4g instructions/step, %d contacts' % (n, v, t, contacts), flush=True)
-                else:
-                    print('[bench] n=%d round %d %-12s %.3f ms/step (InteractionLoop %.3f ms), %d contacts' % (n, rnd, v, 1e3 * t, 1e3 * tl, contacts), flush=True)
+                t, counts, contacts = counted_variant(v, settled, width, dt)
+                res[v], res_loop[v] = [t], [counts]
+                print('[bench] n=%d %-12s %.4g instructions/step, %d contacts' % (n, v, t, contacts), flush=True)
+        else:
+            # Every variant in a scene of its own. The first scene added is not timed: on this machine
+            # its NewtonIntegrator was 35 % faster than in any later one, whatever the law (same
+            # InteractionLoop time), an effect of where its memory lies, not of the law.
+            O.switchToScene(O.addScene())
+            build('none', settled, width)
+            O.run(20, True)
+            scene, loop = {}, {}
+            for v in variants:
+                scene[v] = O.addScene()
+                O.switchToScene(scene[v])
+                build(v, settled, width)
+                O.dt = dt
+                O.run(20, True)      # contacts created, caches warm
+                loop[v] = [e for e in O.engines if isinstance(e, W.InteractionLoop)][0]
+            O.timingEnabled = True
+            for rnd in range(rounds):
+                for v in (variants if rnd % 2 == 0 else variants[::-1]):
+                    O.switchToScene(scene[v])
+                    t, tl = timed_steps(loop[v])
+                    res.setdefault(v, []).append(t)
+                    res_loop.setdefault(v, []).append(tl)
+                print('[bench] n=%d round %d/%d, ms per step: %s' % (n, rnd + 1, rounds, ', '.join('%s %.3f' % (v, 1e3 * res[v][-1]) for v in variants)),
+                      flush=True)
+            O.timingEnabled = False
+            # each engine's share (execTime counts only the timed steps): the laws differ in the
+            # InteractionLoop only; a difference elsewhere is the scene's, not the law's
+            engine_ms = {}
+            for v in variants:
+                O.switchToScene(scene[v])
+                engine_ms[v] = {type(e).__name__: 1e-6 * e.execTime / (rounds * STEPS * REPEATS) for e in O.engines}
+            O.switchToScene(scene['none'])
+            contacts = O.interactions.countReal()
+            print('[bench] n=%d contacts: %s' % (n, ', '.join('%s %d' % (v, c) for v, c in contact_counts(scene, variants).items())), flush=True)
+            O.reset()            # the scenes of this size freed before the next
 
         def median(xs):
             xs = sorted(xs)
@@ -190,6 +234,7 @@ def main():
             out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_spread=spread,
                           ratio_of_minima=min_ratio,
                           loop_ms_per_step={v: 1e3 * median(ts) for v, ts in res_loop.items()}, loop_ratio_to_none=loop_ratio,
+                          engine_ms_per_step=engine_ms,
                           contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds, steps=STEPS, repeats=REPEATS)
         print(json.dumps(out[n], indent=1), flush=True)
     os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)
