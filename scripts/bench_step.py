@@ -3,7 +3,7 @@
 # own, built once; rounds visit the scenes in turn (forwards, then backwards), timing a few steps of
 # each, so that the laws compared are timed seconds apart, not minutes: on a shared machine the
 # speed drifts, and a ratio is taken between times of the same round.
-#   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=20] [--steps=25] [--repeats=1] [--out=results/bench_step.json]
+#   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=60] [--steps=5] [--repeats=1] [--out=results/bench_step.json]
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
 #   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-twist C-energy D cohfrict;
 #     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off)
@@ -25,7 +25,7 @@ from yade_rolling.models import Params, functors, material
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) if '=' in a else (a[2:], '1') for a in sys.argv[1:] if a.startswith('--'))
 N = int(opt.get('n', 10000))
-STEPS = int(opt.get('steps', 25))        # steps per variant and round (per repeat)
+STEPS = int(opt.get('steps', 5))         # steps per variant and round (per repeat)
 REPEATS = int(opt.get('repeats', 1))     # a variant's time in a round: the best of this many
 OUT = opt.get('out', 'results/bench_step.json')
 CACHE_MODEL = opt.get('cache-model', '')   # the cache callgrind simulated (bench_instructions.sh --cache)
@@ -166,7 +166,7 @@ def main():
         print('[bench] n=%d settled in %.0f s, dt=%.3g s' % (n, time.time() - t0, dt), flush=True)
         res, res_loop = {}, {}   # res_loop: InteractionLoop times, or with --instructions callgrind's counts
         instr = 'instructions' in opt
-        rounds = 1 if instr else int(opt.get('rounds', 20))
+        rounds = 1 if instr else int(opt.get('rounds', 60))
         if instr:
             for v in variants:
                 t, counts, contacts = counted_variant(v, settled, width, dt)
@@ -212,7 +212,6 @@ def main():
             xs = sorted(xs)
             return xs[len(xs) // 2] if len(xs) % 2 else 0.5 * (xs[len(xs) // 2 - 1] + xs[len(xs) // 2])
         ratio = {v: median([a / b for a, b in zip(res[v], res['none'])]) for v in variants}
-        spread = {v: max(a / b for a, b in zip(res[v], res['none'])) - min(a / b for a, b in zip(res[v], res['none'])) for v in variants}
         if instr:
             out[n] = dict(instructions_per_step={v: res[v][0] for v in variants}, ratio_to_none=ratio,
                           instructions_per_contact_over_none={v: (res[v][0] - res['none'][0]) / contacts for v in variants},
@@ -229,10 +228,14 @@ def main():
                               cycle_estimate_per_step=cycles, cycle_estimate_ratio_to_none={v: cycles[v] / cycles['none'] for v in variants})
         else:
             loop_ratio = {v: median([a / b for a, b in zip(res_loop[v], res_loop['none'])]) for v in variants}
-            # noise only adds time: the ratio of the fastest rounds is the other robust estimate
-            min_ratio = {v: min(res[v]) / min(res['none']) for v in variants}
-            out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_spread=spread,
-                          ratio_of_minima=min_ratio,
+
+            def quartiles(xs):
+                xs = sorted(xs)
+                return xs[len(xs) // 4], xs[(3 * len(xs)) // 4]
+            iqr = {v: quartiles([a / b for a, b in zip(res[v], res['none'])]) for v in variants}
+            # the quartiles of the round ratios, not their range: with many short rounds the range only
+            # says how bad the worst moment of the machine was
+            out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_quartiles=iqr,
                           loop_ms_per_step={v: 1e3 * median(ts) for v, ts in res_loop.items()}, loop_ratio_to_none=loop_ratio,
                           engine_ms_per_step=engine_ms,
                           contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds, steps=STEPS, repeats=REPEATS)

@@ -283,25 +283,24 @@ def _rounds(d):
 def bench_markdown(bench, title=''):
     """Table of the whole-step benchmark (scripts/bench_step.py output), if it was run."""
     def row(d, v):
-        opt = lambda key: '%.3f' % d[key][v] if key in d else '—'
         rest = '%.3f' % sum(ms for e, ms in d['engine_ms_per_step'][v].items() if e != 'InteractionLoop') if 'engine_ms_per_step' in d else '—'
-        return ['%.3f' % d['ms_per_step'][v], '%.3f' % d['ratio_to_none'][v], opt('ratio_spread'), opt('ratio_of_minima'),
-                '%.3f' % d['loop_ms_per_step'][v], '%.3f' % d['loop_ratio_to_none'][v], rest]
+        quartiles = '%.3f-%.3f' % tuple(d['ratio_quartiles'][v]) if 'ratio_quartiles' in d else '—'
+        return ['%.3f' % d['ms_per_step'][v], '%.3f' % d['ratio_to_none'][v], quartiles, '%.3f' % d['loop_ms_per_step'][v],
+                '%.3f' % d['loop_ratio_to_none'][v], rest]
     return _benchmark_tables(
         '## Cost per step%s (whole YADE steps, same scene, same Δt)' % title,
         'Measured by `yade -n -j1 -x scripts/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
         '`--scaling --out=results/bench_scaling.json` for the growth with size): a dense hexagonal packing in a rigid box settling under '
         'gravity; every law in a YADE scene of its own, built once from the same positions, and rounds that visit the scenes in turn '
         '(forwards, then backwards), timing a few steps of each (their number under each table), so that the laws compared are timed '
-        'seconds apart; steps are run by `O.step()`, whose time is exact (`O.run(n, True)` waits in 40 ms sleeps). Ratios are medians over '
-        'rounds of the ratio to that round\'s no-rolling time (spread = max - min over rounds); since noise only adds time, the ratio of each '
-        'law\'s fastest round to the fastest no-rolling round is given too. The laws differ only in the InteractionLoop; the rest of the step '
-        '(NewtonIntegrator above all) is given to show that it is the same for every law, up to where each scene\'s memory lies. '
+        'within a second of each other, not minutes apart; steps are run by `O.step()`, whose time is exact (`O.run(n, True)` waits in 40 ms sleeps). Ratios are medians over '
+        'rounds of the ratio to that round\'s no-rolling time, with the quartiles of those round ratios (half the rounds fall between '
+        'them). The laws differ only in the InteractionLoop; the rest of the step (NewtonIntegrator above all) is given to show that it '
+        'is the same for every law, up to where each scene\'s memory lies. '
         'Ratio to Law2_ScGeom_FrictPhys_CundallStrack (no rolling); `cohfrict` is YADE\'s '
         'Law2_ScGeom6D_CohFrictPhys_CohesionMoment with rolling resistance on.',
         bench, lambda n, d: '**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)%s**' % (n, d['contacts'], d['dt'], d['threads'], _rounds(d)),
-        ['law', 'ms per step', 'ratio to no rolling', 'spread of the ratio', 'ratio of the fastest rounds', 'InteractionLoop ms per step', 'its ratio',
-         'other engines ms per step'],
+        ['law', 'ms per step', 'ratio to no rolling', 'its quartiles over rounds', 'InteractionLoop ms per step', 'its ratio', 'other engines ms per step'],
         row)
 
 

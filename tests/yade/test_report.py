@@ -49,19 +49,19 @@ class Report(unittest.TestCase):
 
     def test_benchmark_tables(self):
         # the shapes scripts/bench_step.py and scripts/bench_instructions.sh write
-        timed = {'10000': dict(ms_per_step={'none': 10.0, 'C': 11.5}, ratio_to_none={'none': 1.0, 'C': 1.15}, ratio_spread={'none': 0, 'C': 0.1},
-                               loop_ms_per_step={'none': 9.0, 'C': 10.5}, loop_ratio_to_none={'none': 1.0, 'C': 1.17}, contacts=39000, dt=1.5e-5,
-                               threads=1, rounds=3)}
-        self.assertIn('| C | 11.500 | 1.150 | 0.100 | — | 10.500 | 1.170 | — |', report.bench_markdown(timed, ', 1 thread'))
+        timed = {'10000': dict(ms_per_step={'none': 10.0, 'C': 11.5}, ratio_to_none={'none': 1.0, 'C': 1.15},
+                               ratio_quartiles={'none': (1.0, 1.0), 'C': (1.12, 1.18)}, loop_ms_per_step={'none': 9.0, 'C': 10.5},
+                               loop_ratio_to_none={'none': 1.0, 'C': 1.17}, contacts=39000, dt=1.5e-5, threads=1, rounds=3)}
+        self.assertIn('| C | 11.500 | 1.150 | 1.120-1.180 | 10.500 | 1.170 | — |', report.bench_markdown(timed, ', 1 thread'))
         self.assertIn('1 thread(s), 3 rounds**', report.bench_markdown(timed))   # a file without steps: rounds only
         timed['10000'].update(steps=100, repeats=2)
         self.assertIn('1 thread(s), 3 rounds of 2 x 100 steps**', report.bench_markdown(timed))
-        # the present shape: one timing per round, and each engine's share (the rest of the step summed)
-        timed['10000'].update(steps=25, repeats=1, engine_ms_per_step={v: {'ForceResetter': 0.01, 'InteractionLoop': 9.0, 'NewtonIntegrator': 1.2}
-                                                                      for v in ('none', 'C')})
+        # each engine's share: the rest of the step summed
+        timed['10000'].update(steps=5, repeats=1, engine_ms_per_step={v: {'ForceResetter': 0.01, 'InteractionLoop': 9.0, 'NewtonIntegrator': 1.2}
+                                                                     for v in ('none', 'C')})
         table = report.bench_markdown(timed)
-        self.assertIn('1 thread(s), 3 rounds of 25 steps**', table)
-        self.assertIn('| C | 11.500 | 1.150 | 0.100 | — | 10.500 | 1.170 | 1.210 |', table)
+        self.assertIn('1 thread(s), 3 rounds of 5 steps**', table)
+        self.assertIn('| C | 11.500 | 1.150 | 1.120-1.180 | 10.500 | 1.170 | 1.210 |', table)
         counted = {'3000': dict(instructions_per_step={'none': 1.7e7, 'C-bare': 1.9e7}, ratio_to_none={'none': 1.0, 'C-bare': 1.1176},
                                 instructions_per_contact_over_none={'none': 0.0, 'C-bare': 146.0}, contacts=13700, dt=1.5e-5, steps=20, threads=1)}
         self.assertIn('| C-bare | 1.9e+07 | 1.1176 | 146 |', report.instructions_markdown(counted))
