@@ -11,7 +11,7 @@
 
 namespace yade {
 
-YADE_PLUGIN((RollingInputError)(RollingMat)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
+YADE_PLUGIN((RollingInputError)(RollingMat)(OptionalContactState)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
         Ip2_RollingMat_RollingMat_ConstantTorquePhys)(Ip2_RollingMat_RollingMat_ViscousRollingPhys)(Ip2_RollingMat_RollingMat_EpsdPhys)(
         Ip2_RollingMat_RollingMat_ParticleTorquePhys)(Law2_ScGeom_RollingPhys_Rolling)(Law2_ScGeom_ConstantTorquePhys_ConstantTorque)(
         Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque)(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare)(Law2_ScGeom_EpsdPhys_EpsdBare));
@@ -202,12 +202,13 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 	}
 	if (twisting) {
 		phys.ktw              = twistStiffnessFactor * phys.ks * phys.rollingRadius * phys.rollingRadius;
-		phys.twistingFriction = math::min(m1.twistingFriction, m2.twistingFriction);
+		auto& state            = optionalState(phys);
+		state.twistingFriction = math::min(m1.twistingFriction, m2.twistingFriction);
 		// twisting turns both particles about the common normal through their centres: centroidal inertias in series
 		auto centroidal = [](const Body& b, Real r) -> Real { return (r <= 0 || !b.isDynamic()) ? inf : b.state->inertia.maxCoeff(); };
 		const Real J   = inSeries(centroidal(b1, phys.radius1), centroidal(b2, phys.radius2));
 		const Real eta = math::min(m1.twistingDamping, m2.twistingDamping);
-		phys.twistDampingCoefficient = std::isinf(static_cast<double>(J)) ? 0 : kr::rollingDampingCoefficient<Real>(eta, J, phys.ktw);
+		state.twistDampingCoefficient = std::isinf(static_cast<double>(J)) ? 0 : kr::rollingDampingCoefficient<Real>(eta, J, phys.ktw);
 	}
 	return std::string();
 }
@@ -342,15 +343,17 @@ ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(Rollin
 template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c)
 {
 	if (Options && phys.ktw > 0) {
-		const Real cap  = phys.twistingFriction * phys.rollingRadius * c.fn;
-		const auto step = kr::twistUpdate<Real>(phys.twistTorque, c.rel.twistRate, phys.ktw, cap, phys.twistDampingCoefficient, scene->dt);
-		const Vector3r torque = (phys.twistTorque + step.dampingTorque) * geom.normal;
+		// (a ktw given from Python to a contact made without twisting finds a zero cap: no twisting torque)
+		auto&          state = optionalState(phys);
+		const Real     cap   = state.twistingFriction * phys.rollingRadius * c.fn;
+		const auto     step  = kr::twistUpdate<Real>(state.twistTorque, c.rel.twistRate, phys.ktw, cap, state.twistDampingCoefficient, scene->dt);
+		const Vector3r torque = (state.twistTorque + step.dampingTorque) * geom.normal;
 		c.moment1 += torque;
 		if (!Pair) c.moment2 -= torque;
 		if (scene->trackEnergy) {
 			const Real dissip = step.plasticWork - step.dampingTorque * c.rel.twistRate * scene->dt;
 			if (dissip != 0) addEnergy(dissip, "twistDissip", twistDissipIx, false);
-			addEnergy(phys.twistTorque * phys.twistTorque / (2 * phys.ktw), "twistElastic", twistElasticIx, /*reset*/ true);
+			addEnergy(state.twistTorque * state.twistTorque / (2 * phys.ktw), "twistElastic", twistElasticIx, /*reset*/ true);
 		}
 	}
 	// The moments of the contact force, as Law2_ScGeom_FrictPhys_CundallStrack computes them, taken
@@ -409,7 +412,7 @@ template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_
 	splitRelativeRotation(geom, c);
 	const Vector3r M = kr::constantTorque<Real>(
 	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
-	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
+	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, optionalState(phys).omegaPrev, c.rel.omegaRolling));
 	addTorquePair(phys, c, M);
 	finish<Options, true>(I, phys, geom, c);
 	return true;
@@ -447,7 +450,7 @@ template <bool Options, bool Objective> ROLLING_PER_CONTACT bool Law2_ScGeom_Vis
 		        speedDef, c.rel.omegaRolling, phys.rollingRadius, c.s1->angVel, phys.radius1, c.s2->angVel, phys.radius2, geom.normal);
 		M = kr::viscousTorque<Real>(c.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, c.fn, speed, omegaThreshold);
 	}
-	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, phys.omegaPrev, c.rel.omegaRolling));
+	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, optionalState(phys).omegaPrev, c.rel.omegaRolling));
 	addTorquePair(phys, c, M);
 	finish<Options, true>(I, phys, geom, c);
 	return true;
@@ -476,7 +479,7 @@ template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdP
 	        phys.springTorque, geom.normal, c.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
 	if (energy) {
-		addRollingDissipation(step.plasticWork + lastStepWork(lastDamping, phys.omegaPrev, c.rel.omegaRolling));
+		addRollingDissipation(step.plasticWork + lastStepWork(lastDamping, optionalState(phys).omegaPrev, c.rel.omegaRolling));
 		addEnergy(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
 	if (Dashpot) addTorquePair(phys, c, phys.springTorque - step.dashpot * c.rel.omegaRolling);
@@ -507,9 +510,10 @@ template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_
 	// each sphere's torque from its own angular velocity and its own radius; no reaction. A wall or
 	// facet has radius 0, hence a zero cap and a zero torque: no test needed.
 	const auto M = kr::particleTorques<Real>(c.s1->angVel, c.s2->angVel, geom.normal, phys.rollingFriction * c.fn, phys.radius1, phys.radius2, omegaThreshold);
-	if (Options && scene->trackEnergy)
-		addRollingDissipation(
-		        lastStepWork(phys.rollingTorque, phys.omegaPrev, c.s1->angVel) + lastStepWork(phys.torque2, phys.omega2Prev, c.s2->angVel));
+	if (Options && scene->trackEnergy) {
+		auto& state = optionalState(phys);
+		addRollingDissipation(lastStepWork(phys.rollingTorque, state.omegaPrev, c.s1->angVel) + lastStepWork(phys.torque2, state.omega2Prev, c.s2->angVel));
+	}
 	phys.rollingTorque = M.onParticle1;
 	phys.torque2       = M.onParticle2;
 	c.moment1          = M.onParticle1;

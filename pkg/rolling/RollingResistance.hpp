@@ -39,14 +39,31 @@ public:
 };
 REGISTER_SERIALIZABLE(RollingMat);
 
+// The state of a contact's optional effects: twisting (when ktw > 0) and the energy bookkeeping (when
+// O.trackEnergy). A contact that has none of them carries an empty pointer (16 bytes) instead of this
+// object (72 bytes): at 10,000 spheres each byte of a phys costs about 0.035 % of a step (more memory
+// streamed per contact), so an effect a scene does not ask for would otherwise cost it 1.7 %.
+class OptionalContactState : public Serializable {
+public:
+	virtual ~OptionalContactState() = default;
+	YADE_CLASS_BASE_DOC_ATTRS(OptionalContactState,Serializable,"State of the optional effects of one yade-rolling contact, :yref:`RollingPhys::optional`: created with the phys when the contact has twisting, or by the law at the first step it traces energy; None otherwise, so that a contact pays no memory for effects its scene does not use.",
+		((Real,twistingFriction,0,,"Mixed $\\mu_{tw}$ [-]; cap of the twisting torque is $\\mu_{tw}R_rf_n$."))
+		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad]."))
+		((Real,twistTorque,0,,"Stored elastic twisting torque along the normal, acting on particle 1 [N m]."))
+		((Vector3r,omegaPrev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping (only with O.trackEnergy): the rolling velocity seen at the previous step (particle 1's own for type D) [rad/s]. The work of a step's dissipative torque is counted one step later with the mean of the velocities before and after it, so that chatter (a torque flipping a near-zero spin) is not counted as dissipation."))
+		((Vector3r,omega2Prev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping, type D only: particle 2's tangential spin at the previous step [rad/s]."))
+	);
+};
+REGISTER_SERIALIZABLE(OptionalContactState);
+
 // Only what every law reads or writes at every step is declared here; the attributes that few steps
-// touch (radii, rolling inertia, twisting, energy bookkeeping) are listed by each phys class after its
+// touch (radii, rolling inertia, the optional state) are listed by each phys class after its
 // own, so that the attributes a step reads share cache lines (callgrind's cache model, 10,000 spheres:
 // type C had 2.1 last-level misses per contact and step more than the linear law, now 1.3).
 class RollingPhys : public RotStiffFrictPhys {
 public:
 	virtual ~RollingPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingPhys,RotStiffFrictPhys,"Common part of the yade-rolling interaction physics: :yref:`FrictPhys` (normal and shear as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`) plus the rolling geometry. :yref:`RotStiffFrictPhys::kr` is the rolling stiffness (zero for types without a spring), :yref:`RotStiffFrictPhys::ktw` the twisting stiffness (zero: twisting off). Every class derived from it also has ``radius1``, ``radius2``, ``rollingInertia``, ``twistingFriction``, ``twistDampingCoefficient``, ``twistTorque`` and ``omegaPrev``.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingPhys,RotStiffFrictPhys,"Common part of the yade-rolling interaction physics: :yref:`FrictPhys` (normal and shear as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`) plus the rolling geometry. :yref:`RotStiffFrictPhys::kr` is the rolling stiffness (zero for types without a spring), :yref:`RotStiffFrictPhys::ktw` the twisting stiffness (zero: twisting off). Every class derived from it also has ``radius1``, ``radius2``, ``rollingInertia`` and ``optional`` (:yref:`OptionalContactState`: twisting and energy bookkeeping, None when the contact has neither).",
 		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m]."))
 		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]."))
 		((Real,normalDampingCoefficient,0,,"Normal dashpot $c_n$ [N s/m] (0: off)."))
@@ -64,10 +81,7 @@ REGISTER_SERIALIZABLE(RollingPhys);
 		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made.")) \
 		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made.")) \
 		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²].")) \
-		((Real,twistingFriction,0,,"Mixed $\\mu_{tw}$ [-]; cap of the twisting torque is $\\mu_{tw}R_rf_n$.")) \
-		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad].")) \
-		((Real,twistTorque,0,,"Stored elastic twisting torque along the normal, acting on particle 1 [N m].")) \
-		((Vector3r,omegaPrev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping (only with O.trackEnergy): the rolling velocity seen at the previous step (particle 1's own for type D) [rad/s]. The work of a step's dissipative torque is counted one step later with the mean of the velocities before and after it, so that chatter (a torque flipping a near-zero spin) is not counted as dissipation."))
+		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
 
 class ConstantTorquePhys : public RollingPhys {
 public:
@@ -117,13 +131,22 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParticleTorquePhys,RollingPhys,"Interaction physics of the type D (contact-independent, particle-based) rolling resistance, see :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`. :yref:`RollingPhys::rollingTorque` holds the torque on particle 1; particle 2's own torque is in ``torque2``.",
 		((Vector3r,torque2,Vector3r::Zero(),(Attr::readonly),"Torque applied to particle 2 at the last step [N m]."))
 		YADE_ROLLING_PHYS_COLD_ATTRS
-		((Vector3r,omega2Prev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping: particle 2's tangential spin at the previous step [rad/s]."))
 		,
 		createIndex();
 	);
 	REGISTER_CLASS_INDEX(ParticleTorquePhys,RollingPhys);
 };
 REGISTER_SERIALIZABLE(ParticleTorquePhys);
+
+// The optional state of a contact (the member optional of every phys class above), created at its
+// first use: by the Ip2 for a contact with twisting, by a law at its first step tracing energy (or
+// with a ktw given from Python). Inside InteractionLoop's parallel loop only the thread of this
+// contact touches its phys, and allocation is thread-safe.
+template <class PhysT> OptionalContactState& optionalState(PhysT& phys)
+{
+	if (!phys.optional) phys.optional = boost::make_shared<OptionalContactState>();
+	return *phys.optional;
+}
 
 // ------------------------------------------------------------------------------------------------
 // A mistake found by a functor inside InteractionLoop's OpenMP region cannot travel out of it as an

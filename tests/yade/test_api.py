@@ -269,6 +269,22 @@ class LinearLaw(unittest.TestCase):
             self.assertEqual(runs[0], runs[1], model)
             self.assertGreater(O.energy['rollDissip'], 0, model)
 
+    def test_optional_state_only_when_asked_for(self):
+        # a contact pays no memory for the optional effects its scene does not use; energy switched on
+        # mid-run gives every contact its bookkeeping at the next step
+        for model in ROLLING_MODELS:
+            _spheres_in_box(model, functors(model, Params(mu_r=0.3, eta_r=0.3))[1], mu_r=0.3, eta_r=0.3)
+            O.run(20000, True)
+            contacts = [I for I in O.interactions if I.isReal]
+            self.assertGreater(len(contacts), 40, model)
+            self.assertTrue(all(I.phys.optional is None for I in contacts), model)
+            O.trackEnergy = True
+            O.run(2, True)
+            contacts = [I for I in O.interactions if I.isReal]
+            self.assertTrue(all(I.phys.optional is not None for I in contacts), model)
+            self.assertGreater(max(I.phys.optional.omegaPrev.norm() for I in contacts), 0, model)
+            self.assertTrue(all(I.phys.optional.twistTorque == 0 for I in contacts), model)
+
 
 class Twisting(unittest.TestCase):
     def spin_on_wall(self, model, twisting):
@@ -281,12 +297,32 @@ class Twisting(unittest.TestCase):
     def test_spin_not_slowed_without_twisting(self):
         for model in ROLLING_MODELS:
             self.assertAlmostEqual(self.spin_on_wall(model, False), 50.0, delta=1e-9, msg=model)
+            self.assertTrue(all(I.phys.optional is None for I in O.interactions if I.isReal), model)
 
     def test_spin_slowed_with_twisting(self):
         for model in ('A', 'C'):
             w = self.spin_on_wall(model, True)
             # cap mu_tw R f_n decelerates like type A about n: 50 rad/s is lost in well under 0.05 s
             self.assertLess(abs(w), 1.0, model)
+            states = [I.phys.optional for I in O.interactions if I.isReal]
+            self.assertEqual(len(states), 1, model)
+            self.assertEqual(states[0].twistingFriction, 0.2, model)
+
+    def test_twisting_state_saved_and_loaded(self):
+        _, b = scenarios.particle_on_wall('C', Params(twisting=True, mu_tw=0.2))
+        O.bodies[b].state.angVel = (0, 0, 50.0)
+        O.dt = 1e-5
+        O.run(200, True)   # still spinning: the twisting spring at its cap
+        f = os.path.join(tempfile.mkdtemp(), 'twist.yade.gz')
+        O.save(f)
+        saved = [I.phys.optional.twistTorque for I in O.interactions if I.isReal]
+        self.assertNotEqual(saved[0], 0)
+        O.run(300, True)
+        ref = tuple(O.bodies[b].state.angVel)
+        O.load(f)
+        self.assertEqual([I.phys.optional.twistTorque for I in O.interactions if I.isReal], saved)
+        O.run(300, True)
+        self.assertEqual(tuple(O.bodies[b].state.angVel), ref)
 
 
 class Energy(unittest.TestCase):
