@@ -40,9 +40,10 @@ public:
 REGISTER_SERIALIZABLE(RollingMat);
 
 // The state of a contact's optional effects: twisting (when ktw > 0) and the energy bookkeeping (when
-// O.trackEnergy). A contact that has none of them carries an empty pointer (16 bytes) instead of this
-// object (72 bytes): at 10,000 spheres each byte of a phys costs about 0.035 % of a step (more memory
-// streamed per contact), so an effect a scene does not ask for would otherwise cost it 1.7 %.
+// O.trackEnergy). A contact that has none of them carries an empty pointer (16 bytes) instead of their
+// 48 bytes of fields (72 for type D): at 10,000 spheres each byte of a phys costs about 0.03 % of a
+// step (memory streamed per contact, README "Performance"), so effects a scene does not use would
+// cost it 1.5 %.
 class OptionalContactState : public Serializable {
 public:
 	virtual ~OptionalContactState() = default;
