@@ -37,6 +37,9 @@ if not (args.quick or args.no_accuracy):
     with open(os.path.join(args.out, 'accuracy_cost.json'), 'w') as f:
         json.dump(dict(dt_sweep=rows, epsd_sweep=erows), f, indent=1)
     extra_md, extra_figs = accuracy.markdown(rows, erows), [accuracy.figure(rows, args.out)]
+kernels = os.path.join(args.out, 'kernel_bench.json')
+if os.path.exists(kernels):        # written by build/kernel_bench (scripts/run.sh bench)
+    extra_md += report.kernels_markdown(json.load(open(kernels)))
 for name, title in (('bench_step.json', ', 1 thread'), ('bench_step_2threads.json', ', 2 threads'), ('bench_scaling.json', ': growth with size')):
     bench = os.path.join(args.out, name)
     if os.path.exists(bench):   # written by scripts/bench_step.py (a benchmark, not part of this run)

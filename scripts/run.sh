@@ -2,6 +2,7 @@
 # The project's entry point.
 #   scripts/run.sh report [args]   set up, then run the benchmark comparison (main job) -> results/
 #   scripts/run.sh test            set up, then run the whole test suite (ctest)
+#   scripts/run.sh bench           set up, then run every benchmark into results/ (about 25 min; then `report` tables them)
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
 # Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
@@ -30,7 +31,19 @@ case "$cmd" in
     cd "$build" && ctest --output-on-failure -j1 "$@" ;;
   report)
     cd "$here" && "$YADE_EXE" -n -x scripts/report.py "$@" ;;
+  bench)
+    # benchmarks, not tests: run them on a quiet machine; the commands are those of README "Performance"
+    cd "$here" && mkdir -p results
+    echo "[bench] kernels" >&2
+    "$build/kernel_bench" --benchmark_min_time=0.3 --benchmark_out=results/kernel_bench.json --benchmark_out_format=json
+    echo "[bench] whole steps, 1 thread, 2 threads, growth with size" >&2
+    OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x scripts/bench_step.py --n=10000 --out=results/bench_step.json
+    "$YADE_EXE" -n -j2 -x scripts/bench_step.py --n=10000 --out=results/bench_step_2threads.json
+    OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x scripts/bench_step.py --scaling --out=results/bench_scaling.json
+    echo "[bench] instructions and simulated cache misses (valgrind)" >&2
+    bash scripts/bench_instructions.sh --n=3000
+    bash scripts/bench_instructions.sh --cache --n=10000 --steps=10 --variants=none,A-bare,A,B,C-bare,C-nodashpot,C,D ;;
   yade)
     cd "$here" && "$YADE_EXE" "$@" ;;
-  *) echo "usage: scripts/run.sh {report|test|setup|yade ARGS}" >&2; exit 2 ;;
+  *) echo "usage: scripts/run.sh {report|test|bench|setup|yade ARGS}" >&2; exit 2 ;;
 esac

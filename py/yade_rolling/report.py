@@ -273,7 +273,7 @@ def _benchmark_tables(heading, method, bench, caption, columns, row):
 
 
 def _rounds(d):
-    """', 20 rounds of 25 steps' (', 8 rounds of 2 x 100 steps' with repeats) as bench_step.py recorded it
+    """', 60 rounds of 5 steps' (', 8 rounds of 2 x 100 steps' with repeats) as bench_step.py recorded it
     (older files: the rounds only)."""
     if 'steps' in d and d.get('repeats', 1) == 1: return ', %d rounds of %d steps' % (d['rounds'], d['steps'])
     if 'steps' in d: return ', %d rounds of %d x %d steps' % (d['rounds'], d['repeats'], d['steps'])
@@ -302,6 +302,38 @@ def bench_markdown(bench, title=''):
         bench, lambda n, d: '**%s spheres, %d contacts, Δt = %.3g s, %d thread(s)%s**' % (n, d['contacts'], d['dt'], d['threads'], _rounds(d)),
         ['law', 'ms per step', 'ratio to no rolling', 'its quartiles over rounds', 'InteractionLoop ms per step', 'its ratio', 'other engines ms per step'],
         row)
+
+
+# what each Google Benchmark of bench/kernel_bench.cpp times (the kernel alone, no YADE)
+KERNEL_BENCHMARKS = {
+    'A/plain': 'type A, directional constant torque',
+    'A/limiter': 'type A with the one-step limiter (limitToStep)',
+    'B/objective': 'type B with the default speed R_r|omega_t|',
+    'B/radiusWeighted': 'type B with the radius-weighted speed',
+    'C/spring_only': 'type C, spring and cap (eta_r = 0)',
+    'C/with_dashpot': 'type C with the dashpot',
+    'C/with_dashpot_twisting': 'type C with the dashpot and twisting',
+    'D': 'type D, its two torques by two scalar calls',
+    'Dpair': 'type D as the law computes them (both in one call, SSE2 lanes)',
+}
+
+
+def kernels_markdown(data):
+    """Table of the kernel benchmark (build/kernel_bench --benchmark_out=... --benchmark_out_format=json)."""
+    md = ['## Kernels: ns per contact update (Google Benchmark, no YADE)\n',
+          'Measured by `build/kernel_bench --benchmark_min_time=0.3 --benchmark_out=results/kernel_bench.json '
+          '--benchmark_out_format=json` (`bash scripts/run.sh bench` runs it): each kernel over 1000 contacts\' worth of '
+          'spins and normals, the time per contact update.\n']
+    ctx = data.get('context', {})
+    if ctx:
+        md.append('**%s CPU(s) at %s MHz, %s**\n' % (ctx.get('num_cpus', '?'), ctx.get('mhz_per_cpu', '?'), ctx.get('date', '')))
+    md += ['| kernel | what | ns per contact update |', '|---|---|---|']
+    for b in data['benchmarks']:
+        name = b['name'].split('/min_time')[0]
+        if b.get('run_type', 'iteration') != 'iteration' or 'items_per_second' not in b:
+            continue
+        md.append('| %s | %s | %.2f |' % (name, KERNEL_BENCHMARKS.get(name, ''), 1e9 / b['items_per_second']))
+    return '\n'.join(md) + '\n\n'
 
 
 def instructions_markdown(bench):

@@ -62,6 +62,12 @@ class Report(unittest.TestCase):
         table = report.bench_markdown(timed)
         self.assertIn('1 thread(s), 3 rounds of 5 steps**', table)
         self.assertIn('| C | 11.500 | 1.150 | 1.120-1.180 | 10.500 | 1.170 | 1.210 |', table)
+        kernels = {'context': {'num_cpus': 2, 'mhz_per_cpu': 2450, 'date': 'today'},
+                   'benchmarks': [{'name': 'C/with_dashpot', 'run_type': 'iteration', 'items_per_second': 8.0e7},
+                                  {'name': 'C/with_dashpot_mean', 'run_type': 'aggregate', 'items_per_second': 1.0e7}]}
+        table = report.kernels_markdown(kernels)
+        self.assertIn('| C/with_dashpot | type C with the dashpot | 12.50 |', table)   # 1e9 / 8e7 ns
+        self.assertNotIn('_mean', table)                                               # repetitions' aggregates left out
         counted = {'3000': dict(instructions_per_step={'none': 1.7e7, 'C-bare': 1.9e7}, ratio_to_none={'none': 1.0, 'C-bare': 1.1176},
                                 instructions_per_contact_over_none={'none': 0.0, 'C-bare': 146.0}, contacts=13700, dt=1.5e-5, steps=20, threads=1)}
         self.assertIn('| C-bare | 1.9e+07 | 1.1176 | 146 |', report.instructions_markdown(counted))
