@@ -1,8 +1,8 @@
 # Whole-step cost of each law on one scene: a dense 3D packing settling under gravity, the same
 # positions, Delta t and thread count for every law, time per step. Every law runs in a scene of its
 # own, built once; rounds visit the scenes in turn (forwards, then backwards), timing a few steps of
-# each, so that the laws compared are timed seconds apart, not minutes: on a shared machine the
-# speed drifts, and a ratio is taken between times of the same round.
+# each, so that the laws compared are timed within a second of each other, not minutes apart: on a
+# shared machine the speed drifts, and a ratio is taken between times of the same round.
 #   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=60] [--steps=5] [--repeats=1] [--out=results/bench_step.json]
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
 #   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-twist C-energy D cohfrict;
