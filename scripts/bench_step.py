@@ -3,7 +3,7 @@
 # own, built once; rounds visit the scenes in turn (forwards, then backwards), timing a few steps of
 # each, so that the laws compared are timed within a second of each other, not minutes apart: on a
 # shared machine the speed drifts, and a ratio is taken between times of the same round.
-#   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=60] [--steps=5] [--repeats=1] [--out=results/bench_step.json]
+#   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=60] [--steps=5 at 10k spheres] [--repeats=1] [--out=results/bench_step.json]
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
 #   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-twist C-energy D cohfrict;
 #     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off)
@@ -25,7 +25,11 @@ from yade_rolling.models import Params, functors, material
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) if '=' in a else (a[2:], '1') for a in sys.argv[1:] if a.startswith('--'))
 N = int(opt.get('n', 10000))
-STEPS = int(opt.get('steps', 5))         # steps per variant and round (per repeat)
+# steps per variant and round (per repeat): by default about 60 ms of steps at every size (5 at 10,000
+# spheres), long enough for the clock, short enough that the machine does not change in a round
+STEPS = None
+def steps_for(n):
+    return int(opt['steps']) if 'steps' in opt else max(2, round(5 * 10000 / n))
 REPEATS = int(opt.get('repeats', 1))     # a variant's time in a round: the best of this many
 OUT = opt.get('out', 'results/bench_step.json')
 CACHE_MODEL = opt.get('cache-model', '')   # the cache callgrind simulated (bench_instructions.sh --cache)
@@ -118,13 +122,24 @@ def contact_counts(scene, variants):
     return counts
 
 
-def counted_variant(variant, pts, width, dt):
-    """Callgrind's counts per step of a freshly built scene of the variant (run under callgrind)."""
-    build(variant, pts, width)
-    O.dt = dt
-    O.run(20, True)      # contacts created, caches warm
-    counts = callgrind_counts(STEPS)
-    return counts['Ir'] / STEPS, counts, O.interactions.countReal()
+def build_scenes(variants, pts, width, dt):
+    """Every variant in a YADE scene of its own, built from the same positions, contacts made and
+    caches warm: {variant: scene number}. Each scene's memory is new, none reuses what another's freed
+    (under callgrind's cache model a law built after seven others had 7 % more misses than built
+    second). The first scene added is not used: on this machine its NewtonIntegrator was 35 % faster
+    than in any later one, whatever the law (same InteractionLoop time), an effect of where its
+    memory lies, not of the law."""
+    O.switchToScene(O.addScene())
+    build('none', pts, width)
+    O.run(20, True)
+    scene = {}
+    for v in variants:
+        scene[v] = O.addScene()
+        O.switchToScene(scene[v])
+        build(v, pts, width)
+        O.dt = dt
+        O.run(20, True)
+    return scene
 
 
 def timed_steps(loop):
@@ -149,7 +164,9 @@ def main():
                                                         'cohfrict']
     if 'variants' in opt:
         variants = opt['variants'].split(',')
+    global STEPS
     for n in sizes:
+        STEPS = steps_for(n)
         pts, width = positions(n)
         t0 = time.time()
         cache = opt.get('positions', '').replace('{n}', str(n))
@@ -167,25 +184,18 @@ def main():
         res, res_loop = {}, {}   # res_loop: InteractionLoop times, or with --instructions callgrind's counts
         instr = 'instructions' in opt
         rounds = 1 if instr else int(opt.get('rounds', 60))
+        scene = build_scenes(variants, settled, width, dt)
         if instr:
             for v in variants:
-                t, counts, contacts = counted_variant(v, settled, width, dt)
-                res[v], res_loop[v] = [t], [counts]
-                print('[bench] n=%d %-12s %.4g instructions/step, %d contacts' % (n, v, t, contacts), flush=True)
-        else:
-            # Every variant in a scene of its own. The first scene added is not timed: on this machine
-            # its NewtonIntegrator was 35 % faster than in any later one, whatever the law (same
-            # InteractionLoop time), an effect of where its memory lies, not of the law.
-            O.switchToScene(O.addScene())
-            build('none', settled, width)
-            O.run(20, True)
-            scene, loop = {}, {}
-            for v in variants:
-                scene[v] = O.addScene()
                 O.switchToScene(scene[v])
-                build(v, settled, width)
-                O.dt = dt
-                O.run(20, True)      # contacts created, caches warm
+                O.run(2, True)   # this scene's data back in the (simulated) caches
+                counts = callgrind_counts(STEPS)
+                res[v], res_loop[v] = [counts['Ir'] / STEPS], [counts]
+                print('[bench] n=%d %-12s %.4g instructions/step, %d contacts' % (n, v, res[v][0], O.interactions.countReal()), flush=True)
+        else:
+            loop = {}
+            for v in variants:
+                O.switchToScene(scene[v])
                 loop[v] = [e for e in O.engines if isinstance(e, W.InteractionLoop)][0]
             O.timingEnabled = True
             for rnd in range(rounds):
@@ -203,10 +213,10 @@ def main():
             for v in variants:
                 O.switchToScene(scene[v])
                 engine_ms[v] = {type(e).__name__: 1e-6 * e.execTime / (rounds * STEPS * REPEATS) for e in O.engines}
-            O.switchToScene(scene['none'])
-            contacts = O.interactions.countReal()
-            print('[bench] n=%d contacts: %s' % (n, ', '.join('%s %d' % (v, c) for v, c in contact_counts(scene, variants).items())), flush=True)
-            O.reset()            # the scenes of this size freed before the next
+        O.switchToScene(scene['none'])
+        contacts = O.interactions.countReal()
+        print('[bench] n=%d contacts: %s' % (n, ', '.join('%s %d' % (v, c) for v, c in contact_counts(scene, variants).items())), flush=True)
+        O.reset()            # the scenes of this size freed before the next
 
         def median(xs):
             xs = sorted(xs)
