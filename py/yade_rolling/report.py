@@ -322,7 +322,7 @@ def kernels_markdown(data):
     """Table of the kernel benchmark (build/kernel_bench --benchmark_out=... --benchmark_out_format=json)."""
     md = ['## Kernels: ns per contact update (Google Benchmark, no YADE)\n',
           'Measured by `build/kernel_bench --benchmark_min_time=0.3 --benchmark_out=results/kernel_bench.json '
-          '--benchmark_out_format=json` (`bash scripts/run.sh bench` runs it): each kernel over 1000 contacts\' worth of '
+          '--benchmark_out_format=json` (`bash scripts/run.sh bench` runs it): each kernel over 4096 contacts\' worth of '
           'spins and normals, the time per contact update.\n']
     ctx = data.get('context', {})
     if ctx:
