@@ -40,10 +40,12 @@ if not (args.quick or args.no_accuracy):
 kernels = os.path.join(args.out, 'kernel_bench.json')
 if os.path.exists(kernels):        # written by build/kernel_bench (scripts/run.sh bench)
     extra_md += report.kernels_markdown(json.load(open(kernels)))
+explained = False   # the method of the timed tables is told once, in the first of them
 for name, title in (('bench_step.json', ', 1 thread'), ('bench_step_2threads.json', ', 2 threads'), ('bench_scaling.json', ': growth with size')):
     bench = os.path.join(args.out, name)
     if os.path.exists(bench):   # written by scripts/bench_step.py (a benchmark, not part of this run)
-        extra_md += report.bench_markdown(json.load(open(bench)), title)
+        extra_md += report.bench_markdown(json.load(open(bench)), title, explained)
+        explained = True
 instructions = os.path.join(args.out, 'bench_instructions.json')
 if os.path.exists(instructions):   # written by scripts/bench_instructions.sh
     extra_md += report.instructions_markdown(json.load(open(instructions)))

@@ -402,6 +402,11 @@ Real Law2_ScGeom_RollingPhys_Rolling::lastStepWork(const Vector3r& lastTorque, V
 	return w;
 }
 
+template <class PhysT> void Law2_ScGeom_RollingPhys_Rolling::addPairRollingWork(PhysT& phys, const Vector3r& lastTorque, const Vector3r& omegaNow, Real alsoDissipated)
+{
+	addRollingDissipation(alsoDissipated + lastStepWork(lastTorque, optionalState(phys).omegaPrev, omegaNow));
+}
+
 // Type A ------------------------------------------------------------------------------------------
 template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
@@ -412,7 +417,7 @@ template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_
 	splitRelativeRotation(geom, c);
 	const Vector3r M = kr::constantTorque<Real>(
 	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
-	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, optionalState(phys).omegaPrev, c.rel.omegaRolling));
+	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
 	finish<Options, true>(I, phys, geom, c);
 	return true;
@@ -450,7 +455,7 @@ template <bool Options, bool Objective> ROLLING_PER_CONTACT bool Law2_ScGeom_Vis
 		        speedDef, c.rel.omegaRolling, phys.rollingRadius, c.s1->angVel, phys.radius1, c.s2->angVel, phys.radius2, geom.normal);
 		M = kr::viscousTorque<Real>(c.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, c.fn, speed, omegaThreshold);
 	}
-	if (Options && scene->trackEnergy) addRollingDissipation(lastStepWork(phys.rollingTorque, optionalState(phys).omegaPrev, c.rel.omegaRolling));
+	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
 	finish<Options, true>(I, phys, geom, c);
 	return true;
@@ -479,7 +484,7 @@ template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdP
 	        phys.springTorque, geom.normal, c.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
 	if (energy) {
-		addRollingDissipation(step.plasticWork + lastStepWork(lastDamping, optionalState(phys).omegaPrev, c.rel.omegaRolling));
+		addPairRollingWork(phys, lastDamping, c.rel.omegaRolling, step.plasticWork);
 		addEnergy(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
 	if (Dashpot) addTorquePair(phys, c, phys.springTorque - step.dashpot * c.rel.omegaRolling);

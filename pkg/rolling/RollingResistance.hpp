@@ -289,6 +289,9 @@ protected:
 	// work dissipated by last step's torque on particle 1 (pair: on the relative rotation), counted
 	// with the mean velocity over that step; stores the current velocity for the next call
 	Real lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const;
+	// energy only, types A, B, C: rollDissip += alsoDissipated + the work of last step's torque on the
+	// relative rolling, whose previous velocity is kept in the contact's optional state
+	template <class PhysT> void addPairRollingWork(PhysT& phys, const Vector3r& lastTorque, const Vector3r& omegaNow, Real alsoDissipated = 0);
 
 public:
 	void postLoad(Law2_ScGeom_RollingPhys_Rolling&);

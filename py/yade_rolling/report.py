@@ -280,8 +280,9 @@ def _rounds(d):
     return ', %d rounds' % d['rounds'] if 'rounds' in d else ''
 
 
-def bench_markdown(bench, title=''):
-    """Table of the whole-step benchmark (scripts/bench_step.py output), if it was run."""
+def bench_markdown(bench, title='', explained=False):
+    """Table of the whole-step benchmark (scripts/bench_step.py output), if it was run; explained: an
+    earlier section of the report already says how it was measured."""
     def row(d, v):
         rest = '%.3f' % sum(ms for e, ms in d['engine_ms_per_step'][v].items() if e != 'InteractionLoop') if 'engine_ms_per_step' in d else '—'
         quartiles = '%.3f-%.3f' % tuple(d['ratio_quartiles'][v]) if 'ratio_quartiles' in d else '—'
@@ -289,6 +290,7 @@ def bench_markdown(bench, title=''):
                 '%.3f' % d['loop_ratio_to_none'][v], rest]
     return _benchmark_tables(
         '## Cost per step%s (whole YADE steps, same scene, same Δt)' % title,
+        'Measured as the first "Cost per step" section above says.' if explained else
         'Measured by `yade -n -j1 -x scripts/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
         '`--scaling --out=results/bench_scaling.json` for the growth with size): a dense hexagonal packing in a rigid box settling under '
         'gravity; every law in a YADE scene of its own, built once from the same positions, and rounds that visit the scenes in turn '

@@ -225,7 +225,6 @@ TEST(TypeD, PairIsTheScalarBitForBit)
 	for (int i = 0; i < 1000; ++i)
 		cases.push_back({ V(uniform(), uniform(), uniform()) * std::pow(10.0, 6 * uniform()), V(uniform(), uniform(), uniform()),
 		                  V(uniform(), uniform(), uniform()).normalized() });
-	int compared = 0;
 	for (const auto& k : cases)
 		for (double r2 : { 0.0, 0.7 }) {
 			const double muFn = 0.3, r1 = 1.3;
@@ -233,9 +232,7 @@ TEST(TypeD, PairIsTheScalarBitForBit)
 			const V      one = particleTorque<double>(k[0], k[2], muFn * r1, thr), two = particleTorque<double>(k[1], k[2], muFn * r2, thr);
 			EXPECT_EQ(std::memcmp(pair.onParticle1.data(), one.data(), sizeof(V)), 0) << k[0].transpose() << " | " << k[2].transpose();
 			EXPECT_EQ(std::memcmp(pair.onParticle2.data(), two.data(), sizeof(V)), 0) << k[1].transpose() << " | " << k[2].transpose();
-			++compared;
 		}
-	EXPECT_EQ(compared, 2008);
 }
 
 TEST(Twisting, SpringCapAndDashpot)

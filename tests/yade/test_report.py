@@ -62,6 +62,12 @@ class Report(unittest.TestCase):
         table = report.bench_markdown(timed)
         self.assertIn('1 thread(s), 3 rounds of 5 steps**', table)
         self.assertIn('| C | 11.500 | 1.150 | 1.120-1.180 | 10.500 | 1.170 | 1.210 |', table)
+        self.assertIn('O.step()', table)
+        # a later timed section refers to the first one's method instead of repeating it
+        table = report.bench_markdown(timed, ', 2 threads', explained=True)
+        self.assertIn('first "Cost per step" section above', table)
+        self.assertNotIn('O.step()', table)
+        self.assertIn('| C | 11.500 | 1.150 | 1.120-1.180 | 10.500 | 1.170 | 1.210 |', table)
         kernels = {'context': {'num_cpus': 2, 'mhz_per_cpu': 2450, 'date': 'today'},
                    'benchmarks': [{'name': 'C/with_dashpot', 'run_type': 'iteration', 'items_per_second': 8.0e7},
                                   {'name': 'C/with_dashpot_mean', 'run_type': 'aggregate', 'items_per_second': 1.0e7}]}
