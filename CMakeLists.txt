@@ -24,6 +24,33 @@ find_package(benchmark QUIET)
 enable_testing()
 include(GoogleTest)
 
+# ---- the module's compile line ------------------------------------------------------------------
+# With a YADE build, the kernels' tests and benchmark are compiled with exactly the module's flags,
+# so that "bit for bit" and "ns per contact" hold for the code users run.
+set(ROLLING_MODULE_OPTIONS "")
+if(YADE_BUILD_DIR)
+  # pkg_dem is the YADE target our classes derive from: take its exact compile line.
+  set(_flags_make "${YADE_BUILD_DIR}/CMakeFiles/pkg_dem.dir/flags.make")
+  if(NOT EXISTS "${_flags_make}")
+    message(FATAL_ERROR "YADE_BUILD_DIR=${YADE_BUILD_DIR} has no ${_flags_make}: not a configured YADE build tree")
+  endif()
+  file(STRINGS "${_flags_make}" _yade_lines REGEX "^CXX_(DEFINES|INCLUDES|FLAGS) = ")
+  foreach(_line IN LISTS _yade_lines)
+    string(REGEX REPLACE "^CXX_[A-Z]+ = " "" _args "${_line}")
+    separate_arguments(_args UNIX_COMMAND "${_args}")
+    list(APPEND ROLLING_MODULE_OPTIONS ${_args})
+  endforeach()
+  # drop pkg_dem's own export macro
+  list(FILTER ROLLING_MODULE_OPTIONS EXCLUDE REGEX "^-Dpkg_dem_EXPORTS$")
+  # YADE compiles with -fPIC, under which GCC keeps every non-inline member function callable through
+  # the PLT (semantic interposition) and will not inline the per-contact helpers of our Law2 into go();
+  # nothing interposes them, so let it (measured: callgrind instruction counts, scripts/bench_instructions.sh)
+  list(APPEND ROLLING_MODULE_OPTIONS -fno-semantic-interposition --param=large-function-growth=400 --param=inline-unit-growth=100)
+  # Nothing here reads errno (a square root is one instruction); GCC's SLP vectoriser costs more
+  # shuffles than it saves on 3-vectors (docs/performance.md). Neither changes a value.
+  list(APPEND ROLLING_MODULE_OPTIONS -fno-math-errno -fno-tree-slp-vectorize)
+endif()
+
 # ---- pure kernels -------------------------------------------------------------------------------
 add_library(rolling_kernels INTERFACE)
 target_include_directories(rolling_kernels INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/pkg/rolling)
@@ -31,7 +58,7 @@ target_link_libraries(rolling_kernels INTERFACE Eigen3::Eigen)
 
 add_executable(kernel_tests tests/kernels/test_kernels.cpp)
 target_link_libraries(kernel_tests PRIVATE rolling_kernels GTest::gtest_main)
-target_compile_options(kernel_tests PRIVATE -Wall -Wextra)
+target_compile_options(kernel_tests PRIVATE ${ROLLING_MODULE_OPTIONS} -Wall -Wextra)
 gtest_discover_tests(kernel_tests TEST_PREFIX "kernel." PROPERTIES LABELS kernel)
 
 # analytic answers: plain Debian python, no YADE
@@ -42,37 +69,15 @@ set_tests_properties(python.test_analytic PROPERTIES LABELS python)
 if(benchmark_FOUND)
   add_executable(kernel_bench bench/kernel_bench.cpp)
   target_link_libraries(kernel_bench PRIVATE rolling_kernels benchmark::benchmark)
+  target_compile_options(kernel_bench PRIVATE ${ROLLING_MODULE_OPTIONS})
 endif()
 
 # ---- YADE module --------------------------------------------------------------------------------
 if(YADE_BUILD_DIR)
-  # pkg_dem is the YADE target our classes derive from: take its exact compile line.
-  set(_flags_make "${YADE_BUILD_DIR}/CMakeFiles/pkg_dem.dir/flags.make")
-  if(NOT EXISTS "${_flags_make}")
-    message(FATAL_ERROR "YADE_BUILD_DIR=${YADE_BUILD_DIR} has no ${_flags_make}: not a configured YADE build tree")
-  endif()
-  file(STRINGS "${_flags_make}" _yade_lines REGEX "^CXX_(DEFINES|INCLUDES|FLAGS) = ")
-  set(YADE_COMPILE_ARGS "")
-  foreach(_line IN LISTS _yade_lines)
-    string(REGEX REPLACE "^CXX_[A-Z]+ = " "" _args "${_line}")
-    separate_arguments(_args UNIX_COMMAND "${_args}")
-    list(APPEND YADE_COMPILE_ARGS ${_args})
-  endforeach()
-  # drop pkg_dem's own export macro and the optimisation level (ours follows CMAKE_BUILD_TYPE)
-  list(FILTER YADE_COMPILE_ARGS EXCLUDE REGEX "^-Dpkg_dem_EXPORTS$")
   message(STATUS "yade-rolling: compiling against YADE build ${YADE_BUILD_DIR}")
 
   add_library(yade_rolling SHARED pkg/rolling/RollingResistance.cpp)
-  target_compile_options(yade_rolling PRIVATE ${YADE_COMPILE_ARGS})
-  # YADE compiles with -fPIC, under which GCC keeps every non-inline member function callable through
-  # the PLT (semantic interposition) and will not inline the per-contact helpers of our Law2 into go();
-  # nothing interposes them, so let it (measured: callgrind instruction counts, scripts/bench_instructions.sh)
-  target_compile_options(yade_rolling PRIVATE -fno-semantic-interposition --param=large-function-growth=400 --param=inline-unit-growth=100)
-  # Nothing here reads errno: a square root is then one instruction, not a test and a libm fallback.
-  # GCC's SLP vectoriser packs our 3-vectors into pairs with more shuffles than it saves (callgrind:
-  # type A 55 -> 46 extra instructions per contact without it). Values unchanged by either (no
-  # reassociation, no contraction): the bit-for-bit test against CundallStrack holds.
-  target_compile_options(yade_rolling PRIVATE -fno-math-errno -fno-tree-slp-vectorize)
+  target_compile_options(yade_rolling PRIVATE ${ROLLING_MODULE_OPTIONS})
   # YADE's start-up scan dlopens every lib*.so in its libDir; depending on the libraries that hold
   # our base classes makes the load order irrelevant.
   if(NOT YADE_LIBDIR)
@@ -92,5 +97,10 @@ if(YADE_BUILD_DIR)
              COMMAND "${YADE_EXE}" -n -x "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade/run_unittest.py" "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade" "${_name}"
              WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade")
     set_tests_properties("yade.${_name}" PROPERTIES LABELS yade TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
+  endforeach()
+  # yade-batch and the checkpointed long runs, each YADE a process of its own
+  foreach(_t batch resume)
+    add_test(NAME "batch.${_t}" COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/batch/test_${_t}.sh" "${YADE_EXE}")
+    set_tests_properties("batch.${_t}" PROPERTIES LABELS yade TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()
 endif()

@@ -55,7 +55,7 @@ void C(benchmark::State& st, double damping, bool twist)
 	for (auto _ : st)
 		for (size_t i = 0; i < N; ++i) {
 			auto k    = splitRelativeRotation<double>(c.w[i], c.n[i]);
-			auto step = epsdUpdate<double>(c.Mk[i], c.n[i], k.omegaRolling, kr, cap, damping, 0.0, dt);
+			auto step = epsdUpdate<double>(c.Mk[i], c.n[i], V::Zero(), V::Zero(), k.omegaRolling, kr, cap, damping, 0.0, dt);
 			benchmark::DoNotOptimize(step);
 			if (damping != 0) benchmark::DoNotOptimize(Eigen::Vector3d(c.Mk[i] - step.dashpot * k.omegaRolling)); // the applied torque, as the law
 			if (twist) benchmark::DoNotOptimize(twistUpdate<double>(c.Mt[i], k.twistRate, kr, cap, damping, dt));
@@ -78,7 +78,7 @@ void Dpair(benchmark::State& st)
 	Contacts c(N);
 	for (auto _ : st)
 		for (size_t i = 0; i < N; ++i)
-			benchmark::DoNotOptimize(particleTorques<double>(c.w1[i], c.w2[i], c.n[i], cap, 1.0, 1.0, thr));
+			benchmark::DoNotOptimize(particleTorques<double>(c.w1[i], c.w2[i], c.n[i], 0.2, cap, 1.0, 1.0, thr));
 	st.SetItemsProcessed(st.iterations() * N);
 }
 } // namespace

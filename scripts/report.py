@@ -52,6 +52,11 @@ if os.path.exists(instructions):   # written by scripts/bench_instructions.sh
 cache = os.path.join(args.out, 'bench_cache.json')
 if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
     extra_md += report.cache_markdown(json.load(open(cache)))
+# the full-size sandpile from its committed record (never re-run here)
+here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+full_md, full_figs = report.sandpile_full_markdown(report.load_sandpile_records(os.path.join(here, 'records', 'sandpile_full')), args.out)
+extra_md += full_md
+extra_figs = list(extra_figs) + full_figs
 report.write(results, args.out, extra_md, extra_figs)
 report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))
 os._exit(0)

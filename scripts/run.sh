@@ -3,6 +3,7 @@
 #   scripts/run.sh report [args]   set up, then run the benchmark comparison (main job) -> results/
 #   scripts/run.sh test            set up, then run the whole test suite (ctest)
 #   scripts/run.sh bench           set up, then run every benchmark into results/ (about 25 min; then `report` tables them)
+#   scripts/run.sh sandpile-full   set up, then the full-size sandpile jobs (yade-batch, checkpointed, hours; resumable)
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
 # Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
@@ -43,7 +44,21 @@ case "$cmd" in
     echo "[bench] instructions and simulated cache misses (valgrind)" >&2
     bash scripts/bench_instructions.sh --n=3000
     bash scripts/bench_instructions.sh --cache --n=10000 --steps=10 --variants=none,A-bare,A,B,C-bare,C-nodashpot,C,D ;;
+  sandpile-full)
+    # long jobs, checkpointed outside the checkout (a later session on this machine resumes them);
+    # finished records are copied into records/sandpile_full/ for the report (commit them)
+    runs=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs/sandpile-full}
+    mkdir -p "$runs" "$here/records/sandpile_full"
+    export YADE_ROLLING_RUNS=$runs
+    YADE_ROLLING_COMMIT=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown); export YADE_ROLLING_COMMIT
+    echo "[sandpile-full] jobs of scripts/sandpile_full.table; checkpoints and logs in $runs" >&2
+    cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/sandpile_full.@.log" "$@" \
+        scripts/sandpile_full.table scripts/sandpile_full.py || echo "[sandpile-full] some jobs did not finish (see the logs); run again to resume" >&2
+    for rec in "$runs"/*/record.json; do
+      [ -f "$rec" ] && cp "$rec" "$here/records/sandpile_full/$(basename "$(dirname "$rec")").json"
+    done
+    ls -l "$here/records/sandpile_full" >&2 ;;
   yade)
     cd "$here" && "$YADE_EXE" "$@" ;;
-  *) echo "usage: scripts/run.sh {report|test|bench|setup|yade ARGS}" >&2; exit 2 ;;
+  *) echo "usage: scripts/run.sh {report|test|bench|sandpile-full|setup|yade ARGS}" >&2; exit 2 ;;
 esac

@@ -19,6 +19,24 @@ namespace rolling { namespace kernel {
 
 	template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
 
+	// Scalar functions found by argument-dependent lookup, so that a high-precision scalar (YADE's
+	// multiprecision Real, boost::multiprecision) uses its own; plain floating types get std's.
+	// (YADE's math:: namespace would tie the kernels to YADE's headers.)
+	namespace scalar {
+		template <class S> inline S sqrt(const S& x)
+		{
+			using std::sqrt;
+			return sqrt(x);
+		}
+		template <class S> inline S abs(const S& x)
+		{
+			using std::abs;
+			return abs(x);
+		}
+		template <class S> inline S copysign(const S& m, const S& s) { return s < 0 ? S(-abs(m)) : S(abs(m)); }
+		template <class S> inline S min(const S& a, const S& b) { return b < a ? b : a; }
+	} // namespace scalar
+
 	// Relative angular velocity split once per contact: rolling part (in the tangent plane) and
 	// twist rate (about n). Every law reads these, none recomputes them.
 	template <class S> struct ContactKinematics {
@@ -62,15 +80,15 @@ namespace rolling { namespace kernel {
 	}
 
 	// Dashpot coefficient C_r = eta_r 2 sqrt(I_r k_r) [N m s/rad].
-	template <class S> inline S rollingDampingCoefficient(S etaR, S Ir, S kr) { return etaR * 2 * std::sqrt(Ir * kr); }
+	template <class S> inline S rollingDampingCoefficient(S etaR, S Ir, S kr) { return etaR * 2 * scalar::sqrt(Ir * kr); }
 
 	// Explicit (central-difference) stability limit of a damped oscillator with natural frequency
 	// omega = sqrt(k/I) and damping ratio eta: dt < (2/omega)(sqrt(1+eta^2) - eta). Infinite if k = 0.
 	template <class S> inline S stableTimeStep(S k, S I, S eta)
 	{
 		if (!(k > 0)) return std::numeric_limits<S>::infinity();
-		const S omega = std::sqrt(k / I);
-		return 2 / omega * (std::sqrt(1 + eta * eta) - eta);
+		const S omega = scalar::sqrt(k / I);
+		return 2 / omega * (scalar::sqrt(1 + eta * eta) - eta);
 	}
 
 	// ---------------------------------------------------------------------------------------------
@@ -84,7 +102,7 @@ namespace rolling { namespace kernel {
 		const S w = omegaT.norm();
 		if (!(w > omegaThreshold)) return Vec3<S>::Zero();
 		S m = capTorque;
-		if (limitToStep) m = std::min(m, Ir * w / dt);
+		if (limitToStep) m = scalar::min(m, Ir * w / dt);
 		return (-m / w) * omegaT;
 	}
 
@@ -134,14 +152,42 @@ namespace rolling { namespace kernel {
 		const S d    = v.dot(n);
 		v -= d * n;
 		const S newMag2 = mag2 - d * d; // |v - (v.n)n|^2 for a unit n, without a second squared norm
-		if (newMag2 > 0) v *= std::sqrt(mag2 / newMag2);
+		if (newMag2 > 0) v *= scalar::sqrt(mag2 / newMag2);
+	}
+
+	// Carry a stored tangential vector (type C's M^k) with the contact over one step, so that it is
+	// objective: turned with the normal (turnAxis = n_prev x n, the small rotation of the normal) and
+	// about n by the pair's mean spin (twistAxis = dt/2 (omega_1 + omega_2).n n), as YADE turns its
+	// shear force (ScGeom::rotate, same first-order form), then put back into the tangent plane with
+	// the magnitude it had before (the first-order rotations lengthen it by O(angle^2) each step).
+	template <class S> inline void carryWithContact(Vec3<S>& v, const Vec3<S>& n, const Vec3<S>& turnAxis, const Vec3<S>& twistAxis)
+	{
+		const S mag2 = v.squaredNorm(); // 0: v stays 0, no test needed
+		v -= v.cross(turnAxis);
+		v -= v.cross(twistAxis);
+		v -= v.dot(n) * n;
+		const S newMag2 = v.squaredNorm();
+		if (newMag2 > 0) v *= scalar::sqrt(mag2 / newMag2);
 	}
 
 	// Dashpot = false compiles the dashpot out (the law runs that copy for contacts with C_r = 0).
+	// plasticWork is the spring energy the radial return removes, (|M_trial|^2 - M^m^2)/(2 k_r): the
+	// exact balance of the step (the work of the trial increment minus the change of stored energy),
+	// also when the cap falls because f_n fell.
 	template <class S, bool Dashpot = true>
-	inline EpsdStep<S> epsdUpdate(Vec3<S>& springTorque, const Vec3<S>& n, const Vec3<S>& omegaT, S kr, S capTorque, S Cr, S f, S dt)
+	inline EpsdStep<S> epsdUpdate(
+	        Vec3<S>&       springTorque,
+	        const Vec3<S>& n,
+	        const Vec3<S>& turnAxis,
+	        const Vec3<S>& twistAxis,
+	        const Vec3<S>& omegaT,
+	        S              kr,
+	        S              capTorque,
+	        S              Cr,
+	        S              f,
+	        S              dt)
 	{
-		reprojectToTangentPlane(springTorque, n);
+		carryWithContact(springTorque, n, turnAxis, twistAxis);
 		springTorque -= (kr * dt) * omegaT;
 		// the dashpot is a coefficient, not a torque vector: the caller subtracts dashpot * omega_t
 		// straight from the spring torque
@@ -150,10 +196,9 @@ namespace rolling { namespace kernel {
 		if (m2 >= capTorque * capTorque) {
 			out.fullyMobilised = true;
 			if (Dashpot) out.dashpot = f * Cr;
-			const S m          = std::sqrt(m2);
+			const S m          = scalar::sqrt(m2);
 			if (m > 0) {
-				// plastic rotation (|M_trial| - M^m)/k_r done against the cap torque M^m
-				if (kr > 0) out.plasticWork = capTorque * (m - capTorque) / kr;
+				if (kr > 0) out.plasticWork = (m2 - capTorque * capTorque) / (2 * kr);
 				springTorque *= capTorque / m;
 			}
 		}
@@ -172,9 +217,10 @@ namespace rolling { namespace kernel {
 		return constantTorque<S>(tangentialPart<S>(omegaParticle, n), capTorque, omegaThreshold);
 	}
 
-	// Both particles' type D torques of one contact, particle i's capped at muFn r_i (muFn = mu_r f_n
-	// [N], r_i its radius [m]): particleTorque for each, the same operations in the same order, so the
-	// same values bit for bit (tested). With SSE2 and double the two particles share each instruction
+	// Both particles' type D torques of one contact, particle i's capped at (mu_r r_i) f_n (r_i its
+	// radius [m], f_n [N]; in type A's order of the product, so that D against a wall is A bit for
+	// bit): particleTorque for each, the same operations in the same order, so the same values bit
+	// for bit (tested). With SSE2 and double the two particles share each instruction
 	// (one lane each): the two torques are independent and of equal shape, so D's arithmetic costs
 	// about what type A's single torque does.
 	template <class S> struct TorquePair {
@@ -182,15 +228,15 @@ namespace rolling { namespace kernel {
 	};
 
 	template <class S>
-	inline TorquePair<S> particleTorques(const Vec3<S>& omega1, const Vec3<S>& omega2, const Vec3<S>& n, S muFn, S r1, S r2, S omegaThreshold)
+	inline TorquePair<S> particleTorques(const Vec3<S>& omega1, const Vec3<S>& omega2, const Vec3<S>& n, S mu, S fn, S r1, S r2, S omegaThreshold)
 	{
-		return TorquePair<S> { particleTorque<S>(omega1, n, muFn * r1, omegaThreshold), particleTorque<S>(omega2, n, muFn * r2, omegaThreshold) };
+		return TorquePair<S> { particleTorque<S>(omega1, n, mu * r1 * fn, omegaThreshold), particleTorque<S>(omega2, n, mu * r2 * fn, omegaThreshold) };
 	}
 
 #if defined(__SSE2__)
 	template <>
 	inline TorquePair<double> particleTorques<double>(
-	        const Vec3<double>& omega1, const Vec3<double>& omega2, const Vec3<double>& n, double muFn, double r1, double r2, double omegaThreshold)
+	        const Vec3<double>& omega1, const Vec3<double>& omega2, const Vec3<double>& n, double mu, double fn, double r1, double r2, double omegaThreshold)
 	{
 		// lane 0: particle 1, lane 1: particle 2
 		const __m128d x = _mm_set_pd(omega2.x(), omega1.x()), y = _mm_set_pd(omega2.y(), omega1.y()), z = _mm_set_pd(omega2.z(), omega1.z());
@@ -199,10 +245,10 @@ namespace rolling { namespace kernel {
 		const __m128d d  = _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, nx), _mm_mul_pd(y, ny)), _mm_mul_pd(z, nz));
 		const __m128d tx = _mm_sub_pd(x, _mm_mul_pd(d, nx)), ty = _mm_sub_pd(y, _mm_mul_pd(d, ny)), tz = _mm_sub_pd(z, _mm_mul_pd(d, nz));
 		const __m128d w  = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(tx, tx), _mm_mul_pd(ty, ty)), _mm_mul_pd(tz, tz)));
-		// (-cap / w) t where w > threshold, else exactly +0. (-muFn) r_i is -(muFn r_i) exactly. The
+		// (-cap / w) t where w > threshold, else exactly +0. (mu r_i)(-f_n) is -((mu r_i) f_n) exactly. The
 		// mask is applied last: a 0/0 or x/0 of a particle at rest is masked away, and a masked lane
 		// is +0 as in constantTorque.
-		const __m128d scale = _mm_div_pd(_mm_mul_pd(_mm_set1_pd(-muFn), _mm_set_pd(r2, r1)), w);
+		const __m128d scale = _mm_div_pd(_mm_mul_pd(_mm_mul_pd(_mm_set1_pd(mu), _mm_set_pd(r2, r1)), _mm_set1_pd(-fn)), w);
 		const __m128d moves = _mm_cmpgt_pd(w, _mm_set1_pd(omegaThreshold));
 		const __m128d mx = _mm_and_pd(moves, _mm_mul_pd(scale, tx)), my = _mm_and_pd(moves, _mm_mul_pd(scale, ty)),
 		              mz = _mm_and_pd(moves, _mm_mul_pd(scale, tz));
@@ -225,10 +271,11 @@ namespace rolling { namespace kernel {
 	{
 		twistTorque -= ktw * twistRate * dt;
 		TwistStep<S> out { -Ctw * twistRate, 0 };
-		const S      m = std::abs(twistTorque);
+		const S      m = scalar::abs(twistTorque);
 		if (m > capTorque) {
-			if (ktw > 0) out.plasticWork = capTorque * (m - capTorque) / ktw;
-			twistTorque = std::copysign(capTorque, twistTorque);
+			// the stored energy the return removes (see epsdUpdate)
+			if (ktw > 0) out.plasticWork = (m * m - capTorque * capTorque) / (2 * ktw);
+			twistTorque = scalar::copysign(capTorque, twistTorque);
 			out.dampingTorque = 0; // like the rolling dashpot with f = 0 at full mobilisation
 		}
 		return out;

@@ -1,6 +1,7 @@
 // YADE adapters of the rolling-resistance kernels; see RollingResistance.hpp.
 #include "RollingResistance.hpp"
 #include <core/Cell.hpp>
+#include <core/InteractionLoop.hpp>
 #include <core/Omega.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
@@ -19,13 +20,11 @@ YADE_PLUGIN((RollingInputError)(RollingMat)(OptionalContactState)(RollingPhys)(C
 namespace kr = rolling::kernel;
 
 // The per-contact helpers of the laws, inlined into each class's go(): GCC declines on size (four
-// callers), and the out-of-line calls go through the PLT of this shared library (measured with
-// callgrind: ~40 instructions per contact).
+// callers), and out of line they are PLT calls of this shared library (docs/performance.md).
 #define ROLLING_ALWAYS_INLINE inline __attribute__((always_inline))
 // The per-contact bodies of the laws: no stack canary. -fstack-protector-strong (YADE's flags) guards
 // every function that passes a local by address, here the force and torque vectors handed to the
-// ForceContainer by const reference; nothing writes through those, and the canary costs ~6
-// instructions per contact (callgrind).
+// ForceContainer by const reference; nothing writes through those.
 #define ROLLING_PER_CONTACT __attribute__((no_stack_protector))
 
 namespace {
@@ -41,6 +40,20 @@ namespace {
 		        + " (finite values only).");
 	}
 	const Real inf = std::numeric_limits<Real>::infinity();
+
+	// Run the checks of a postLoad; if one fails, put the checked attributes back to their last
+	// accepted values before the error reaches Python (YADE's setter has already assigned the new
+	// value), so that a rejected assignment leaves the object as it was.
+	template <class Current, class Accepted, class Check> void acceptOrRestore(Current current, Accepted& accepted, Check check)
+	{
+		try {
+			check();
+		} catch (...) {
+			current = accepted;
+			throw;
+		}
+		accepted = current;
+	}
 
 	kr::StiffnessRule parseStiffnessRule(const std::string& s, bool twoD)
 	{
@@ -109,19 +122,68 @@ void RollingInputError::action()
 // ------------------------------------------------------------------------------------------------
 void RollingMat::postLoad(RollingMat&)
 {
-	requireRange("RollingMat", "rollingFriction", rollingFriction, 0, inf);
-	requireRange("RollingMat", "viscousRollingFriction", viscousRollingFriction, 0, inf);
-	requireRange("RollingMat", "rollingDamping", rollingDamping, 0, inf);
-	requireRange("RollingMat", "plasticDamping", plasticDamping, 0, 1);
-	requireRange("RollingMat", "twistingFriction", twistingFriction, 0, inf);
-	requireRange("RollingMat", "twistingDamping", twistingDamping, 0, inf);
-	requireRange("RollingMat", "normalDamping", normalDamping, 0, 0.999999);
+	acceptOrRestore(checked(), accepted, [this] {
+		requireRange("RollingMat", "rollingFriction", rollingFriction, 0, inf);
+		requireRange("RollingMat", "viscousRollingFriction", viscousRollingFriction, 0, inf);
+		requireRange("RollingMat", "rollingDamping", rollingDamping, 0, inf);
+		requireRange("RollingMat", "plasticDamping", plasticDamping, 0, 1);
+		requireRange("RollingMat", "twistingFriction", twistingFriction, 0, inf);
+		requireRange("RollingMat", "twistingDamping", twistingDamping, 0, inf);
+		requireRange("RollingMat", "normalDamping", normalDamping, 0, 0.999999);
+	});
 }
 
 // ------------------------------------------------------------------------------------------------
 void Ip2_RollingMat_RollingMat_RollingPhys::postLoad(Ip2_RollingMat_RollingMat_RollingPhys&)
 {
-	requireRange("Ip2_RollingMat_RollingMat_*", "twistStiffnessFactor", twistStiffnessFactor, 0, inf, true);
+	acceptOrRestore(std::tie(twistStiffnessFactor), acceptedTwistStiffnessFactor, [this] {
+		requireRange("Ip2_RollingMat_RollingMat_*", "twistStiffnessFactor", twistStiffnessFactor, 0, inf, true);
+	});
+}
+
+const std::vector<Ip2_RollingMat_RollingMat_RollingPhys::AcceptedGeometry>& Ip2_RollingMat_RollingMat_RollingPhys::acceptedGeometries()
+{
+	// sphere contacts only: the laws read the sphere's radius, and treat a partner that is not a
+	// sphere as a wall (rolling radius = the sphere's, rolling inertia of the sphere alone)
+	static const std::vector<AcceptedGeometry> list {
+		{ "Ig2_Sphere_Sphere_ScGeom", "Sphere", "Sphere", "ScGeom" }, { "Ig2_Sphere_Sphere_ScGeom6D", "Sphere", "Sphere", "ScGeom6D" },
+		{ "Ig2_Facet_Sphere_ScGeom", "Facet", "Sphere", "ScGeom" },   { "Ig2_Facet_Sphere_ScGeom6D", "Facet", "Sphere", "ScGeom6D" },
+		{ "Ig2_Box_Sphere_ScGeom", "Box", "Sphere", "ScGeom" },       { "Ig2_Box_Sphere_ScGeom6D", "Box", "Sphere", "ScGeom6D" },
+		{ "Ig2_Wall_Sphere_ScGeom", "Wall", "Sphere", "ScGeom" },
+	};
+	return list;
+}
+
+std::vector<std::string> Ip2_RollingMat_RollingMat_RollingPhys::acceptedGeometryFunctors()
+{
+	std::vector<std::string> names;
+	for (const auto& g : acceptedGeometries())
+		names.push_back(g.ig2);
+	return names;
+}
+
+std::string Ip2_RollingMat_RollingMat_RollingPhys::checkLawFor(const shared_ptr<IPhys>& phys, Interaction& I) const
+{
+	// the InteractionLoop this functor runs in (none: called from elsewhere, nothing to check)
+	for (const auto& e : scene->engines) {
+		const auto* loop = dynamic_cast<const InteractionLoop*>(e.get());
+		if (!loop) continue;
+		bool mine = false;
+		for (const auto& f : loop->physDispatcher->functors)
+			mine = mine || f.get() == this;
+		if (!mine) continue;
+		shared_ptr<IGeom> geom = I.geom;
+		shared_ptr<IPhys> ph   = phys;
+		bool              swap = false;
+		const auto        law  = loop->lawDispatcher->getFunctor2D(geom, ph, swap);
+		const std::string pair = getClassName() + " makes " + phys->getClassName() + ", which only " + lawName() + " handles";
+		if (!law) return pair + ": no Law2 functor of the InteractionLoop accepts it (add " + lawName() + ").";
+		if (!dynamic_cast<const Law2_ScGeom_RollingPhys_Rolling*>(law.get()))
+			return pair + "; the InteractionLoop would give it to " + law->getClassName() + ", which applies no rolling resistance (use " + lawName()
+			        + ").";
+		return std::string();
+	}
+	return std::string();
 }
 
 // Called for every contact at every step: nothing but the test, so that an existing contact costs
@@ -159,11 +221,22 @@ void Ip2_RollingMat_RollingMat_RollingPhys::putAside(Interaction& I, const std::
 
 template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
 {
-	const ScGeom* geom = dynamic_cast<const ScGeom*>(I.geom.get());
-	if (!geom)
-		return "the rolling laws need an ScGeom contact geometry (Ig2_Sphere_Sphere_ScGeom, Ig2_Facet_Sphere_ScGeom, "
-		       "Ig2_Box_Sphere_ScGeom, Ig2_Wall_Sphere_ScGeom or their ScGeom6D variants); contact #"
-		        + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()) + " has " + I.geom->getClassName() + ".";
+	const Body& b1      = *Body::byId(I.getId1(), scene);
+	const Body& b2      = *Body::byId(I.getId2(), scene);
+	const auto  contact = "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2());
+	// exact classes: grid and PFacet geometries derive from ScGeom (and GridNode from Sphere) but are
+	// not sphere contacts
+	const std::string g = I.geom ? I.geom->getClassName() : std::string("no geometry"), sh1 = b1.shape->getClassName(), sh2 = b2.shape->getClassName();
+	bool              accepted = false;
+	for (const auto& a : acceptedGeometries())
+		accepted = accepted || (g == a.geom && ((sh1 == a.shape1 && sh2 == a.shape2) || (sh1 == a.shape2 && sh2 == a.shape1)));
+	if (!accepted) {
+		std::string names;
+		for (const auto& n : acceptedGeometryFunctors())
+			names += (names.empty() ? "" : ", ") + n;
+		return "the rolling laws accept sphere contacts made by " + names + "; " + contact + " is " + sh1 + "-" + sh2 + " with " + g + ".";
+	}
+	const ScGeom* geom = static_cast<const ScGeom*>(I.geom.get());
 	// Normal/shear stiffness and friction exactly as Ip2_FrictMat_FrictMat_FrictPhys, so that the
 	// comparison against Law2_ScGeom_FrictPhys_CundallStrack differs only by the rolling torque.
 	const Real Ra = geom->refR1 > 0 ? geom->refR1 : geom->refR2;
@@ -174,39 +247,52 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 	phys.ks                     = (ksa + ksb) > 0 ? 2 * ksa * ksb / (ksa + ksb) : 0;
 	phys.tangensOfFrictionAngle = math::tan(math::min(m1.frictionAngle, m2.frictionAngle));
 
-	const Body& b1 = *Body::byId(I.getId1(), scene);
-	const Body& b2 = *Body::byId(I.getId2(), scene);
-	phys.radius1   = sphereRadius(b1);
-	phys.radius2   = sphereRadius(b2);
-	if (phys.radius1 <= 0 && phys.radius2 <= 0)
-		return "the rolling laws need a sphere in every contact; contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2())
-		        + " has none.";
+	phys.radius1 = sphereRadius(b1);
+	phys.radius2 = sphereRadius(b2);
 	phys.rollingRadius = (phys.radius1 > 0 && phys.radius2 > 0) ? kr::rollingRadius(phys.radius1, phys.radius2) : math::max(phys.radius1, phys.radius2);
 
-	// A sphere that is not dynamic (held by the user) acts like a wall: infinite inertia. The
-	// centroidal inertia is the largest principal value (spheres are isotropic; a 2D disc is given
-	// its m r^2/2 about the out-of-plane axis, which is then the largest).
-	auto contactInertia = [](const Body& b, Real r) -> Real {
-		if (r <= 0 || !b.isDynamic()) return inf;
-		return kr::inertiaAboutContact<Real>(b.state->inertia.maxCoeff(), b.state->mass, r);
+	// The rigid body a particle moves with: its clump for a clump member (whose own mass and inertia
+	// do not move), else itself. A body that is not dynamic (held by the user) acts like a wall:
+	// infinite inertia. The centroidal inertia is the largest principal value (spheres are isotropic;
+	// a 2D disc is given its m r^2/2 about the out-of-plane axis, which is then the largest).
+	auto rigid = [this](const Body& b) -> const Body& { return b.isClumpMember() ? *Body::byId(b.clumpId, scene) : b; };
+	// from the rigid body's centre of mass to the particle's surface point at the contact (n points from 1 to 2)
+	auto arm = [&](const Body& b, Real r, Real side) -> Vector3r { return b.state->pos - rigid(b).state->pos + side * r * geom->normal; };
+	auto contactInertia = [&](const Body& b, Real r, Real side) -> Real {
+		const Body& body = rigid(b);
+		if (r <= 0 || !body.isDynamic()) return inf;
+		if (!b.isClumpMember()) return kr::inertiaAboutContact<Real>(b.state->inertia.maxCoeff(), b.state->mass, r);
+		return body.state->inertia.maxCoeff() + body.state->mass * arm(b, r, side).squaredNorm();
 	};
-	phys.rollingInertia = inSeries(contactInertia(b1, phys.radius1), contactInertia(b2, phys.radius2));
+	phys.rollingInertia = inSeries(contactInertia(b1, phys.radius1, 1), contactInertia(b2, phys.radius2, -1));
 	if (std::isinf(static_cast<double>(phys.rollingInertia))) phys.rollingInertia = 0; // two fixed bodies: nothing rolls
 
 	phys.rollingFriction = math::min(m1.rollingFriction, m2.rollingFriction);
 	const Real betaN     = math::min(m1.normalDamping, m2.normalDamping);
 	if (betaN > 0) {
-		auto invMass = [](const Body& b) -> Real { return b.isDynamic() ? 1 / b.state->mass : 0; };
-		const Real inv = invMass(b1) + invMass(b2);
+		// its approach speed would miss the cell's shift velocity across a periodic boundary
+		if (scene->isPeriodic)
+			return "RollingMat.normalDamping > 0 is not supported in periodic cells yet (the dashpot would miss the cell's velocity across the "
+			       "boundary); "
+			        + contact + " has beta_n = " + std::to_string(static_cast<double>(betaN)) + ": set normalDamping = 0.";
+		auto       invMass = [&](const Body& b) -> Real { return rigid(b).isDynamic() ? 1 / rigid(b).state->mass : 0; };
+		const Real inv     = invMass(b1) + invMass(b2);
 		if (inv > 0) phys.normalDampingCoefficient = 2 * betaN * math::sqrt(phys.kn / inv);
 	}
 	if (twisting) {
-		phys.ktw              = twistStiffnessFactor * phys.ks * phys.rollingRadius * phys.rollingRadius;
+		phys.ktw               = twistStiffnessFactor * phys.ks * phys.rollingRadius * phys.rollingRadius;
 		auto& state            = optionalState(phys);
 		state.twistingFriction = math::min(m1.twistingFriction, m2.twistingFriction);
-		// twisting turns both particles about the common normal through their centres: centroidal inertias in series
-		auto centroidal = [](const Body& b, Real r) -> Real { return (r <= 0 || !b.isDynamic()) ? inf : b.state->inertia.maxCoeff(); };
-		const Real J   = inSeries(centroidal(b1, phys.radius1), centroidal(b2, phys.radius2));
+		// twisting turns both particles about the common normal: inertias about that axis in series
+		// (a clump's about the normal through the member's centre, parallel axes)
+		auto twistInertia = [&](const Body& b, Real r) -> Real {
+			const Body& body = rigid(b);
+			if (r <= 0 || !body.isDynamic()) return inf;
+			if (!b.isClumpMember()) return b.state->inertia.maxCoeff();
+			const Vector3r off = b.state->pos - body.state->pos;
+			return body.state->inertia.maxCoeff() + body.state->mass * kr::tangentialPart<Real>(off, geom->normal).squaredNorm();
+		};
+		const Real J   = inSeries(twistInertia(b1, phys.radius1), twistInertia(b2, phys.radius2));
 		const Real eta = math::min(m1.twistingDamping, m2.twistingDamping);
 		state.twistDampingCoefficient = std::isinf(static_cast<double>(J)) ? 0 : kr::rollingDampingCoefficient<Real>(eta, J, phys.ktw);
 	}
@@ -215,8 +301,9 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 
 template <class PhysT> shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makePhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
 {
-	auto              phys  = shared_ptr<PhysT>(new PhysT);
-	const std::string error = fillCommon(*phys, m1, m2, I);
+	auto        phys  = shared_ptr<PhysT>(new PhysT);
+	std::string error = fillCommon(*phys, m1, m2, I);
+	if (error.empty()) error = checkLawFor(phys, I);
 	if (error.empty()) return phys;
 	putAside(I, error);
 	return nullptr;
@@ -237,11 +324,15 @@ void Ip2_RollingMat_RollingMat_ViscousRollingPhys::createPhys(const RollingMat& 
 
 void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_EpsdPhys&)
 {
-	rule = parseStiffnessRule(stiffnessRule, twoD);
-	requireRange("Ip2_RollingMat_RollingMat_EpsdPhys", "stiffnessFactor", stiffnessFactor, 0, inf, true);
-	requireRange("Ip2_RollingMat_RollingMat_EpsdPhys", "rollingStiffness", rollingStiffness, 0, inf);
-	if (stiffnessRule == "given" && !(rollingStiffness > 0))
-		throw std::invalid_argument("Ip2_RollingMat_RollingMat_EpsdPhys.rollingStiffness must be > 0 [N m/rad] with stiffnessRule='given'.");
+	kr::StiffnessRule parsed = rule;
+	acceptOrRestore(checked(), accepted, [&] {
+		parsed = parseStiffnessRule(stiffnessRule, twoD);
+		requireRange("Ip2_RollingMat_RollingMat_EpsdPhys", "stiffnessFactor", stiffnessFactor, 0, inf, true);
+		requireRange("Ip2_RollingMat_RollingMat_EpsdPhys", "rollingStiffness", rollingStiffness, 0, inf);
+		if (stiffnessRule == "given" && !(rollingStiffness > 0))
+			throw std::invalid_argument("Ip2_RollingMat_RollingMat_EpsdPhys.rollingStiffness must be > 0 [N m/rad] with stiffnessRule='given'.");
+	});
+	rule = parsed;
 }
 
 void Ip2_RollingMat_RollingMat_EpsdPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
@@ -263,7 +354,7 @@ void Ip2_RollingMat_RollingMat_ParticleTorquePhys::createPhys(const RollingMat& 
 // ------------------------------------------------------------------------------------------------
 void Law2_ScGeom_RollingPhys_Rolling::postLoad(Law2_ScGeom_RollingPhys_Rolling&)
 {
-	requireRange("Law2_ScGeom_*Phys_*", "omegaThreshold", omegaThreshold, 0, inf);
+	acceptOrRestore(std::tie(omegaThreshold), acceptedOmegaThreshold, [this] { requireRange("Law2_ScGeom_*Phys_*", "omegaThreshold", omegaThreshold, 0, inf); });
 }
 
 bool Law2_ScGeom_RollingPhys_Rolling::go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*)
@@ -407,13 +498,37 @@ template <class PhysT> void Law2_ScGeom_RollingPhys_Rolling::addPairRollingWork(
 	addRollingDissipation(alsoDissipated + lastStepWork(lastTorque, optionalState(phys).omegaPrev, omegaNow));
 }
 
+void Law2_ScGeom_RollingPhys_Rolling::releaseOnOpening(
+        RollingPhys& phys, const ScGeom& geom, const Interaction* I, const shared_ptr<OptionalContactState>& optional, Real rollingSpringEnergy, const Vector3r& lastDissipativeTorque)
+{
+	Real work = rollingSpringEnergy;
+	if (optional) {
+		// last step's dissipative torque acted up to now: counted as at any other step
+		const auto& bodies = scene->bodies->body;
+		const auto& w1     = bodies[I->getId1()]->state->angVel;
+		const auto& w2     = bodies[I->getId2()]->state->angVel;
+		if (auto* d = dynamic_cast<ParticleTorquePhys*>(&phys))
+			work += lastStepWork(lastDissipativeTorque, optional->omegaPrev, w1) + lastStepWork(d->torque2, optional->omega2Prev, w2);
+		else
+			work += lastStepWork(lastDissipativeTorque, optional->omegaPrev, kr::tangentialPart<Real>(w1 - w2, geom.normal));
+		if (phys.ktw > 0) {
+			const Real t = optional->twistTorque;
+			if (t != 0) addEnergy(t * t / (2 * phys.ktw), "twistDissip", twistDissipIx, /*reset*/ false);
+		}
+	}
+	addRollingDissipation(work);
+}
+
 // Type A ------------------------------------------------------------------------------------------
 template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ConstantTorquePhys&>(*ip);
 	Contact c;
-	if (!linearContact<Options>(geom, phys, I, c)) return false;
+	if (!linearContact<Options>(geom, phys, I, c)) {
+		if (Options && scene->trackEnergy) releaseOnOpening(phys, geom, I, phys.optional, 0, phys.rollingTorque);
+		return false;
+	}
 	splitRelativeRotation(geom, c);
 	const Vector3r M = kr::constantTorque<Real>(
 	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
@@ -434,10 +549,12 @@ bool Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare::go(shared_ptr<IGeom>& ig
 }
 
 // Type B ------------------------------------------------------------------------------------------
-void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling& self)
+void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&)
 {
-	Law2_ScGeom_RollingPhys_Rolling::postLoad(self);
-	speedDef = parseRollingSpeed(rollingSpeed);
+	// (the base's postLoad is called before this one by YADE's callPostLoad)
+	kr::RollingSpeed parsed = speedDef;
+	acceptOrRestore(std::tie(rollingSpeed), acceptedRollingSpeed, [&] { parsed = parseRollingSpeed(rollingSpeed); });
+	speedDef = parsed;
 }
 
 template <bool Options, bool Objective> ROLLING_PER_CONTACT bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
@@ -445,7 +562,10 @@ template <bool Options, bool Objective> ROLLING_PER_CONTACT bool Law2_ScGeom_Vis
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ViscousRollingPhys&>(*ip);
 	Contact c;
-	if (!linearContact<Options>(geom, phys, I, c)) return false;
+	if (!linearContact<Options>(geom, phys, I, c)) {
+		if (Options && scene->trackEnergy) releaseOnOpening(phys, geom, I, phys.optional, 0, phys.rollingTorque);
+		return false;
+	}
 	splitRelativeRotation(geom, c);
 	Vector3r M;
 	if (Objective)
@@ -474,14 +594,29 @@ template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdP
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<EpsdPhys&>(*ip);
 	Contact c;
-	if (!linearContact<Options>(geom, phys, I, c)) return false;
+	if (!linearContact<Options>(geom, phys, I, c)) {
+		// the spring's energy is released, and the dashpot's last torque did its work
+		if (Options && scene->trackEnergy)
+			releaseOnOpening(phys, geom, I, phys.optional, kr::springEnergy<Real>(phys.springTorque, phys.kr), phys.rollingTorque - phys.springTorque);
+		return false;
+	}
 	splitRelativeRotation(geom, c);
 	const bool energy = Options && scene->trackEnergy;
 	Vector3r   lastDamping; // last step's dashpot torque: what was applied minus its spring part (energy only)
 	if (energy) lastDamping = phys.rollingTorque - phys.springTorque;
 	const Real cap  = phys.rollingFriction * phys.rollingRadius * c.fn;
+	// M^k turned with the contact (geom's rotation of this step, as for the shear force), then incremented
 	const auto step = kr::epsdUpdate<Real, Dashpot>(
-	        phys.springTorque, geom.normal, c.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
+	        phys.springTorque,
+	        geom.normal,
+	        geom.orthonormal_axis,
+	        geom.twist_axis,
+	        c.rel.omegaRolling,
+	        phys.kr,
+	        cap,
+	        phys.dampingCoefficient,
+	        phys.plasticDamping,
+	        scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
 	if (energy) {
 		addPairRollingWork(phys, lastDamping, c.rel.omegaRolling, step.plasticWork);
@@ -509,12 +644,15 @@ template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<ParticleTorquePhys&>(*ip);
 	Contact c;
-	if (!linearContact<Options>(geom, phys, I, c)) return false;
+	if (!linearContact<Options>(geom, phys, I, c)) {
+		if (Options && scene->trackEnergy) releaseOnOpening(phys, geom, I, phys.optional, 0, phys.rollingTorque);
+		return false;
+	}
 	// no relative rolling here: each sphere's own spin; the relative twist only if twisting is on
 	if (Options) c.rel.twistRate = phys.ktw > 0 ? (c.s1->angVel - c.s2->angVel).dot(geom.normal) : 0;
 	// each sphere's torque from its own angular velocity and its own radius; no reaction. A wall or
 	// facet has radius 0, hence a zero cap and a zero torque: no test needed.
-	const auto M = kr::particleTorques<Real>(c.s1->angVel, c.s2->angVel, geom.normal, phys.rollingFriction * c.fn, phys.radius1, phys.radius2, omegaThreshold);
+	const auto M = kr::particleTorques<Real>(c.s1->angVel, c.s2->angVel, geom.normal, phys.rollingFriction, c.fn, phys.radius1, phys.radius2, omegaThreshold);
 	if (Options && scene->trackEnergy) {
 		auto& state = optionalState(phys);
 		addRollingDissipation(lastStepWork(phys.rollingTorque, state.omegaPrev, c.s1->angVel) + lastStepWork(phys.torque2, state.omega2Prev, c.s2->angVel));

@@ -16,34 +16,40 @@
 
 #include <cstdint>
 #include <cstring>
+#include <string>
+#include <tuple>
+#include <vector>
 
 namespace yade {
 
 // clang-format off
 class RollingMat : public FrictMat {
+	// the checked attributes as last accepted, restored when an assignment is rejected
+	std::tuple<Real, Real, Real, Real, Real, Real, Real> accepted;
+	auto checked() { return std::tie(rollingFriction, viscousRollingFriction, rollingDamping, plasticDamping, twistingFriction, twistingDamping, normalDamping); }
+
 public:
 	virtual ~RollingMat() = default;
 	void postLoad(RollingMat&);
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingMat,FrictMat,"Frictional material carrying the rolling-resistance coefficients of [Ai2011]_ for the yade-rolling laws (types A, B, C, D). Walls, facets and boxes touching such particles must use this material too.\n\nMixing rule for unlike materials: every coefficient below takes the smaller of the two values (the weaker surface governs, as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` does for the friction angle). Negative, NaN or infinite values raise ``ValueError``.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingMat,FrictMat,"Frictional material carrying the rolling-resistance coefficients of [Ai2011]_ for the yade-rolling laws (types A, B, C, D). Walls, facets and boxes touching such particles must use this material too.\n\nMixing rule for unlike materials: every coefficient below takes the smaller of the two values (the weaker surface governs, as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` does for the friction angle). Negative, NaN or infinite values raise ``ValueError``, and the rejected assignment leaves the material as it was.",
 		((Real,rollingFriction,0,Attr::triggerPostLoad,"Coefficient of rolling resistance $\\mu_r=\\tan\\beta$ [-] (types A, C, D); the torque cap is $\\mu_r R_r f_n$. Must be >= 0."))
 		((Real,viscousRollingFriction,0,Attr::triggerPostLoad,"Viscous rolling coefficient $\\mu_{rv}$ [s/m] (type B): $M_r=-\\mu_{rv} R_r f_n |V_\\omega|\\,\\omega_t/|\\omega_t|$. Must be >= 0."))
 		((Real,rollingDamping,0,Attr::triggerPostLoad,"Rolling damping ratio $\\eta_r$ [-] (type C): $C_r=\\eta_r\\,2\\sqrt{I_r k_r}$. Must be >= 0."))
 		((Real,plasticDamping,0,Attr::triggerPostLoad,"Factor $f$ in [0, 1] [-] (type C) applied to the rolling dashpot once the spring torque is fully mobilised (Ai's default 0)."))
 		((Real,twistingFriction,0,Attr::triggerPostLoad,"Coefficient of twisting resistance $\\mu_{tw}$ [-] (optional twisting, all types): cap $\\mu_{tw} R_r f_n$. Must be >= 0."))
 		((Real,twistingDamping,0,Attr::triggerPostLoad,"Twisting damping ratio $\\eta_{tw}$ [-] (optional twisting). Must be >= 0."))
-		((Real,normalDamping,0,Attr::triggerPostLoad,"Optional normal viscous damping ratio $\\beta_n$ [-] (all types; not part of the rolling models, off by default): a dashpot $c_n=2\\beta_n\\sqrt{k_nm_{eff}}$ along the normal, never making the normal force tensile. Restitution $e=\\exp(-\\pi\\beta_n/\\sqrt{1-\\beta_n^2})$. Must be in [0, 1)."))
+		((Real,normalDamping,0,Attr::triggerPostLoad,"Optional normal viscous damping ratio $\\beta_n$ [-] (all types; not part of the rolling models, off by default): a dashpot $c_n=2\\beta_n\\sqrt{k_nm_{eff}}$ along the normal, never making the normal force tensile. Restitution $e=\\exp(-\\pi\\beta_n/\\sqrt{1-\\beta_n^2})$. Must be in [0, 1). Not supported in periodic cells yet (the contact is refused with an error)."))
 		,
 		createIndex();
+		accepted = checked();
 	);
 	REGISTER_CLASS_INDEX(RollingMat,FrictMat);
 };
 REGISTER_SERIALIZABLE(RollingMat);
 
 // The state of a contact's optional effects: twisting (when ktw > 0) and the energy bookkeeping (when
-// O.trackEnergy). A contact that has none of them carries an empty pointer (16 bytes) instead of their
-// 48 bytes of fields (72 for type D): at 10,000 spheres each byte of a phys costs about 0.03 % of a
-// step (memory streamed per contact, README "Performance"), so effects a scene does not use would
-// cost it 1.5 %.
+// O.trackEnergy). A contact that has none of them carries an empty pointer instead of their fields:
+// a large scene's step pays for every byte of phys it streams (docs/performance.md).
 class OptionalContactState : public Serializable {
 public:
 	virtual ~OptionalContactState() = default;
@@ -59,8 +65,7 @@ REGISTER_SERIALIZABLE(OptionalContactState);
 
 // Only what every law reads or writes at every step is declared here; the attributes that few steps
 // touch (radii, rolling inertia, the optional state) are listed by each phys class after its
-// own, so that the attributes a step reads share cache lines (callgrind's cache model, 10,000 spheres:
-// type C had 2.1 last-level misses per contact and step more than the linear law, now 1.3).
+// own, so that the attributes a step reads share cache lines (docs/performance.md).
 class RollingPhys : public RotStiffFrictPhys {
 public:
 	virtual ~RollingPhys() = default;
@@ -169,7 +174,13 @@ REGISTER_SERIALIZABLE(RollingInputError);
 // Ip2: the shared part (stiffnesses as Ip2_FrictMat_FrictMat_FrictPhys, rolling radius and inertia,
 // mixed coefficients, optional twisting) lives in the base; each class adds its own few lines.
 class Ip2_RollingMat_RollingMat_RollingPhys : public IPhysFunctor {
+	Real acceptedTwistStiffnessFactor = 0.5;
+
 protected:
+	// the Law2 class that handles this Ip2's phys (checked when a contact is made)
+	virtual const char* lawName() const { return "(none: a base class)"; }
+	// an error message if the loop running this functor has no rolling Law2 for phys, else empty
+	std::string checkLawFor(const shared_ptr<IPhys>& phys, Interaction& I) const;
 	// the common part of the phys; an error message if the contact cannot be used, else empty
 	template <class PhysT> std::string fillCommon(PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
 	// a new phys of the class's type with the common part filled in; null after an input error
@@ -183,14 +194,27 @@ public:
 	void postLoad(Ip2_RollingMat_RollingMat_RollingPhys&);
 	void go(const shared_ptr<Material>&, const shared_ptr<Material>&, const shared_ptr<Interaction>&) final;
 	FUNCTOR2D(RollingMat,RollingMat);
-	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_RollingPhys,IPhysFunctor,"Base of the yade-rolling Ip2 functors; not usable by itself (use one of Ip2_RollingMat_RollingMat_ConstantTorquePhys, _ViscousRollingPhys, _EpsdPhys, _ParticleTorquePhys). Normal and shear stiffness and friction as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` (harmonic average of $E_iR_i$, of $E_i\\nu_iR_i$, minimum friction angle).",
+	// the contact geometries the laws accept, one entry per Ig2 functor: the only list (Python reads geometryFunctors)
+	struct AcceptedGeometry {
+		const char* ig2;
+		const char* shape1;
+		const char* shape2;
+		const char* geom;
+	};
+	static const std::vector<AcceptedGeometry>& acceptedGeometries();
+	static std::vector<std::string>             acceptedGeometryFunctors();
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(Ip2_RollingMat_RollingMat_RollingPhys,IPhysFunctor,"Base of the yade-rolling Ip2 functors; not usable by itself (use one of Ip2_RollingMat_RollingMat_ConstantTorquePhys, _ViscousRollingPhys, _EpsdPhys, _ParticleTorquePhys). Normal and shear stiffness and friction as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` (harmonic average of $E_iR_i$, of $E_i\\nu_iR_i$, minimum friction angle). A contact is refused (no force; ``ValueError`` from the next ``O.step()``) when its geometry is not one of :yref:`geometryFunctors<Ip2_RollingMat_RollingMat_RollingPhys.geometryFunctors>`, when the loop has no Law2 of the same class for the phys made, or when a derived quantity is out of range. Clump members take the clump's mass and inertia.",
 		((bool,twisting,false,,"Add the optional twisting resistance (3D; not part of [Ai2011]_): elastic-plastic spring about the normal with $k_{tw}$ = :yref:`twistStiffnessFactor<Ip2_RollingMat_RollingMat_RollingPhys.twistStiffnessFactor>` $k_sR_r^2$, cap $\\mu_{tw}R_rf_n$ and damping ratio :yref:`RollingMat::twistingDamping`. Off by default: a sphere spinning about the contact normal is then not slowed at all."))
 		((Real,twistStiffnessFactor,0.5,Attr::triggerPostLoad,"Factor $c_{tw}$ [-] in $k_{tw}=c_{tw}k_sR_r^2$ (used only with twisting). Must be > 0."))
+		((vector<string>,geometryFunctors,,(Attr::readonly|Attr::noSave),"The Ig2 functors whose contacts the yade-rolling laws accept (sphere against sphere, facet, box or wall, ScGeom or ScGeom6D; not grid or PFacet geometries, which derive from ScGeom but are not sphere contacts)."))
+		,
+		geometryFunctors = acceptedGeometryFunctors();
 	);
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_RollingPhys);
 
 class Ip2_RollingMat_RollingMat_ConstantTorquePhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+	const char* lawName() const override { return "Law2_ScGeom_ConstantTorquePhys_ConstantTorque"; }
 	void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
 
 public:
@@ -201,6 +225,7 @@ public:
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ConstantTorquePhys);
 
 class Ip2_RollingMat_RollingMat_ViscousRollingPhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+	const char* lawName() const override { return "Law2_ScGeom_ViscousRollingPhys_ViscousRolling"; }
 	void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
 
 public:
@@ -211,8 +236,11 @@ public:
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ViscousRollingPhys);
 
 class Ip2_RollingMat_RollingMat_EpsdPhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+	const char* lawName() const override { return "Law2_ScGeom_EpsdPhys_Epsd"; }
 	// stiffnessRule and twoD, parsed once when they are set
 	rolling::kernel::StiffnessRule rule = rolling::kernel::StiffnessRule::Aigner3D;
+	std::tuple<bool, std::string, Real, Real> accepted { false, "auto", 2.25, 0 };
+	auto checked() { return std::tie(twoD, stiffnessRule, stiffnessFactor, rollingStiffness); }
 
 	void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
 
@@ -229,6 +257,7 @@ public:
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_EpsdPhys);
 
 class Ip2_RollingMat_RollingMat_ParticleTorquePhys : public Ip2_RollingMat_RollingMat_RollingPhys {
+	const char* lawName() const override { return "Law2_ScGeom_ParticleTorquePhys_ParticleTorque"; }
 	void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
 
 public:
@@ -244,6 +273,8 @@ REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ParticleTorquePhys);
 // rolling torque to the contact's torques, and the base applies force and torques with one addForce
 // and one addTorque per particle, as the linear law alone does.
 class Law2_ScGeom_RollingPhys_Rolling : public Law2_ScGeom_FrictPhys_CundallStrack {
+	Real acceptedOmegaThreshold = 1e-12;
+
 protected:
 	struct Contact {
 		State*                                   s1;
@@ -289,6 +320,9 @@ protected:
 	// work dissipated by last step's torque on particle 1 (pair: on the relative rotation), counted
 	// with the mean velocity over that step; stores the current velocity for the next call
 	Real lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const;
+	// energy only, a contact opening (the law returns false): what its springs stored and the work of
+	// last step's dissipative torque go to rollDissip / twistDissip, so that the total stays balanced
+	void releaseOnOpening(RollingPhys& phys, const ScGeom& geom, const Interaction* I, const shared_ptr<OptionalContactState>& optional, Real rollingSpringEnergy, const Vector3r& lastDissipativeTorque);
 	// energy only, types A, B, C: rollDissip += alsoDissipated + the work of last step's torque on the
 	// relative rolling, whose previous velocity is kept in the contact's optional state
 	template <class PhysT> void addPairRollingWork(PhysT& phys, const Vector3r& lastTorque, const Vector3r& omegaNow, Real alsoDissipated = 0);
@@ -323,6 +357,7 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorque);
 
 class Law2_ScGeom_ViscousRollingPhys_ViscousRolling : public Law2_ScGeom_RollingPhys_Rolling {
 	rolling::kernel::RollingSpeed speedDef = rolling::kernel::RollingSpeed::Objective;
+	std::string                   acceptedRollingSpeed = "objective";
 	// Objective = true: the default speed, compiled without the others (they would share its registers)
 	template <bool Options, bool Objective> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
@@ -354,7 +389,7 @@ class Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare : public Law2_ScGeom_Con
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,ConstantTorquePhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,"Benchmark reference, not for production: :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque` with the optional effects (limiter, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,"Benchmark reference only (scripts/bench_step.py), not part of the user API and not in the user docs (docs/performance.md): :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque` with the optional effects (limiter, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
 	);
 };
 REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare);
@@ -363,7 +398,7 @@ class Law2_ScGeom_EpsdPhys_EpsdBare : public Law2_ScGeom_EpsdPhys_Epsd {
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,EpsdPhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_EpsdPhys_EpsdBare,Law2_ScGeom_EpsdPhys_Epsd,"Benchmark reference, not for production: :yref:`Law2_ScGeom_EpsdPhys_Epsd` with the optional effects (rolling dashpot, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
+	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_EpsdPhys_EpsdBare,Law2_ScGeom_EpsdPhys_Epsd,"Benchmark reference only (scripts/bench_step.py), not part of the user API and not in the user docs (docs/performance.md): :yref:`Law2_ScGeom_EpsdPhys_Epsd` with the optional effects (rolling dashpot, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
 	);
 };
 REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_EpsdBare);

@@ -142,33 +142,45 @@ def rolling_stable_dt(kr, Ir, eta):
     return 2.0 / math.sqrt(kr / Ir) * (math.sqrt(1 + eta * eta) - eta)
 
 
-# Ig2 functors that produce an ScGeom (or ScGeom6D), the geometry every yade-rolling law reads
-SCGEOM_IG2 = ('Ig2_Sphere_Sphere_ScGeom', 'Ig2_Sphere_Sphere_ScGeom6D', 'Ig2_Facet_Sphere_ScGeom', 'Ig2_Facet_Sphere_ScGeom6D',
-              'Ig2_Box_Sphere_ScGeom', 'Ig2_Box_Sphere_ScGeom6D', 'Ig2_Wall_Sphere_ScGeom')
+def geometry_functors():
+    """The Ig2 functors whose contacts the yade-rolling laws accept: the C++ list, which the
+    functors themselves check each new contact against (Ip2_RollingMat_RollingMat_RollingPhys.geometryFunctors)."""
+    return list(W.Ip2_RollingMat_RollingMat_RollingPhys().geometryFunctors)
 
 
 def check_engines(O=None):
-    """Raise ValueError before the run if an InteractionLoop pairs a yade-rolling law with an Ig2
-    functor whose geometry it cannot use, or lists one of the base classes
-    Ip2_RollingMat_RollingMat_RollingPhys / Law2_ScGeom_RollingPhys_Rolling. The same mistakes met
-    during the run are raised from O.step()/O.run() at the step after they are met (the functors
-    put the contact aside and schedule RollingInputError); this finds them before any step."""
+    """Raise ValueError before the run if an InteractionLoop
+    - lists one of the base classes Ip2_RollingMat_RollingMat_RollingPhys / Law2_ScGeom_RollingPhys_Rolling;
+    - has a rolling Ip2 whose phys no Law2 of the same class handles (the phys would reach no law, or
+      one without rolling resistance);
+    - pairs a yade-rolling law with an Ig2 functor whose geometry it cannot use.
+    The same mistakes met during the run are raised from O.step()/O.run() at the step after they are
+    met (the functors put the contact aside and schedule RollingInputError); this finds them before
+    any step."""
     import yade
     O = O or yade.Omega()
     ours = set(m[1] for k, m in MODELS.items() if k in ROLLING_MODELS)
+    law_of_ip2 = dict((MODELS[k][0], MODELS[k][1]) for k in ROLLING_MODELS)
     bases = ('Ip2_RollingMat_RollingMat_RollingPhys', 'Law2_ScGeom_RollingPhys_Rolling')
+    allowed = geometry_functors()
     for e in O.engines:
         if not isinstance(e, W.InteractionLoop):
             continue
         laws = [f.__class__.__name__ for f in e.lawDispatcher.functors]
-        listed = laws + [f.__class__.__name__ for f in e.physDispatcher.functors]
+        ip2s = [f.__class__.__name__ for f in e.physDispatcher.functors]
         for base in bases:
-            if base in listed:
+            if base in laws + ip2s:
                 raise ValueError("InteractionLoop: %s is a base class; use one of the classes A-D: %s"
                                  % (base, ', '.join(MODELS[k][0 if base.startswith('Ip2') else 1] for k in ROLLING_MODELS)))
-        if not ours.intersection(laws):
+        for ip2 in ip2s:
+            law = law_of_ip2.get(ip2)
+            if law is not None and law not in laws:
+                pairs = '; '.join('%s with %s' % (MODELS[k][0], MODELS[k][1]) for k in ROLLING_MODELS)
+                raise ValueError("InteractionLoop: %s makes phys that only %s handles, and the loop's Law2 functors are %s. "
+                                 "Pair each Ip2 with its own Law2: %s" % (ip2, law, ', '.join(laws) or 'none', pairs))
+        if not (ours.intersection(laws) or set(law_of_ip2).intersection(ip2s)):
             continue
-        bad = [f.__class__.__name__ for f in e.geomDispatcher.functors if f.__class__.__name__ not in SCGEOM_IG2]
+        bad = [f.__class__.__name__ for f in e.geomDispatcher.functors if f.__class__.__name__ not in allowed]
         if bad:
-            raise ValueError("InteractionLoop: %s cannot use the geometry of %s; allowed Ig2 functors: %s"
-                             % (', '.join(sorted(ours.intersection(laws))), ', '.join(bad), ', '.join(SCGEOM_IG2)))
+            raise ValueError("InteractionLoop: the yade-rolling laws cannot use the geometry of %s; allowed Ig2 functors: %s"
+                             % (', '.join(bad), ', '.join(allowed)))

@@ -17,8 +17,22 @@ Choices (documented, parameters where users may disagree):
   wide; the angle of repose is the mean of straight-line fits to both flanks between 20 % and 80 %
   of the pile height. CGAL's alpha shapes would trace the same surface more finely; they are not
   needed at this resolution and CGAL is left out of the YADE build to keep it under 20 minutes.
+- Hopper and channel walls are strips of short facets (`wall_segment`, 0.03 m by default): the
+  bounding box of one facet spanning a whole hopper wall covers every disc on that side of the
+  hopper, and the contact loop then tests all of them against it at every step. Discs crossing a
+  joint between two coplanar facets touch both (as they touch both triangles of a facet pair at its
+  diagonal); `wall_segment=0` gives the single facet pair per wall of earlier versions.
+
+Long runs: `run_checkpointed` saves the scene (O.save) every few simulated seconds beside a JSON
+sidecar holding the recorded series and the checkpoint's SHA-256; started again, it resumes from
+the newest checkpoint whose file is complete and loads, else the one before (scripts/sandpile_full.py).
 """
+import datetime
+import glob
+import hashlib
+import json
 import math
+import os
 import random
 import time
 from dataclasses import dataclass
@@ -59,6 +73,7 @@ class SandpileSpec:
     hopper_angle_deg: float = 52.0
     outlet: float = 0.07         # hopper outlet and channel width [m]
     channel_length: float = 0.05 # [m]
+    wall_segment: float = 0.03   # length of the facet strips of hopper and channel walls [m]; 0: one facet pair per wall
     restitution: float = 0.5     # normal coefficient of restitution (normal dashpot) [-]
     damping: float = 0.0         # NewtonIntegrator damping [-]
     t_flow: float = 4.0          # simulated time [s]
@@ -88,8 +103,16 @@ def build(model, s):
     y = 0.01  # half-depth of the facets out of the plane
 
     def wall_segment(x0, z0, x1, z1):
-        v = [yade.Vector3(x0, -y, z0), yade.Vector3(x1, -y, z1), yade.Vector3(x1, y, z1), yade.Vector3(x0, y, z0)]
-        return [utils.facet((v[0], v[1], v[2]), material=mat), utils.facet((v[0], v[2], v[3]), material=mat)]
+        # a strip of facet pairs no longer than s.wall_segment each: tight bounding boxes
+        L = math.hypot(x1 - x0, z1 - z0)
+        n = max(1, int(math.ceil(L / s.wall_segment))) if s.wall_segment > 0 else 1
+        out = []
+        for k in range(n):
+            xa, za = x0 + (x1 - x0) * k / n, z0 + (z1 - z0) * k / n
+            xb, zb = x0 + (x1 - x0) * (k + 1) / n, z0 + (z1 - z0) * (k + 1) / n
+            v = [yade.Vector3(xa, -y, za), yade.Vector3(xb, -y, zb), yade.Vector3(xb, y, zb), yade.Vector3(xa, y, za)]
+            out += [utils.facet((v[0], v[1], v[2]), material=mat), utils.facet((v[0], v[2], v[3]), material=mat)]
+        return out
 
     walls = []
     dx = H / math.tan(a)
@@ -170,9 +193,8 @@ def angle_of_repose(ids, channel_bottom, d):
     return (float(np.mean(angles)) if angles else None), cols.tolist()
 
 
-def run(model, spec=None, progress=True):
-    """Run the sandpile with `model`; returns a Result with height(t), final shape and angle."""
-    s = spec or SandpileSpec()
+def _start(model, s):
+    """Build the scene and choose its time step; returns (ids, channel_bottom, dt)."""
     ids, channel_bottom = build(model, s)
     O.dt = 1e-9
     O.step()
@@ -184,23 +206,165 @@ def run(model, spec=None, progress=True):
     stab = stable_dt(O)
     dt = min(dt, s.safety * stab['stable'])
     O.dt = dt
+    return ids, channel_bottom, dt
+
+
+def kinetic_energy(ids):
+    """Translational plus rotational kinetic energy of the discs [J]."""
+    e = 0.0
+    for i in ids:
+        st = O.bodies[i].state
+        e += 0.5 * st.mass * st.vel.squaredNorm() + 0.5 * st.angVel.dot(yade.Vector3(st.inertia[0] * st.angVel[0], st.inertia[1] * st.angVel[1], st.inertia[2] * st.angVel[2]))
+    return e
+
+
+def _result(model, s, ids, channel_bottom, dt, times, heights, wall):
+    d = s.d_small
+    angle, shape = angle_of_repose(ids, channel_bottom, d)
+    res = Result(case='sandpile', model=model, params=dict(vars(s), dt_used=dt), wall_time=wall, steps=O.iter)
+    res.series = dict(t=times, height=heights, surface=shape,
+                      final=[(O.bodies[i].state.pos[0], O.bodies[i].state.pos[2], O.bodies[i].shape.radius) for i in ids])
+    res.measured = dict(final_height=heights[-1], angle_deg=angle,
+                        height_drift=(heights[-1] - heights[len(heights) * 3 // 4]) if len(heights) > 4 else None,
+                        kinetic=kinetic_energy(ids))
+    if model in AI_HEIGHTS:
+        res.analytic = dict(ai_height_full=AI_HEIGHTS[model][-1][1])
+    return res
+
+
+def run(model, spec=None, progress=True):
+    """Run the sandpile with `model`; returns a Result with height(t), final shape and angle."""
+    s = spec or SandpileSpec()
+    ids, channel_bottom, dt = _start(model, s)
+    d = s.d_small
     t0 = time.time()
     times, heights = [], []
     n_chunks = int(round(s.t_flow / s.sample_every))
     steps = max(1, int(round(s.sample_every / dt)))
     for k in range(n_chunks):
-        O.run(steps, True)
+        for _ in range(steps):
+            O.step()
         times.append(O.time)
         heights.append(pile_height(ids, channel_bottom, d))
         if progress and (k + 1) % max(1, n_chunks // 10) == 0:
             print('[sandpile %s] t = %.2f s of %.2f, height %.4f m, wall %.0f s' % (model, O.time, s.t_flow, heights[-1], time.time() - t0), flush=True)
-    angle, shape = angle_of_repose(ids, channel_bottom, d)
-    res = Result(case='sandpile', model=model, params=dict(vars(s), dt_used=dt), wall_time=time.time() - t0, steps=O.iter)
-    res.series = dict(t=times, height=heights, surface=shape,
-                      final=[(O.bodies[i].state.pos[0], O.bodies[i].state.pos[2], O.bodies[i].shape.radius) for i in ids])
-    res.measured = dict(final_height=heights[-1], angle_deg=angle,
-                        height_drift=(heights[-1] - heights[len(heights) * 3 // 4]) if len(heights) > 4 else None,
-                        kinetic=sum(0.5 * O.bodies[i].state.mass * O.bodies[i].state.vel.squaredNorm() for i in ids))
-    if model in AI_HEIGHTS:
-        res.analytic = dict(ai_height_full=AI_HEIGHTS[model][-1][1])
-    return res
+    return _result(model, s, ids, channel_bottom, dt, times, heights, time.time() - t0)
+
+
+# ---------------------------------------------------------------------------------------------
+# checkpointed long runs
+
+def _sha256(path):
+    h = hashlib.sha256()
+    with open(path, 'rb') as f:
+        for chunk in iter(lambda: f.read(1 << 20), b''):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def _checkpoints(workdir):
+    """Sidecars of the checkpoints in workdir, newest first."""
+    def it(p):
+        try:
+            return int(os.path.basename(p)[len('ckpt-'):-len('.json')])
+        except ValueError:
+            return -1
+    return sorted(glob.glob(os.path.join(workdir, 'ckpt-*.json')), key=it, reverse=True)
+
+
+def _resume(workdir, log):
+    """Load the newest usable checkpoint; returns its sidecar dict, or None (nothing usable)."""
+    for side in _checkpoints(workdir):
+        try:
+            with open(side) as f:
+                meta = json.load(f)
+            scene = os.path.join(workdir, meta['scene_file'])
+            if _sha256(scene) != meta['scene_sha256']:
+                raise ValueError('checksum mismatch (partial or corrupted file)')
+            O.load(scene)
+            if O.iter != meta['iter']:
+                raise ValueError('scene is at step %d, sidecar says %d' % (O.iter, meta['iter']))
+            log('resumed from %s (t = %.3f s)' % (os.path.basename(scene), O.time))
+            return meta
+        except Exception as e:   # any unusable checkpoint: say so and try the one before
+            log('checkpoint %s unusable: %s; trying the previous one' % (os.path.basename(side), e))
+    return None
+
+
+def _save_checkpoint(workdir, meta, keep=2):
+    name = 'ckpt-%d' % O.iter
+    tmp = os.path.join(workdir, name + '.tmp.yade.gz')
+    O.save(tmp)
+    os.replace(tmp, os.path.join(workdir, name + '.yade.gz'))
+    meta = dict(meta, iter=O.iter, time=O.time, scene_file=name + '.yade.gz',
+                scene_sha256=_sha256(os.path.join(workdir, name + '.yade.gz')))
+    tmp = os.path.join(workdir, name + '.json.tmp')
+    with open(tmp, 'w') as f:
+        json.dump(meta, f)
+    os.replace(tmp, os.path.join(workdir, name + '.json'))   # the sidecar commits the checkpoint
+    for old in _checkpoints(workdir)[keep:]:
+        for p in (old, old[:-len('.json')] + '.yade.gz'):
+            if os.path.exists(p):
+                os.remove(p)
+
+
+def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=0.5, label=None, provenance=None):
+    """Run the sandpile to spec.t_flow with checkpoints in `workdir`, resuming from the newest
+    usable one; writes workdir/record.json at the end and returns it as a dict. A run killed at
+    any moment loses at most `checkpoint_every` simulated seconds [s]."""
+    s = spec
+    os.makedirs(workdir, exist_ok=True)
+    label = label or model
+    record_path = os.path.join(workdir, 'record.json')
+
+    def log(msg):
+        print('[sandpile-full %s %s] %s' % (label, time.strftime('%H:%M:%S'), msg), flush=True)
+
+    if os.path.exists(record_path):
+        log('finished already: %s' % record_path)
+        with open(record_path) as f:
+            return json.load(f)
+    meta = _resume(workdir, log)
+    if meta is None:
+        ids, channel_bottom, dt = _start(model, s)
+        meta = dict(model=model, spec=vars(s), ids=list(ids), channel_bottom=channel_bottom, dt=dt,
+                    t=[], height=[], kinetic=[], wall_time=0.0, sessions=[],
+                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=provenance or {})
+        log('new run: %d discs, dt = %.3g s, %.0f s of flow' % (len(ids), dt, s.t_flow))
+    meta['sessions'].append(dict(start_time=O.time, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z',
+                                 provenance=provenance or {}))
+    ids, channel_bottom, dt, d = meta['ids'], meta['channel_bottom'], meta['dt'], s.d_small
+    steps = max(1, int(round(s.sample_every / dt)))
+    wall0, t_wall = meta['wall_time'], time.time()
+    sim0 = O.time
+    next_ckpt = O.time + checkpoint_every
+    next_progress = O.time + progress_every
+    while O.time < s.t_flow - 0.5 * dt * steps:
+        for _ in range(steps):
+            O.step()
+        meta['t'].append(O.time)
+        meta['height'].append(pile_height(ids, channel_bottom, d))
+        meta['kinetic'].append(kinetic_energy(ids))
+        meta['wall_time'] = wall0 + time.time() - t_wall
+        if O.time >= next_progress:
+            rate = (time.time() - t_wall) / max(O.time - sim0, 1e-12)
+            eta = rate * (s.t_flow - O.time)
+            log('t = %.2f / %.2f s, height %.4f m, KE %.3g J, wall %.0f s (%.0f s per simulated s), ETA %dh%02dm'
+                % (O.time, s.t_flow, meta['height'][-1], meta['kinetic'][-1], meta['wall_time'], rate, eta // 3600, (eta % 3600) // 60))
+            next_progress += progress_every
+        if O.time >= next_ckpt:
+            _save_checkpoint(workdir, meta)
+            next_ckpt += checkpoint_every
+    res = _result(model, s, ids, channel_bottom, dt, meta['t'], meta['height'], meta['wall_time'])
+    record = dict(model=model, spec=vars(s), dt=dt, steps=O.iter, wall_time=meta['wall_time'],
+                  started=meta['started'], finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z',
+                  sessions=meta['sessions'], provenance=provenance or {},
+                  t=meta['t'], height=meta['height'], kinetic=meta['kinetic'],
+                  angle_deg=res.measured['angle_deg'], surface=res.series['surface'], final=res.series['final'],
+                  ai_heights=AI_HEIGHTS.get(model))
+    tmp = record_path + '.tmp'
+    with open(tmp, 'w') as f:
+        json.dump(record, f)
+    os.replace(tmp, record_path)
+    log('finished: height %.4f m, angle %s deg, wall %.0f s -> %s' % (record['height'][-1], record['angle_deg'], record['wall_time'], record_path))
+    return record

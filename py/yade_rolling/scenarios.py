@@ -192,6 +192,8 @@ def rolling_on_wall(model, p=None, slope_deg=0.0, t_after=0.25, every=9, track_e
         res.series['energy_total'] = etot.tolist()
         # largest rise of the total energy above its first value, relative to it
         res.measured['energy_rise'] = float((np.max(etot) - etot[0]) / abs(etot[0])) if etot[0] else None
+        # and the largest fall below it (energy lost from the books)
+        res.measured['energy_fall'] = float((etot[0] - np.min(etot)) / abs(etot[0])) if etot[0] else None
     return res
 
 

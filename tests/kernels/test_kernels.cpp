@@ -39,12 +39,41 @@ TEST(Geometry, RollingRadiusAndInertia)
 
 TEST(Stiffness, EveryRule)
 {
-	const double kn = 1e5, ks = 3e4, mur = 0.2, Rr = 2e-3, base = kn * mur * mur * Rr * Rr;
-	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::Ai2D, kn, ks, mur, Rr, 0.0, 0.0), 3 * base);
-	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::Aigner3D, kn, ks, mur, Rr, 0.0, 0.0), 2.25 * base);
-	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::ShearStiffness, kn, ks, mur, Rr, 0.0, 0.0), ks * Rr * Rr);
-	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::Factor, kn, ks, mur, Rr, 1.7, 0.0), 1.7 * base);
-	EXPECT_DOUBLE_EQ(rollingStiffness(StiffnessRule::Given, kn, ks, mur, Rr, 0.0, 42.0), 42.0);
+	// k_n = 1e5 N/m, k_s = 3e4 N/m, mu_r = 0.2, R_r = 2 mm: k_n mu_r^2 R_r^2 = 1e5 * 0.04 * 4e-6 = 0.016 N m/rad
+	const double kn = 1e5, ks = 3e4, mur = 0.2, Rr = 2e-3;
+	EXPECT_NEAR(rollingStiffness(StiffnessRule::Ai2D, kn, ks, mur, Rr, 0.0, 0.0), 0.048, 1e-15);
+	EXPECT_NEAR(rollingStiffness(StiffnessRule::Aigner3D, kn, ks, mur, Rr, 0.0, 0.0), 0.036, 1e-15);
+	EXPECT_NEAR(rollingStiffness(StiffnessRule::ShearStiffness, kn, ks, mur, Rr, 0.0, 0.0), 0.12, 1e-15);
+	EXPECT_NEAR(rollingStiffness(StiffnessRule::Factor, kn, ks, mur, Rr, 1.7, 0.0), 0.0272, 1e-15);
+	EXPECT_EQ(rollingStiffness(StiffnessRule::Given, kn, ks, mur, Rr, 0.0, 42.0), 42.0);
+	// Ai's 2D rule puts the rolling oscillator of a disc on a wall at omega_r/omega_n = sqrt(2) mu_r
+	// (reference, "Time step"): disc m = 1, r = 1, I = 1/2, about the contact I_r = 3/2, R_r = r
+	const double k_r = rollingStiffness(StiffnessRule::Ai2D, kn, ks, mur, 1.0, 0.0, 0.0);
+	EXPECT_NEAR(std::sqrt(k_r / 1.5) / std::sqrt(kn / 1.0), std::sqrt(2.0) * mur, 1e-14);
+}
+
+// The kernels compile and compute with another scalar type (a high-precision YADE build): long
+// double, checked against the double results.
+TEST(Scalar, KernelsInLongDouble)
+{
+	using L  = long double;
+	using VL = Vec3<L>;
+	const VL n(0, 0, 1), w(0.3L, -0.2L, 0.1L);
+	const auto k = splitRelativeRotation<L>(w, n);
+	EXPECT_NEAR(static_cast<double>(k.twistRate), 0.1, 1e-18);
+	const VL A = constantTorque<L>(k.omegaRolling, 2.0L, 1e-12L, true, 1.0L, 1e-3L);
+	EXPECT_NEAR(static_cast<double>(A.norm()), 2.0, 1e-15);
+	VL         Mk(0.5L, 0, 0);
+	const auto step = epsdUpdate<L>(Mk, n, VL::Zero(), VL(0, 0, 1e-3L), k.omegaRolling, 10.0L, 0.4L, 0.1L, 0.0L, 1e-3L);
+	EXPECT_TRUE(step.fullyMobilised);
+	EXPECT_NEAR(static_cast<double>(Mk.norm()), 0.4, 1e-15);
+	L          Mt = 0;
+	const auto tw = twistUpdate<L>(Mt, 100.0L, 1e3L, 0.5L, 0.1L, 1e-2L);
+	EXPECT_NEAR(static_cast<double>(Mt), -0.5, 1e-15);
+	EXPECT_GT(static_cast<double>(tw.plasticWork), 0);
+	const auto D = particleTorques<L>(w, -w, n, 0.2L, 3.0L, 1.0L, 2.0L, 1e-12L);
+	EXPECT_NEAR(static_cast<double>(D.onParticle2.norm()), 1.2, 1e-15);
+	EXPECT_NEAR(static_cast<double>(stableTimeStep<L>(4.0L, 1.0L, 0.0L)), 1.0, 1e-18);
 }
 
 TEST(Stability, DampedOscillatorLimit)
@@ -129,10 +158,10 @@ TEST(TypeC, ElasticIncrementAndDashpotBelowCap)
 	V            Mk   = V::Zero();
 	const double kr   = 10, Cr = 0.2, cap = 1.0;
 	const V      w(1, 0, 0);
-	const auto   step = epsdUpdate<double>(Mk, ez, w, kr, cap, Cr, 0.0, dt);
-	EXPECT_NEAR(Mk.x(), -kr * dt, 1e-18);
+	const auto   step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), w, kr, cap, Cr, 0.0, dt);
+	EXPECT_NEAR(Mk.x(), -1e-4, 1e-18); // 10 N m/rad x 1 rad/s x 1e-5 s
 	EXPECT_FALSE(step.fullyMobilised);
-	EXPECT_NEAR((-step.dashpot * w).x(), -Cr, 1e-18);
+	EXPECT_NEAR((-step.dashpot * w).x(), -0.2, 1e-18); // C_r x 1 rad/s, below the cap
 	EXPECT_EQ(step.plasticWork, 0.0);
 }
 
@@ -141,13 +170,16 @@ TEST(TypeC, CapAndRadialReturnWithPlasticWork)
 	V            Mk = V(0.9, 0, 0);
 	const double kr = 1e4, cap = 1.0;
 	const V      w(0, -1, 0); // pushes M^k along +y
-	const auto   step = epsdUpdate<double>(Mk, ez, w, kr, cap, 0.0, 0.0, 0.1);
+	const auto   step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), w, kr, cap, 0.0, 0.0, 0.1);
 	// trial (0.9, 1000): radial return keeps direction, magnitude = cap
 	EXPECT_NEAR(Mk.norm(), cap, 1e-14);
 	const V trial(0.9, 1000, 0);
 	EXPECT_TRUE(Mk.normalized().isApprox(trial.normalized(), 1e-14));
 	EXPECT_TRUE(step.fullyMobilised);
-	EXPECT_NEAR(step.plasticWork, cap * (trial.norm() - cap) / kr, 1e-12);
+	// energy balance of the step, from the numbers of the case: work done on the spring by the
+	// trial increment, |M_trial|^2/2k - |M_0|^2/2k = (0.81 + 1e6 - 0.81)/2e4 = 50 J, minus the rise of
+	// the stored energy, (1 - 0.81)/2e4 = 9.5e-6 J: 49.9999905 J dissipated
+	EXPECT_NEAR(step.plasticWork, 50.0 - 9.5e-6, 1e-9);
 }
 
 TEST(TypeC, FSwitchAtFullMobilisation)
@@ -156,7 +188,7 @@ TEST(TypeC, FSwitchAtFullMobilisation)
 	const V      w(5, 0, 0);
 	for (double f : { 0.0, 0.5, 1.0 }) {
 		V          Mk   = V(-cap, 0, 0);
-		const auto step = epsdUpdate<double>(Mk, ez, w, kr, cap, Cr, f, dt);
+		const auto step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), w, kr, cap, Cr, f, dt);
 		EXPECT_TRUE(step.fullyMobilised);
 		EXPECT_NEAR((-step.dashpot * w).x(), -f * Cr * 5, 1e-14) << "f=" << f;
 	}
@@ -167,7 +199,7 @@ TEST(TypeC, StoredTorqueReprojectedWhenNormalTurns)
 	V            Mk = V(0.5, 0, 0);
 	const double a  = 0.3; // normal turns by 0.3 rad in the x-z plane
 	const V      n(std::sin(a), 0, std::cos(a));
-	epsdUpdate<double>(Mk, n, V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
+	epsdUpdate<double>(Mk, n, V::Zero(), V::Zero(), V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
 	EXPECT_NEAR(Mk.dot(n), 0.0, 1e-15);  // in the new tangent plane
 	EXPECT_NEAR(Mk.norm(), 0.5, 1e-15);  // magnitude kept
 	EXPECT_GT(Mk.x(), 0);                // still pointing the same way
@@ -191,10 +223,56 @@ TEST(TypeC, ReprojectionKeepsZeroAndSmallTilts)
 
 TEST(TypeC, ZeroNormalForceReleasesSpring)
 {
+	// the cap falls to zero: the spring is emptied, and all it stored, (0.25 + 0.01)/(2 x 1) = 0.13 J,
+	// is dissipated (before the review's fix it vanished from the books)
 	V          Mk   = V(0.5, 0.1, 0);
-	const auto step = epsdUpdate<double>(Mk, ez, V::Zero(), 1.0, 0.0, 0.0, 0.0, dt);
+	const auto step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), V::Zero(), 1.0, 0.0, 0.0, 0.0, dt);
 	EXPECT_EQ(Mk.norm(), 0.0);
-	EXPECT_NEAR(step.plasticWork, 0.0, 1e-15);
+	EXPECT_NEAR(step.plasticWork, 0.13, 1e-15);
+}
+
+// Objectivity (review): a loaded contact turning rigidly carries M^k with it.
+TEST(TypeC, StoredTorqueTurnsWithTheTwistOfThePair)
+{
+	// the pair spins together about n = z at 50 rad/s for 0.2 s, no relative rolling: M^k must turn
+	// by 10 rad about z, magnitude kept
+	const double w = 50, h = 1e-5;
+	const int    steps = 20000;
+	V            Mk(0.3, 0, 0);
+	for (int i = 0; i < steps; ++i)
+		epsdUpdate<double>(Mk, ez, V::Zero(), 0.5 * h * (w + w) * ez, V::Zero(), 1.0, 10.0, 0.0, 0.0, h);
+	// the first-order rotation (YADE's form) turns by atan(w h) per step, not w h: (w h)^3/3 = 4e-11
+	// rad less per step, 8e-7 rad over the run; the direction is that to round-off, the angle 10 rad
+	// to 1e-6, the magnitude to round-off
+	const double turned = steps * std::atan(w * h), angle = w * h * steps;
+	EXPECT_NEAR((Mk - 0.3 * V(std::cos(turned), std::sin(turned), 0)).norm(), 0.0, 1e-12);
+	EXPECT_NEAR((Mk - 0.3 * V(std::cos(angle), std::sin(angle), 0)).norm(), 0.0, 1e-6 * 0.3);
+	EXPECT_NEAR(Mk.norm(), 0.3, 1e-11 * 0.3);
+}
+
+TEST(TypeC, StoredTorqueTurnsWithTheNormal)
+{
+	// the contact turns about y (an axis in the tangent plane) by 1 rad in 1e5 steps: n goes from z
+	// towards x, and M^k = (0.2, 0, 0) must end at 0.2 (cos 1, 0, -sin 1)
+	const int    steps = 100000;
+	const double da    = 1.0 / steps;
+	V            Mk(0.2, 0, 0), n = ez;
+	for (int i = 1; i <= steps; ++i) {
+		const V nNew(std::sin(i * da), 0, std::cos(i * da));
+		epsdUpdate<double>(Mk, nNew, n.cross(nNew), V::Zero(), V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
+		n = nNew;
+	}
+	EXPECT_NEAR((Mk - 0.2 * V(std::cos(1.0), 0, -std::sin(1.0))).norm(), 0.0, 1e-10);
+	EXPECT_NEAR(Mk.norm(), 0.2, 1e-11 * 0.2); // round-off of 1e5 rescalings
+}
+
+TEST(TypeC, FallingCapCountsTheReleasedEnergy)
+{
+	// f_n halves at rest (no rotation): the spring energy above the new cap is dissipated, all of it
+	V          Mk(0.8, 0, 0);
+	const auto step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), V::Zero(), 2.0, 0.4, 0.0, 0.0, dt);
+	EXPECT_NEAR(Mk.norm(), 0.4, 1e-15);
+	EXPECT_NEAR(step.plasticWork, (0.64 - 0.16) / 4, 1e-15); // = E_before - E_after
 }
 
 TEST(TypeC, SpringEnergy)
@@ -227,9 +305,9 @@ TEST(TypeD, PairIsTheScalarBitForBit)
 		                  V(uniform(), uniform(), uniform()).normalized() });
 	for (const auto& k : cases)
 		for (double r2 : { 0.0, 0.7 }) {
-			const double muFn = 0.3, r1 = 1.3;
-			const auto   pair = particleTorques<double>(k[0], k[1], k[2], muFn, r1, r2, thr);
-			const V      one = particleTorque<double>(k[0], k[2], muFn * r1, thr), two = particleTorque<double>(k[1], k[2], muFn * r2, thr);
+			const double mu = 0.3, fn = 1.7, r1 = 1.3;
+			const auto   pair = particleTorques<double>(k[0], k[1], k[2], mu, fn, r1, r2, thr);
+			const V      one = particleTorque<double>(k[0], k[2], mu * r1 * fn, thr), two = particleTorque<double>(k[1], k[2], mu * r2 * fn, thr);
 			EXPECT_EQ(std::memcmp(pair.onParticle1.data(), one.data(), sizeof(V)), 0) << k[0].transpose() << " | " << k[2].transpose();
 			EXPECT_EQ(std::memcmp(pair.onParticle2.data(), two.data(), sizeof(V)), 0) << k[1].transpose() << " | " << k[2].transpose();
 		}
@@ -244,6 +322,7 @@ TEST(Twisting, SpringCapAndDashpot)
 	Mt   = -0.99;
 	step = twistUpdate<double>(Mt, 100.0, 100.0, 1.0, 0.5, 1e-2);
 	EXPECT_DOUBLE_EQ(Mt, -1.0);
-	EXPECT_NEAR(step.plasticWork, 1.0 * (0.99 + 100 * 100 * 1e-2 - 1.0) / 100, 1e-12);
+	// trial -0.99 - 100 = -100.99: the return removes (100.99^2 - 1)/(2 100) of stored energy
+	EXPECT_NEAR(step.plasticWork, (100.99 * 100.99 - 1.0) / 200, 1e-10);
 	EXPECT_EQ(step.dampingTorque, 0.0);
 }

@@ -287,11 +287,11 @@ class LinearLaw(unittest.TestCase):
 
 
 class Twisting(unittest.TestCase):
-    def spin_on_wall(self, model, twisting):
+    def spin_on_wall(self, model, twisting, steps=5000):
         _, b = scenarios.particle_on_wall(model, Params(twisting=twisting, mu_tw=0.2))
         O.bodies[b].state.angVel = (0, 0, 50.0)   # spin about the contact normal
         O.dt = 1e-5
-        O.run(5000, True)
+        O.run(steps, True)
         return O.bodies[b].state.angVel[2]
 
     def test_spin_not_slowed_without_twisting(self):
@@ -300,10 +300,13 @@ class Twisting(unittest.TestCase):
             self.assertTrue(all(I.phys.optional is None for I in O.interactions if I.isReal), model)
 
     def test_spin_slowed_with_twisting(self):
-        for model in ('A', 'C'):
-            w = self.spin_on_wall(model, True)
-            # cap mu_tw R f_n decelerates like type A about n: 50 rad/s is lost in well under 0.05 s
-            self.assertLess(abs(w), 1.0, model)
+        # the cap mu_tw R f_n (R = r against a wall, f_n = m g) decelerates the spin at
+        # mu_tw m g r / (2/5 m r^2) = mu_tw g / (0.4 r) = 981 rad/s^2; over 0.02 s, 19.6 rad/s lost
+        expected = 0.2 * 9.81 / (0.4 * 0.005)
+        for model in ROLLING_MODELS:
+            w = self.spin_on_wall(model, True, steps=2000)
+            rate = (50.0 - w) / 0.02
+            self.assertLess(abs(rate / expected - 1), 0.01, '%s: %g rad/s^2, expected %g' % (model, rate, expected))
             states = [I.phys.optional for I in O.interactions if I.isReal]
             self.assertEqual(len(states), 1, model)
             self.assertEqual(states[0].twistingFriction, 0.2, model)

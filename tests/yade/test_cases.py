@@ -40,8 +40,12 @@ class Case1FlatWall(unittest.TestCase):
         self.check_stop('C', '2D')
 
     def test_D_sphere_single_particle_equals_A(self):
-        # against a fixed wall the particle's own omega is the relative omega: D reduces to A
-        self.check_stop('D', '3D')
+        # against a fixed wall the particle's own omega is the relative omega: D reduces to A, bit
+        # for bit (the same products in the same order)
+        d = self.check_stop('D', '3D')
+        a = scenarios.rolling_on_wall('A', Params(dim='3D'), slope_deg=0, t_after=0.15)
+        for key in ('x', 'v', 'omega', 'M_r'):
+            self.assertEqual(d.series[key], a.series[key], key)
 
     def test_B_never_stops_and_decays_exponentially(self):
         p = Params(dim='3D', mu_rv=2.0)
@@ -77,7 +81,15 @@ class Case2Slope(unittest.TestCase):
     def test_C_does_not_hold_above_critical(self):
         r = scenarios.rolling_on_wall('C', Params(dim='3D', mu_r=0.1), slope_deg=10, t_after=0.2)
         self.assertFalse(r.analytic['holds'])
-        self.assertFalse(r.measured['holds'])
+        self.assertTrue(r.measured['finite'])
+        # it stops, then rolls back down: the net torque about the contact, g (sin 10 - 0.1 cos 10)
+        # m r, gives a = -(5/7) g (sin a - mu_r cos a) = -0.527 m/s^2 once the spring is at its cap
+        self.assertIsNotNone(r.measured['t_stop'])
+        t, v = r.series['t'], r.series['v']
+        late = [(ti, vi) for ti, vi in zip(t, v) if ti > r.measured['t_stop'] + 0.05]
+        a = (late[-1][1] - late[0][1]) / (late[-1][0] - late[0][0])
+        expected = -5.0 / 7.0 * 9.81 * (math.sin(math.radians(10)) - 0.1 * math.cos(math.radians(10)))
+        self.assertLess(abs(a / expected - 1), 0.01, 'rolls down at %g m/s^2, expected %g' % (a, expected))
 
 
 class Case0CriticalAngle(unittest.TestCase):

@@ -1,7 +1,7 @@
 """Hard cases that must stay numerically stable (issue: accuracy, cost and stability).
 
-Every case asserts no NaN/inf, no energy created in passive scenes (total energy never more than
-ENERGY_TOL above its start) and bounded drift. Where a case shows a real weakness of a class (A's
+Every case asserts no NaN/inf, a closed energy balance in passive scenes (total energy never more
+than ENERGY_TOL above or below its start: neither created nor lost from the books) and bounded drift. Where a case shows a real weakness of a class (A's
 chatter, C's chatter beyond its stable step) the test asserts that the weakness is what the reference
 predicts. Measured figures are printed (they go into the issue notes).
 """
@@ -107,6 +107,7 @@ class ExtremeParameters(unittest.TestCase):
         r = scenarios.rolling_on_wall(model, p, slope_deg=0, t_end=t_end, track_energy=True, **kw)
         self.assertTrue(r.measured['finite'], '%s %s' % (model, p))
         self.assertLess(r.measured['energy_rise'], ENERGY_TOL, '%s: energy created %s' % (model, r.measured['energy_rise']))
+        self.assertLess(r.measured['energy_fall'], ENERGY_TOL, '%s: energy lost %s' % (model, r.measured['energy_fall']))
         return r
 
     def test_mu_r_from_1e_4_to_1(self):
@@ -127,13 +128,14 @@ class ExtremeParameters(unittest.TestCase):
             O.trackEnergy = True
             O.run(3, True)
             e0 = O.energy.total()
-            peak = e0
+            peak = trough = e0
             for _ in range(40):
                 O.run(100, True)
-                peak = max(peak, O.energy.total())
+                peak, trough = max(peak, O.energy.total()), min(trough, O.energy.total())
             s = O.bodies[b].state
             self.assertTrue(all(math.isfinite(v) for v in tuple(s.vel) + tuple(s.angVel)), model)
             self.assertLess((peak - e0) / e0, ENERGY_TOL, '%s: %s' % (model, dict(O.energy.items())))
+            self.assertLess((e0 - trough) / e0, ENERGY_TOL, '%s: %s' % (model, dict(O.energy.items())))
 
     def test_contact_opening_and_closing(self):
         """Bouncing on the wall with spin: the normal force goes to zero and back many times; C's
@@ -145,21 +147,22 @@ class ExtremeParameters(unittest.TestCase):
             O.dt = 2.5e-6
             O.trackEnergy = True
             O.run(3, True)
-            e0, peak, contacts = O.energy.total(), 0.0, 0
+            e0, peak, trough, contacts = O.energy.total(), 0.0, 1e300, 0
             for _ in range(300):
                 O.run(80, True)
-                peak = max(peak, O.energy.total())
+                peak, trough = max(peak, O.energy.total()), min(trough, O.energy.total())
                 contacts += O.interactions.countReal()
             s = O.bodies[b].state
             self.assertTrue(all(math.isfinite(v) for v in tuple(s.pos) + tuple(s.angVel)), model)
             self.assertGreater(contacts, 5)      # it did touch
             self.assertLess(contacts, 295)       # and it did leave
-            return (peak - e0) / e0
-        baseline = bounce('none')
+            return (peak - e0) / e0, (e0 - trough) / e0
+        baseline, base_fall = bounce('none')
         for model in ROLLING_MODELS:
-            rise = bounce(model)
-            print('bounce %s: energy rise %.4f (YADE linear law alone %.4f)' % (model, rise, baseline))
+            rise, fall = bounce(model)
+            print('bounce %s: energy rise %.4f, fall %.4f (YADE linear law alone %.4f, %.4f)' % (model, rise, fall, baseline, base_fall))
             self.assertLess(rise, baseline + ENERGY_TOL, model)
+            self.assertLess(fall, base_fall + ENERGY_TOL, model)
 
     def test_size_ratio_1_to_10(self):
         """A small sphere rolling off a ten times larger one resting on the wall."""
@@ -182,10 +185,10 @@ class ExtremeParameters(unittest.TestCase):
             O.dt = 0.05 * stable_dt(O)['stable']
             O.trackEnergy = True
             O.run(3, True)
-            e0, peak, scale = O.energy.total(), -1e300, 0.0
+            e0, peak, trough, scale = O.energy.total(), -1e300, 1e300, 0.0
             for _ in range(50):
                 O.run(400, True)
-                peak = max(peak, O.energy.total())
+                peak, trough = max(peak, O.energy.total()), min(trough, O.energy.total())
                 scale = max(scale, abs(O.energy['gravWork']))
             for i in (big, small):
                 s = O.bodies[i].state
@@ -193,13 +196,17 @@ class ExtremeParameters(unittest.TestCase):
             # relative to the energy exchanged (work of gravity on the small sphere rolling off)
             self.assertGreater(scale, 0)
             self.assertLess((peak - e0) / scale, ENERGY_TOL, '%s %s' % (model, dict(O.energy.items())))
+            self.assertLess((e0 - trough) / scale, ENERGY_TOL, '%s %s' % (model, dict(O.energy.items())))
 
 
 class HeapSettling(unittest.TestCase):
-    def test_heap_at_rest_C_still_A_D_residual_measured(self):
-        """120 spheres settling in a box: C comes to rest; A's and D's residual motion is measured."""
+    def test_heap_at_rest_with_C(self):
+        """120 spheres settling in a box: C comes to rest. (A, B and D are not run: at 1.5 s the heap
+        is still settling for every class and their ordering changes with round-off, so nothing about
+        them could be asserted here; A's chatter is asserted in TypeAChatter, B's roll-back and A's
+        creep in test_cases.)"""
         ke = {}
-        for model in ROLLING_MODELS:
+        for model in ('C',):
             # YADE's default local damping 0.2: the linear law has no tangential dashpot, so without it
             # shear-spring oscillations in the heap decay only by slip, for every class alike
             p = Params(mu_r=0.3, young=2e6, damping=0.2)
@@ -239,9 +246,6 @@ class HeapSettling(unittest.TestCase):
         # having fallen by more than 10x since 1.0 s (measured 140x). The heap still rearranges now
         # and then until ~2 s (a kinetic-energy rise between 1.2 and 1.7 s whose timing moves with
         # round-off), so no decrease between 1.0 and 1.5 s is asserted.
-        # A's and D's residual motion is measured and printed (quoted in the notes), not asserted: at
-        # 1.5 s the heap is still settling for every class and their ordering changes with round-off
-        # (A's chatter is asserted on its own in TypeAChatter).
         self.assertLess(ke['C'][1], 1e-4 * pot, ke)
         self.assertLess(c_late, 1e-6 * pot, (c_late, ke))
         self.assertLess(c_late, 0.1 * ke['C'][0], (c_late, ke))
