@@ -22,7 +22,11 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DYADE_BUILD_DIR="$YADE_
       -DYADE_LIBDIR="$YADE_LIBDIR" -DYADE_EXE="$YADE_EXE" >"$build.configure.log" 2>&1 \
   || { mkdir -p "$build"; tail -30 "$build.configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" >"$build.build.log" 2>&1 || { tail -40 "$build.build.log"; echo "full log: $build.build.log"; exit 1; }
+# a running yade (a long sandpile job) maps the installed module: rename it away rather than
+# overwrite it in place, so that the running process keeps its copy
+[ -f "$YADE_LIBDIR/libyade_rolling.so" ] && mv -f "$YADE_LIBDIR/libyade_rolling.so" "$YADE_LIBDIR/.libyade_rolling.so.replaced"
 cmake --install "$build" >/dev/null
+rm -f "$YADE_LIBDIR/.libyade_rolling.so.replaced"
 echo "[run] module built and installed into $YADE_LIBDIR in $((SECONDS - t0)) s" >&2
 export YADE_EXE
 

@@ -37,6 +37,13 @@ namespace rolling { namespace kernel {
 		template <class S> inline S min(const S& a, const S& b) { return b < a ? b : a; }
 	} // namespace scalar
 
+	// Dot product and norm in one fixed order, (x x' + y y') + z z', whatever Eigen's build options:
+	// Eigen sums a 3-vector as x x' + (y y' + z z') when compiled with EIGEN_DONT_VECTORIZE (YADE's
+	// flags) and in the other order when vectorised, so the paired SSE2 form of type D and the
+	// comparison of D with A could only be bit for bit under one of them.
+	template <class S> inline S dot3(const Vec3<S>& a, const Vec3<S>& b) { return a.x() * b.x() + a.y() * b.y() + a.z() * b.z(); }
+	template <class S> inline S norm3(const Vec3<S>& a) { return scalar::sqrt(dot3(a, a)); }
+
 	// Relative angular velocity split once per contact: rolling part (in the tangent plane) and
 	// twist rate (about n). Every law reads these, none recomputes them.
 	template <class S> struct ContactKinematics {
@@ -46,11 +53,11 @@ namespace rolling { namespace kernel {
 
 	template <class S> inline ContactKinematics<S> splitRelativeRotation(const Vec3<S>& omegaRel, const Vec3<S>& n)
 	{
-		const S twist = omegaRel.dot(n);
+		const S twist = dot3(omegaRel, n);
 		return ContactKinematics<S> { omegaRel - twist * n, twist };
 	}
 
-	template <class S> inline Vec3<S> tangentialPart(const Vec3<S>& v, const Vec3<S>& n) { return v - v.dot(n) * n; }
+	template <class S> inline Vec3<S> tangentialPart(const Vec3<S>& v, const Vec3<S>& n) { return v - dot3(v, n) * n; }
 
 	// ---------------------------------------------------------------------------------------------
 	// Contact geometry and inertia
@@ -99,7 +106,7 @@ namespace rolling { namespace kernel {
 	template <class S>
 	inline Vec3<S> constantTorque(const Vec3<S>& omegaT, S capTorque, S omegaThreshold, bool limitToStep = false, S Ir = 0, S dt = 0)
 	{
-		const S w = omegaT.norm();
+		const S w = norm3(omegaT);
 		if (!(w > omegaThreshold)) return Vec3<S>::Zero();
 		S m = capTorque;
 		if (limitToStep) m = scalar::min(m, Ir * w / dt);
@@ -155,39 +162,41 @@ namespace rolling { namespace kernel {
 		if (newMag2 > 0) v *= scalar::sqrt(mag2 / newMag2);
 	}
 
-	// Carry a stored tangential vector (type C's M^k) with the contact over one step, so that it is
-	// objective: turned with the normal (turnAxis = n_prev x n, the small rotation of the normal) and
-	// about n by the pair's mean spin (twistAxis = dt/2 (omega_1 + omega_2).n n), as YADE turns its
-	// shear force (ScGeom::rotate, same first-order form), then put back into the tangent plane with
-	// the magnitude it had before (the first-order rotations lengthen it by O(angle^2) each step).
-	template <class S> inline void carryWithContact(Vec3<S>& v, const Vec3<S>& n, const Vec3<S>& turnAxis, const Vec3<S>& twistAxis)
+	// Type C's M^k must be objective: turned with the contact at every step before its increment.
+	// The law turns it with YADE's own rotation of the contact (ScGeom::rotate, as for the shear
+	// force: about turnAxis = n_prev x n, the normal's small rotation, and about twistAxis =
+	// dt/2 (omega_1 + omega_2).n n, the pair's mean spin about n, both to first order), then puts it
+	// back into the tangent plane with the magnitude it had before (the first-order rotations
+	// lengthen it by O(angle^2) per step, which would otherwise accumulate).
+	template <class S> inline void turnWithContact(Vec3<S>& v, const Vec3<S>& turnAxis, const Vec3<S>& twistAxis)
 	{
-		const S mag2 = v.squaredNorm(); // 0: v stays 0, no test needed
 		v -= v.cross(turnAxis);
 		v -= v.cross(twistAxis);
-		v -= v.dot(n) * n;
-		const S newMag2 = v.squaredNorm();
-		if (newMag2 > 0) v *= scalar::sqrt(mag2 / newMag2);
 	}
 
+	template <class S> inline void backToTangentPlane(Vec3<S>& v, const Vec3<S>& n, S magnitude2Before)
+	{
+		v -= v.dot(n) * n;
+		const S newMag2 = v.squaredNorm(); // 0: v stays 0, no test needed
+		if (newMag2 > 0) v *= scalar::sqrt(magnitude2Before / newMag2);
+	}
+
+	// Both, as the law does them (with ScGeom::rotate for turnWithContact).
+	template <class S> inline void carryWithContact(Vec3<S>& v, const Vec3<S>& n, const Vec3<S>& turnAxis, const Vec3<S>& twistAxis)
+	{
+		const S mag2 = v.squaredNorm();
+		turnWithContact(v, turnAxis, twistAxis);
+		backToTangentPlane(v, n, mag2);
+	}
+
+	// One step of the spring-dashpot on a springTorque already carried with the contact.
 	// Dashpot = false compiles the dashpot out (the law runs that copy for contacts with C_r = 0).
 	// plasticWork is the spring energy the radial return removes, (|M_trial|^2 - M^m^2)/(2 k_r): the
 	// exact balance of the step (the work of the trial increment minus the change of stored energy),
 	// also when the cap falls because f_n fell.
 	template <class S, bool Dashpot = true>
-	inline EpsdStep<S> epsdUpdate(
-	        Vec3<S>&       springTorque,
-	        const Vec3<S>& n,
-	        const Vec3<S>& turnAxis,
-	        const Vec3<S>& twistAxis,
-	        const Vec3<S>& omegaT,
-	        S              kr,
-	        S              capTorque,
-	        S              Cr,
-	        S              f,
-	        S              dt)
+	inline EpsdStep<S> epsdUpdate(Vec3<S>& springTorque, const Vec3<S>& omegaT, S kr, S capTorque, S Cr, S f, S dt)
 	{
-		carryWithContact(springTorque, n, turnAxis, twistAxis);
 		springTorque -= (kr * dt) * omegaT;
 		// the dashpot is a coefficient, not a torque vector: the caller subtracts dashpot * omega_t
 		// straight from the spring torque
@@ -241,7 +250,7 @@ namespace rolling { namespace kernel {
 		// lane 0: particle 1, lane 1: particle 2
 		const __m128d x = _mm_set_pd(omega2.x(), omega1.x()), y = _mm_set_pd(omega2.y(), omega1.y()), z = _mm_set_pd(omega2.z(), omega1.z());
 		const __m128d nx = _mm_set1_pd(n.x()), ny = _mm_set1_pd(n.y()), nz = _mm_set1_pd(n.z());
-		// tangential part omega - (omega.n) n, the dot summed as Eigen sums it: (x nx + y ny) + z nz
+		// tangential part omega - (omega.n) n, the dot summed as dot3 sums it: (x nx + y ny) + z nz
 		const __m128d d  = _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, nx), _mm_mul_pd(y, ny)), _mm_mul_pd(z, nz));
 		const __m128d tx = _mm_sub_pd(x, _mm_mul_pd(d, nx)), ty = _mm_sub_pd(y, _mm_mul_pd(d, ny)), tz = _mm_sub_pd(z, _mm_mul_pd(d, nz));
 		const __m128d w  = _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(tx, tx), _mm_mul_pd(ty, ty)), _mm_mul_pd(tz, tz)));

@@ -44,7 +44,7 @@ namespace {
 	// Run the checks of a postLoad; if one fails, put the checked attributes back to their last
 	// accepted values before the error reaches Python (YADE's setter has already assigned the new
 	// value), so that a rejected assignment leaves the object as it was.
-	template <class Current, class Accepted, class Check> void acceptOrRestore(Current current, Accepted& accepted, Check check)
+	template <class Current, class Accepted, class Check> void acceptOrRestore(Current current, Accepted&& accepted, Check check)
 	{
 		try {
 			check();
@@ -136,7 +136,7 @@ void RollingMat::postLoad(RollingMat&)
 // ------------------------------------------------------------------------------------------------
 void Ip2_RollingMat_RollingMat_RollingPhys::postLoad(Ip2_RollingMat_RollingMat_RollingPhys&)
 {
-	acceptOrRestore(std::tie(twistStiffnessFactor), acceptedTwistStiffnessFactor, [this] {
+	acceptOrRestore(std::tie(twistStiffnessFactor), std::tie(acceptedTwistStiffnessFactor), [this] {
 		requireRange("Ip2_RollingMat_RollingMat_*", "twistStiffnessFactor", twistStiffnessFactor, 0, inf, true);
 	});
 }
@@ -354,7 +354,7 @@ void Ip2_RollingMat_RollingMat_ParticleTorquePhys::createPhys(const RollingMat& 
 // ------------------------------------------------------------------------------------------------
 void Law2_ScGeom_RollingPhys_Rolling::postLoad(Law2_ScGeom_RollingPhys_Rolling&)
 {
-	acceptOrRestore(std::tie(omegaThreshold), acceptedOmegaThreshold, [this] { requireRange("Law2_ScGeom_*Phys_*", "omegaThreshold", omegaThreshold, 0, inf); });
+	acceptOrRestore(std::tie(omegaThreshold), std::tie(acceptedOmegaThreshold), [this] { requireRange("Law2_ScGeom_*Phys_*", "omegaThreshold", omegaThreshold, 0, inf); });
 }
 
 bool Law2_ScGeom_RollingPhys_Rolling::go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*)
@@ -553,7 +553,7 @@ void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_Viscous
 {
 	// (the base's postLoad is called before this one by YADE's callPostLoad)
 	kr::RollingSpeed parsed = speedDef;
-	acceptOrRestore(std::tie(rollingSpeed), acceptedRollingSpeed, [&] { parsed = parseRollingSpeed(rollingSpeed); });
+	acceptOrRestore(std::tie(rollingSpeed), std::tie(acceptedRollingSpeed), [&] { parsed = parseRollingSpeed(rollingSpeed); });
 	speedDef = parsed;
 }
 
@@ -605,18 +605,12 @@ template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdP
 	Vector3r   lastDamping; // last step's dashpot torque: what was applied minus its spring part (energy only)
 	if (energy) lastDamping = phys.rollingTorque - phys.springTorque;
 	const Real cap  = phys.rollingFriction * phys.rollingRadius * c.fn;
-	// M^k turned with the contact (geom's rotation of this step, as for the shear force), then incremented
-	const auto step = kr::epsdUpdate<Real, Dashpot>(
-	        phys.springTorque,
-	        geom.normal,
-	        geom.orthonormal_axis,
-	        geom.twist_axis,
-	        c.rel.omegaRolling,
-	        phys.kr,
-	        cap,
-	        phys.dampingCoefficient,
-	        phys.plasticDamping,
-	        scene->dt);
+	// M^k turned with the contact (YADE's rotation of this step, as for the shear force) and back in
+	// the tangent plane with its magnitude, then incremented
+	const Real magnitude2 = phys.springTorque.squaredNorm();
+	geom.rotate(phys.springTorque);
+	kr::backToTangentPlane<Real>(phys.springTorque, geom.normal, magnitude2);
+	const auto step = kr::epsdUpdate<Real, Dashpot>(phys.springTorque, c.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
 	if (energy) {
 		addPairRollingWork(phys, lastDamping, c.rel.omegaRolling, step.plasticWork);

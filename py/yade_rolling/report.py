@@ -107,10 +107,9 @@ def tables(results):
         if all(k in hs for k in 'ABC'):
             order = ' > '.join(sorted('ABC', key=lambda k: -hs[k]))
             out.append('\nOrdering of heights: %s (Ai: C > A > B).%s\n' % (
-                order, '' if n >= 2000 else ' Reduced size: heights scale with the number of discs. At this size the heights of C and A '
-                'are within the scatter between seeds (about 1 %: seed 1 gives C 0.0663 m, A 0.0669 m; seed 2 C 0.0759 m, A 0.0755 m); '
-                'what separates them is that C\'s pile is at rest (height change 0, kinetic energy ~1e-29 J) while A\'s still sinks, '
-                'which is how A ends below C in Ai\'s 50 s run. B is far lower at any size.'))
+                order, '' if n >= 2000 else ' Reduced size: heights scale with the number of discs, and at this size the heights of C '
+                'and A are within the scatter between seeds; what separates them is the last two columns, C\'s pile at rest while A\'s '
+                'still sinks, which is how A ends below C in Ai\'s 50 s run (the full-size record below).'))
     return '\n'.join(out)
 
 

@@ -239,7 +239,7 @@ def run(model, spec=None, progress=True):
     d = s.d_small
     t0 = time.time()
     times, heights = [], []
-    n_chunks = int(round(s.t_flow / s.sample_every))
+    n_chunks = max(1, int(round(s.t_flow / s.sample_every)))
     steps = max(1, int(round(s.sample_every / dt)))
     for k in range(n_chunks):
         for _ in range(steps):
@@ -284,7 +284,7 @@ def _resume(workdir, log):
             O.load(scene)
             if O.iter != meta['iter']:
                 raise ValueError('scene is at step %d, sidecar says %d' % (O.iter, meta['iter']))
-            log('resumed from %s (t = %.3f s)' % (os.path.basename(scene), O.time))
+            log('resumed from %s (t = %.9f s)' % (os.path.basename(scene), O.time))
             return meta
         except Exception as e:   # any unusable checkpoint: say so and try the one before
             log('checkpoint %s unusable: %s; trying the previous one' % (os.path.basename(side), e))

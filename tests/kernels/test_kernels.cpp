@@ -64,7 +64,8 @@ TEST(Scalar, KernelsInLongDouble)
 	const VL A = constantTorque<L>(k.omegaRolling, 2.0L, 1e-12L, true, 1.0L, 1e-3L);
 	EXPECT_NEAR(static_cast<double>(A.norm()), 2.0, 1e-15);
 	VL         Mk(0.5L, 0, 0);
-	const auto step = epsdUpdate<L>(Mk, n, VL::Zero(), VL(0, 0, 1e-3L), k.omegaRolling, 10.0L, 0.4L, 0.1L, 0.0L, 1e-3L);
+	carryWithContact<L>(Mk, n, VL::Zero(), VL(0, 0, 1e-3L));
+	const auto step = epsdUpdate<L>(Mk, k.omegaRolling, 10.0L, 0.4L, 0.1L, 0.0L, 1e-3L);
 	EXPECT_TRUE(step.fullyMobilised);
 	EXPECT_NEAR(static_cast<double>(Mk.norm()), 0.4, 1e-15);
 	L          Mt = 0;
@@ -158,7 +159,7 @@ TEST(TypeC, ElasticIncrementAndDashpotBelowCap)
 	V            Mk   = V::Zero();
 	const double kr   = 10, Cr = 0.2, cap = 1.0;
 	const V      w(1, 0, 0);
-	const auto   step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), w, kr, cap, Cr, 0.0, dt);
+	const auto   step = epsdUpdate<double>(Mk, w, kr, cap, Cr, 0.0, dt);
 	EXPECT_NEAR(Mk.x(), -1e-4, 1e-18); // 10 N m/rad x 1 rad/s x 1e-5 s
 	EXPECT_FALSE(step.fullyMobilised);
 	EXPECT_NEAR((-step.dashpot * w).x(), -0.2, 1e-18); // C_r x 1 rad/s, below the cap
@@ -170,7 +171,7 @@ TEST(TypeC, CapAndRadialReturnWithPlasticWork)
 	V            Mk = V(0.9, 0, 0);
 	const double kr = 1e4, cap = 1.0;
 	const V      w(0, -1, 0); // pushes M^k along +y
-	const auto   step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), w, kr, cap, 0.0, 0.0, 0.1);
+	const auto   step = epsdUpdate<double>(Mk, w, kr, cap, 0.0, 0.0, 0.1);
 	// trial (0.9, 1000): radial return keeps direction, magnitude = cap
 	EXPECT_NEAR(Mk.norm(), cap, 1e-14);
 	const V trial(0.9, 1000, 0);
@@ -188,7 +189,7 @@ TEST(TypeC, FSwitchAtFullMobilisation)
 	const V      w(5, 0, 0);
 	for (double f : { 0.0, 0.5, 1.0 }) {
 		V          Mk   = V(-cap, 0, 0);
-		const auto step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), w, kr, cap, Cr, f, dt);
+		const auto step = epsdUpdate<double>(Mk, w, kr, cap, Cr, f, dt);
 		EXPECT_TRUE(step.fullyMobilised);
 		EXPECT_NEAR((-step.dashpot * w).x(), -f * Cr * 5, 1e-14) << "f=" << f;
 	}
@@ -199,7 +200,8 @@ TEST(TypeC, StoredTorqueReprojectedWhenNormalTurns)
 	V            Mk = V(0.5, 0, 0);
 	const double a  = 0.3; // normal turns by 0.3 rad in the x-z plane
 	const V      n(std::sin(a), 0, std::cos(a));
-	epsdUpdate<double>(Mk, n, V::Zero(), V::Zero(), V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
+	carryWithContact<double>(Mk, n, V::Zero(), V::Zero());
+	epsdUpdate<double>(Mk, V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
 	EXPECT_NEAR(Mk.dot(n), 0.0, 1e-15);  // in the new tangent plane
 	EXPECT_NEAR(Mk.norm(), 0.5, 1e-15);  // magnitude kept
 	EXPECT_GT(Mk.x(), 0);                // still pointing the same way
@@ -226,7 +228,7 @@ TEST(TypeC, ZeroNormalForceReleasesSpring)
 	// the cap falls to zero: the spring is emptied, and all it stored, (0.25 + 0.01)/(2 x 1) = 0.13 J,
 	// is dissipated (before the review's fix it vanished from the books)
 	V          Mk   = V(0.5, 0.1, 0);
-	const auto step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), V::Zero(), 1.0, 0.0, 0.0, 0.0, dt);
+	const auto step = epsdUpdate<double>(Mk, V::Zero(), 1.0, 0.0, 0.0, 0.0, dt);
 	EXPECT_EQ(Mk.norm(), 0.0);
 	EXPECT_NEAR(step.plasticWork, 0.13, 1e-15);
 }
@@ -240,7 +242,8 @@ TEST(TypeC, StoredTorqueTurnsWithTheTwistOfThePair)
 	const int    steps = 20000;
 	V            Mk(0.3, 0, 0);
 	for (int i = 0; i < steps; ++i)
-		epsdUpdate<double>(Mk, ez, V::Zero(), 0.5 * h * (w + w) * ez, V::Zero(), 1.0, 10.0, 0.0, 0.0, h);
+		carryWithContact<double>(Mk, ez, V::Zero(), 0.5 * h * (w + w) * ez);
+		epsdUpdate<double>(Mk, V::Zero(), 1.0, 10.0, 0.0, 0.0, h);
 	// the first-order rotation (YADE's form) turns by atan(w h) per step, not w h: (w h)^3/3 = 4e-11
 	// rad less per step, 8e-7 rad over the run; the direction is that to round-off, the angle 10 rad
 	// to 1e-6, the magnitude to round-off
@@ -259,7 +262,8 @@ TEST(TypeC, StoredTorqueTurnsWithTheNormal)
 	V            Mk(0.2, 0, 0), n = ez;
 	for (int i = 1; i <= steps; ++i) {
 		const V nNew(std::sin(i * da), 0, std::cos(i * da));
-		epsdUpdate<double>(Mk, nNew, n.cross(nNew), V::Zero(), V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
+		carryWithContact<double>(Mk, nNew, n.cross(nNew), V::Zero());
+		epsdUpdate<double>(Mk, V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
 		n = nNew;
 	}
 	EXPECT_NEAR((Mk - 0.2 * V(std::cos(1.0), 0, -std::sin(1.0))).norm(), 0.0, 1e-10);
@@ -270,7 +274,7 @@ TEST(TypeC, FallingCapCountsTheReleasedEnergy)
 {
 	// f_n halves at rest (no rotation): the spring energy above the new cap is dissipated, all of it
 	V          Mk(0.8, 0, 0);
-	const auto step = epsdUpdate<double>(Mk, ez, V::Zero(), V::Zero(), V::Zero(), 2.0, 0.4, 0.0, 0.0, dt);
+	const auto step = epsdUpdate<double>(Mk, V::Zero(), 2.0, 0.4, 0.0, 0.0, dt);
 	EXPECT_NEAR(Mk.norm(), 0.4, 1e-15);
 	EXPECT_NEAR(step.plasticWork, (0.64 - 0.16) / 4, 1e-15); // = E_before - E_after
 }

@@ -192,7 +192,8 @@ class SpringEnergyIsNotLost(unittest.TestCase):
 
     def test_cap_falls(self):
         ids, ph = self.loaded()
-        stored, dissipated = O.energy['rollElastic'], O.energy['rollDissip']
+        e = dict(O.energy.items())
+        stored, dissipated = e['rollElastic'], e.get('rollDissip', 0.0)
         self.assertGreater(stored, 0)
         self.assertAlmostEqual(stored / (ph.springTorque.squaredNorm() / (2 * ph.kr)), 1.0, places=12)
         cap0 = ph.rollingFriction * ph.rollingRadius * ph.normalForce.norm()
@@ -200,20 +201,23 @@ class SpringEnergyIsNotLost(unittest.TestCase):
         O.bodies[ids[1]].state.pos += yade.Vector3(1e-4 * (1 - 0.25 * ph.springTorque.norm() / cap0), 0, 0)
         O.step()
         self.assertTrue(ph.fullyMobilised)
-        self.assertLess(O.energy['rollElastic'], 0.1 * stored)
-        self.assertAlmostEqual((O.energy['rollElastic'] + O.energy['rollDissip'] - dissipated) / stored, 1.0, places=9)
+        e = dict(O.energy.items())
+        self.assertLess(e['rollElastic'], 0.1 * stored)
+        self.assertAlmostEqual((e['rollElastic'] + e['rollDissip'] - dissipated) / stored, 1.0, places=9)
 
     def test_contact_opens(self):
         for twisting in (False, True):
             ids, ph = self.loaded(twisting)
-            stored = O.energy['rollElastic'] + (O.energy['twistElastic'] if twisting else 0)
-            before = O.energy['rollDissip'] + (O.energy['twistDissip'] if twisting else 0)
+            e = dict(O.energy.items())
+            stored = e['rollElastic'] + (e['twistElastic'] if twisting else 0)
+            before = e.get('rollDissip', 0.0) + (e.get('twistDissip', 0.0) if twisting else 0)
             self.assertGreater(stored, 0)
             O.bodies[ids[1]].state.pos += yade.Vector3(2e-4, 0, 0)
             O.step()
             self.assertFalse(O.interactions.has(0, 1) and O.interactions[0, 1].isReal)
-            after = O.energy['rollDissip'] + (O.energy['twistDissip'] if twisting else 0)
-            self.assertEqual(O.energy['rollElastic'], 0.0)
+            e = dict(O.energy.items())
+            after = e.get('rollDissip', 0.0) + (e.get('twistDissip', 0.0) if twisting else 0)
+            self.assertEqual(e.get('rollElastic', 0.0), 0.0)
             self.assertAlmostEqual((after - before) / stored, 1.0, places=9, msg='twisting=%s' % twisting)
 
 
