@@ -191,12 +191,15 @@ namespace rolling { namespace kernel {
 
 	// One step of the spring-dashpot on a springTorque already carried with the contact.
 	// Dashpot = false compiles the dashpot out (the law runs that copy for contacts with C_r = 0).
-	// plasticWork is the spring energy the radial return removes, (|M_trial|^2 - M^m^2)/(2 k_r): the
-	// exact balance of the step (the work of the trial increment minus the change of stored energy),
-	// also when the cap falls because f_n fell.
+	// plasticWork closes the step's energy balance: the work the particles do against the torque
+	// applied, -M_new.omega_t dt = M_new.(M_trial - M_old)/k_r, minus the change of the stored energy,
+	// (|M_new|^2 - |M_old|^2)/(2 k_r). Rolling on at the cap this is M^m (|M_trial| - M^m)/k_r (the
+	// torque times the plastic rotation); with the cap falling at rest (f_n falls) it is the stored
+	// energy released, (|M_old|^2 - M^m^2)/(2 k_r).
 	template <class S, bool Dashpot = true>
 	inline EpsdStep<S> epsdUpdate(Vec3<S>& springTorque, const Vec3<S>& omegaT, S kr, S capTorque, S Cr, S f, S dt)
 	{
+		const Vec3<S> before = springTorque;
 		springTorque -= (kr * dt) * omegaT;
 		// the dashpot is a coefficient, not a torque vector: the caller subtracts dashpot * omega_t
 		// straight from the spring torque
@@ -207,8 +210,8 @@ namespace rolling { namespace kernel {
 			if (Dashpot) out.dashpot = f * Cr;
 			const S m          = scalar::sqrt(m2);
 			if (m > 0) {
-				if (kr > 0) out.plasticWork = (m2 - capTorque * capTorque) / (2 * kr);
 				springTorque *= capTorque / m;
+				if (kr > 0) out.plasticWork = (capTorque * m - springTorque.dot(before)) / kr + (before.squaredNorm() - capTorque * capTorque) / (2 * kr);
 			}
 		}
 		return out;
@@ -278,13 +281,15 @@ namespace rolling { namespace kernel {
 
 	template <class S> inline TwistStep<S> twistUpdate(S& twistTorque, S twistRate, S ktw, S capTorque, S Ctw, S dt)
 	{
+		const S before = twistTorque;
 		twistTorque -= ktw * twistRate * dt;
 		TwistStep<S> out { -Ctw * twistRate, 0 };
 		const S      m = scalar::abs(twistTorque);
 		if (m > capTorque) {
-			// the stored energy the return removes (see epsdUpdate)
-			if (ktw > 0) out.plasticWork = (m * m - capTorque * capTorque) / (2 * ktw);
-			twistTorque = scalar::copysign(capTorque, twistTorque);
+			// the balance of the step, as in epsdUpdate: work against the torque applied minus the change of stored energy
+			const S applied = scalar::copysign(capTorque, twistTorque);
+			if (ktw > 0) out.plasticWork = (capTorque * m - applied * before) / ktw + (before * before - capTorque * capTorque) / (2 * ktw);
+			twistTorque = applied;
 			out.dampingTorque = 0; // like the rolling dashpot with f = 0 at full mobilisation
 		}
 		return out;

@@ -182,5 +182,5 @@ def check_engines(O=None):
             continue
         bad = [f.__class__.__name__ for f in e.geomDispatcher.functors if f.__class__.__name__ not in allowed]
         if bad:
-            raise ValueError("InteractionLoop: the yade-rolling laws cannot use the geometry of %s; allowed Ig2 functors: %s"
-                             % (', '.join(bad), ', '.join(allowed)))
+            raise ValueError("InteractionLoop: the yade-rolling functors (%s) cannot use the geometry of %s; allowed Ig2 functors: %s"
+                             % (', '.join(sorted(ours.intersection(laws)) + sorted(set(law_of_ip2).intersection(ip2s))), ', '.join(bad), ', '.join(allowed)))

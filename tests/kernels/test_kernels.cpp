@@ -177,10 +177,10 @@ TEST(TypeC, CapAndRadialReturnWithPlasticWork)
 	const V trial(0.9, 1000, 0);
 	EXPECT_TRUE(Mk.normalized().isApprox(trial.normalized(), 1e-14));
 	EXPECT_TRUE(step.fullyMobilised);
-	// energy balance of the step, from the numbers of the case: work done on the spring by the
-	// trial increment, |M_trial|^2/2k - |M_0|^2/2k = (0.81 + 1e6 - 0.81)/2e4 = 50 J, minus the rise of
-	// the stored energy, (1 - 0.81)/2e4 = 9.5e-6 J: 49.9999905 J dissipated
-	EXPECT_NEAR(step.plasticWork, 50.0 - 9.5e-6, 1e-9);
+	// energy balance of the step: the work done against the torque applied, -M.omega dt = 0.1 M_y
+	// [J], minus the rise of the stored energy, (1 - 0.81)/(2 1e4) = 9.5e-6 J
+	EXPECT_NEAR(step.plasticWork, 0.1 * Mk.y() - 9.5e-6, 1e-15);
+	EXPECT_NEAR(step.plasticWork, 0.0999905, 1e-7);
 }
 
 TEST(TypeC, FSwitchAtFullMobilisation)
@@ -326,7 +326,8 @@ TEST(Twisting, SpringCapAndDashpot)
 	Mt   = -0.99;
 	step = twistUpdate<double>(Mt, 100.0, 100.0, 1.0, 0.5, 1e-2);
 	EXPECT_DOUBLE_EQ(Mt, -1.0);
-	// trial -0.99 - 100 = -100.99: the return removes (100.99^2 - 1)/(2 100) of stored energy
-	EXPECT_NEAR(step.plasticWork, (100.99 * 100.99 - 1.0) / 200, 1e-10);
+	// balance: work against the torque applied, -(-1) x 100 rad/s x 1e-2 s = 1 J, minus the rise of
+	// the stored energy, (1 - 0.99^2)/(2 100) = 9.95e-5 J
+	EXPECT_NEAR(step.plasticWork, 1.0 - 9.95e-5, 1e-12);
 	EXPECT_EQ(step.dampingTorque, 0.0);
 }

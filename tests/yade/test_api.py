@@ -191,7 +191,7 @@ class SaveLoadAndThreads(unittest.TestCase):
             for a, b in zip(one, two):
                 self.assertAlmostEqual(a, b, delta=1e-12 * max(1.0, abs(a)), msg=name)
 
-def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0, eta_r=0.3):
+def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0, eta_r=0.3, ip2=None):
     """Spheres with random spins dropped into a box (a Box floor, Facet and Wall sides): sphere-sphere,
     sphere-box, sphere-facet and sphere-wall contacts that slide, roll and open and close again."""
     import random
@@ -211,7 +211,7 @@ def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0, e
         b = O.bodies.append(utils.sphere((x + j(), y + j(), z + j()), 0.003 + 0.0015 * rnd.random(), material=mat))
         O.bodies[b].state.vel = (rnd.uniform(-0.2, 0.2), rnd.uniform(-0.2, 0.2), 0)
         O.bodies[b].state.angVel = (rnd.uniform(-20, 20), rnd.uniform(-20, 20), rnd.uniform(-20, 20))
-    ip2, _ = functors(model, p)
+    ip2 = ip2 or functors(model, p)[0]
     law2.sphericalBodies = spherical
     O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb(), W.Bo1_Wall_Aabb(), W.Bo1_Facet_Aabb()]),
                  W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom(), W.Ig2_Facet_Sphere_ScGeom()],
@@ -225,7 +225,7 @@ class LinearLaw(unittest.TestCase):
     """Our laws compute the normal and shear forces themselves (in one pass with the rolling torque);
     with no rolling resistance they must give YADE's linear law bit for bit."""
 
-    def run_scene(self, model, law2, **kw):
+    def run_scene(self, model, law2, **kw):  # noqa: D401
         _spheres_in_box(model, law2, **kw)
         O.run(20000, True)
         contacts = O.interactions.countReal()
@@ -235,8 +235,11 @@ class LinearLaw(unittest.TestCase):
     def test_no_rolling_resistance_is_cundall_strack_bit_for_bit(self):
         for spherical in (True, False):
             for model in ROLLING_MODELS:
-                # the same Ip2 (our phys is a FrictPhys) for both runs: only the Law2 differs
-                ref, contacts, e_ref = self.run_scene(model, W.Law2_ScGeom_FrictPhys_CundallStrack(), spherical=spherical, energy=True)
+                # YADE's own linear contact (its Ip2 and Law2) on the same RollingMat particles: our Ip2
+                # must give its stiffnesses and our Law2 its forces (a rolling Ip2 with CundallStrack is
+                # refused: it would silently apply no rolling resistance)
+                ref, contacts, e_ref = self.run_scene(model, W.Law2_ScGeom_FrictPhys_CundallStrack(), spherical=spherical, energy=True,
+                                                      ip2=W.Ip2_FrictMat_FrictMat_FrictPhys())
                 self.assertGreater(contacts, 20)
                 self.assertGreater(e_ref['plastDissip'], 0)
                 got, _, e_got = self.run_scene(model, functors(model, Params(mu_r=0.0))[1], spherical=spherical, energy=True)

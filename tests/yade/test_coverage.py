@@ -72,13 +72,13 @@ class ConstantTorqueLimiter(unittest.TestCase):
         for limit in (False, True):
             p = Params(limiter=limit)
             _, b = scenarios.particle_on_wall('A', p)
-            O.bodies[b].state.angVel = (0, 0.01, 0)      # slow: I_r |omega| / dt is below the cap
+            O.bodies[b].state.angVel = (0, 1e-3, 0)      # slow: I_r |omega| / dt (2e-6 N m) is below the cap (5e-6 N m)
             O.dt = 1e-5
             O.step()
             I = [i for i in O.interactions if i.isReal][0]
             ph = I.phys
             cap = ph.rollingFriction * ph.rollingRadius * ph.normalForce.norm()
-            one_step = ph.rollingInertia * 0.01 / O.dt
+            one_step = ph.rollingInertia * 1e-3 / O.dt
             self.assertLess(one_step, cap)
             self.assertAlmostEqual(ph.rollingTorque.norm() / (one_step if limit else cap), 1.0, places=6, msg='limitToStep=%s' % limit)
 
@@ -88,11 +88,12 @@ class PlasticDamping(unittest.TestCase):
         for f in (0.0, 0.5, 1.0):
             mat = W.RollingMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2000, rollingFriction=0.2, rollingDamping=0.4, plasticDamping=f)
             pair(W.Ip2_RollingMat_RollingMat_EpsdPhys(), W.Law2_ScGeom_EpsdPhys_Epsd(), mats=[mat], dynamic=True)
-            O.step()   # the contact exists: now a relative spin that mobilises the spring in one step
+            O.step()   # the contact exists (C_r made with dynamic bodies); now a relative spin held fixed
             for i in (0, 1):
+                O.bodies[i].dynamic = False
                 O.bodies[i].state.angVel = (0, 500.0 * (1 - 2 * i), 0)
-            O.bodies[0].dynamic = O.bodies[1].dynamic = False   # keep the spins; C_r stays as made
-            O.step()
+            for _ in range(100):   # k_r omega dt = 2.25e-4 N m per step against a cap of 0.01 N m: mobilised after 45
+                O.step()
             ph = O.interactions[0, 1].phys
             self.assertTrue(ph.fullyMobilised)
             self.assertGreater(ph.dampingCoefficient, 0)
