@@ -171,25 +171,48 @@ class SaveLoadAndThreads(unittest.TestCase):
 
     def test_one_and_two_threads_agree(self):
         exe = os.environ.get('YADE_EXE') or sys.argv[0]
+        # a box of 160 poured spheres per class (hundreds of contacts), saved, then continued by each run
+        packed = os.path.join(tempfile.mkdtemp(), 'packed_')
+        for model in ROLLING_MODELS:
+            _spheres_in_box(model, functors(model, Params(mu_r=0.3))[1], n=160, mu_r=0.3)
+            O.run(40000, True)   # measured 233-279 contacts by then
+            self.assertGreater(O.interactions.countReal(), 200, model)
+            O.save(packed + model + '.yade.gz')
         outs = []
         for j in ('1', '2'):
             env = dict(os.environ, OMP_NUM_THREADS=j)
-            r = subprocess.run([exe, '-n', '-j', j, '-x', os.path.join(HERE, 'threads_probe.py'), HERE], env=env,
+            r = subprocess.run([exe, '-n', '-j', j, '-x', os.path.join(HERE, 'threads_probe.py'), HERE, packed], env=env,
                                capture_output=True, text=True, timeout=600)
             line = [l for l in r.stdout.splitlines() if l.startswith('PROBE')]
             self.assertTrue(line, r.stdout[-2000:] + r.stderr[-2000:])
             outs.append([[float(v) for v in l.split()[1:]] for l in line])
-        # Every class agrees to round-off on both scenes (column: at most two contacts per body, so the
-        # bits are the same; pyramid: three or four, measured differences <= 3.6e-15 rad/s on spins of
-        # ~15 rad/s). Each contact adds its force and its torque (shear + rolling) once per body, so
-        # the per-thread sums have as few terms as the contacts. A or D sitting in chatter at rest could
-        # still turn a round-off difference into one chatter kick (mu_r R f_n dt / I, see the
-        # stability suite); these scenes do not reach it within the run.
+        # Every class agrees to round-off on the three scenes (column: at most two contacts per body, so
+        # the bits are the same; pyramid: three or four, measured differences <= 3.6e-15 rad/s on spins of
+        # ~15 rad/s; box: 300 steps from the same poured state, where a body's contacts are split between
+        # the threads and its forces summed in another order). Each contact adds its force and its torque
+        # (shear + rolling) once per body. Over a longer pour the two runs part as any perturbed granular
+        # flow does (measured after 25,000 steps from the grid: positions apart by the spheres' size).
         self.assertEqual([len(x) for x in outs[0]], [len(x) for x in outs[1]])
-        self.assertEqual(len(outs[0]), 8)
-        for name, one, two in zip(['column ' + m for m in 'ABCD'] + ['pyramid ' + m for m in 'ABCD'], outs[0], outs[1]):
-            for a, b in zip(one, two):
-                self.assertAlmostEqual(a, b, delta=1e-12 * max(1.0, abs(a)), msg=name)
+        self.assertEqual(len(outs[0]), 12)
+        names = ['column ' + m for m in 'ABCD'] + ['pyramid ' + m for m in 'ABCD'] + ['box ' + m for m in 'ABCD']
+        worst = {}
+        for name, one, two in zip(names, outs[0], outs[1]):
+            worst[name] = max(abs(a - b) / max(1.0, abs(a)) for a, b in zip(one, two))
+            print('threads: %s, 1 vs 2 threads differ by %.3g at most' % (name, worst[name]))
+        for name, w in worst.items():
+            if name in ('box A', 'box D'):
+                continue
+            self.assertLess(w, 1e-12, name)
+        # A and D in the box: their torque flips at rest (chatter), and a round-off difference can decide
+        # a flip the other way, i.e. one chatter kick mu_r R_r f_n dt / I of spin (~0.2 rad/s for the
+        # heaviest contacts here; measured 0.04 rad/s for D, 2e-7 for A); positions move by such a kick
+        # times r dt per step, under 1e-5 m in 300 steps
+        for k, name in ((0, 'box A'), (3, 'box D')):
+            one, two = outs[0][8 + k], outs[1][8 + k]
+            pos = max(abs(one[i] - two[i]) for i in range(len(one)) if i % 6 < 3)
+            spin = max(abs(one[i] - two[i]) for i in range(len(one)) if i % 6 >= 3)
+            self.assertLess(pos, 1e-5, name)
+            self.assertLess(spin, 1.0, name)
 
 def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0, eta_r=0.3, ip2=None):
     """Spheres with random spins dropped into a box (a Box floor, Facet and Wall sides): sphere-sphere,
