@@ -57,6 +57,11 @@ here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 full_md, full_figs = report.sandpile_full_markdown(report.load_sandpile_records(os.path.join(here, 'records', 'sandpile_full')), args.out)
 extra_md += full_md
 extra_figs = list(extra_figs) + full_figs
+sweep_path = os.path.join(here, 'records', 'sandpile_mu_r.json')
+if os.path.exists(sweep_path):   # written by scripts/run.sh sweep
+    sweep_md, sweep_figs = report.sweep_markdown(json.load(open(sweep_path)), args.out)
+    extra_md += sweep_md
+    extra_figs += sweep_figs
 report.write(results, args.out, extra_md, extra_figs)
 report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))
 os._exit(0)

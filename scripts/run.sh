@@ -4,6 +4,7 @@
 #   scripts/run.sh test            set up, then run the whole test suite (ctest)
 #   scripts/run.sh bench           set up, then run every benchmark into results/ (about 25 min; then `report` tables them)
 #   scripts/run.sh sandpile-full   set up, then the full-size sandpile jobs (yade-batch, checkpointed, hours; resumable)
+#   scripts/run.sh sweep           set up, then the reduced sandpile over mu_r for C and A (yade-batch) -> records/sandpile_mu_r.json
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
 # Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
@@ -62,7 +63,14 @@ case "$cmd" in
       [ -f "$rec" ] && cp "$rec" "$here/records/sandpile_full/$(basename "$(dirname "$rec")").json"
     done
     ls -l "$here/records/sandpile_full" >&2 ;;
+  sweep)
+    # the reduced pile over mu_r for C and A, one yade-batch job per line, gathered into records/ for the report
+    work=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs}/sweep
+    rm -rf "$work"; mkdir -p "$work"
+    (cd "$work" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$work/@.log" "$here/scripts/sandpile_mu_r.table" "$here/scripts/sandpile.py")
+    /usr/bin/python3 "$here/scripts/gather_sweep.py" "$work/results/sandpile" "$here/records/sandpile_mu_r.json" \
+        "$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)" ;;
   yade)
     cd "$here" && "$YADE_EXE" "$@" ;;
-  *) echo "usage: scripts/run.sh {report|test|bench|sandpile-full|setup|yade ARGS}" >&2; exit 2 ;;
+  *) echo "usage: scripts/run.sh {report|test|bench|sandpile-full|sweep|setup|yade ARGS}" >&2; exit 2 ;;
 esac

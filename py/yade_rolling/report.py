@@ -477,3 +477,32 @@ def sandpile_full_markdown(records, out):
     lines.append('\nFigures: `sandpile_full_height.png` (height against time, beside Ai\'s and the experiment), '
                  '`sandpile_full_piles.png` (each final pile).\n')
     return '\n'.join(lines) + '\n', figs
+
+
+def sweep_markdown(record, out):
+    """Section on the mu_r sweep of the reduced pile (records/sandpile_mu_r.json), and its figure."""
+    if not record or not record.get('rows'):
+        return '', []
+    rows = record['rows']
+    md = ['\n## Reduced sandpile against μ_r (yade-batch sweep, record)\n',
+          'Read from `records/sandpile_mu_r.json` (`%s`, commit %s, %s): %d discs, %g s of flow per job.\n'
+          % (record['command'], record['commit'], record['date'], rows[0]['discs'], rows[0]['t_flow']),
+          '| class | μ_r | height [m] | angle of repose [deg] | height change, last quarter [m] | kinetic energy [J] | wall time [s] |',
+          '|---|---|---|---|---|---|---|']
+    for r in rows:
+        md.append('| %s | %g | %.4f | %s | %s | %.3g | %.0f |' % (r['model'], r['mu_r'], r['height'], _fmt(r['angle_deg'], 3),
+                                                              _fmt(r['height_drift'], 2), r['kinetic'], r['wall_time']))
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
+    for m in sorted(set(r['model'] for r in rows)):
+        sel = [r for r in rows if r['model'] == m]
+        axes[0].plot([r['mu_r'] for r in sel], [r['height'] for r in sel], 'o-', color=COLORS.get(m, 'k'), label=m)
+        axes[1].plot([r['mu_r'] for r in sel], [r['angle_deg'] if r['angle_deg'] is not None else float('nan') for r in sel], 'o-',
+                     color=COLORS.get(m, 'k'), label=m)
+    axes[0].set_ylabel('pile height [m]')
+    axes[1].set_ylabel('angle of repose [deg]')
+    for ax in axes:
+        ax.set_xlabel('μ_r')
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    md.append('\nFigure `sandpile_mu_r.png`: height and angle of repose against μ_r, one line per class.\n')
+    return '\n'.join(md) + '\n', [_save(fig, out, 'sandpile_mu_r.png')]

@@ -48,40 +48,93 @@ class Report(unittest.TestCase):
         self.assertIn('data:image/png;base64', html)
 
     def test_benchmark_tables(self):
-        # the shapes scripts/bench_step.py and scripts/bench_instructions.sh write
+        # the shapes scripts/bench_step.py and scripts/bench_instructions.sh write; what is checked is the
+        # numbers the tables state (parsed back), not their wording
         timed = {'10000': dict(ms_per_step={'none': 10.0, 'C': 11.5}, ratio_to_none={'none': 1.0, 'C': 1.15},
                                ratio_quartiles={'none': (1.0, 1.0), 'C': (1.12, 1.18)}, loop_ms_per_step={'none': 9.0, 'C': 10.5},
-                               loop_ratio_to_none={'none': 1.0, 'C': 1.17}, contacts=39000, dt=1.5e-5, threads=1, rounds=3)}
-        self.assertIn('| C | 11.500 | 1.150 | 1.120-1.180 | 10.500 | 1.170 | — |', report.bench_markdown(timed, ', 1 thread'))
-        self.assertIn('1 thread(s), 3 rounds**', report.bench_markdown(timed))   # a file without steps: rounds only
-        timed['10000'].update(steps=100, repeats=2)
-        self.assertIn('1 thread(s), 3 rounds of 2 x 100 steps**', report.bench_markdown(timed))
-        # each engine's share: the rest of the step summed
-        timed['10000'].update(steps=5, repeats=1, engine_ms_per_step={v: {'ForceResetter': 0.01, 'InteractionLoop': 9.0, 'NewtonIntegrator': 1.2}
-                                                                     for v in ('none', 'C')})
-        table = report.bench_markdown(timed)
-        self.assertIn('1 thread(s), 3 rounds of 5 steps**', table)
-        self.assertIn('| C | 11.500 | 1.150 | 1.120-1.180 | 10.500 | 1.170 | 1.210 |', table)
-        self.assertIn('O.step()', table)
-        # a later timed section refers to the first one's method instead of repeating it
-        table = report.bench_markdown(timed, ', 2 threads', explained=True)
-        self.assertIn('first "Cost per step" section above', table)
-        self.assertNotIn('O.step()', table)
-        self.assertIn('| C | 11.500 | 1.150 | 1.120-1.180 | 10.500 | 1.170 | 1.210 |', table)
+                               loop_ratio_to_none={'none': 1.0, 'C': 1.17}, contacts=39000, dt=1.5e-5, threads=1, rounds=3,
+                               steps=5, repeats=1,
+                               engine_ms_per_step={v: {'ForceResetter': 0.01, 'InteractionLoop': 9.0, 'NewtonIntegrator': 1.2} for v in ('none', 'C')})}
+        first = report.bench_markdown(timed, ', 1 thread')
+        c = numbers(table_rows(first)['C'][0])
+        self.assertEqual(c[:2], [11.5, 1.15])                 # ms per step, ratio
+        self.assertEqual(c[2:4], [1.12, 1.18])                # the quartiles of the round ratios
+        self.assertEqual(c[4:6], [10.5, 1.17])                # InteractionLoop alone
+        self.assertAlmostEqual(c[6], 0.01 + 1.2, places=12)   # the other engines, summed
+        self.assertEqual(numbers(table_rows(first)['none'][0])[:2], [10.0, 1.0])
+        # the caption states the scene: spheres, contacts, threads, rounds and steps per round
+        caption = [l for l in first.splitlines() if l.startswith('**')][0]
+        self.assertEqual(numbers(caption.replace('1.5e-05', '')), [10000, 39000, 1, 3, 5])
+        # the method is told once: a later section with the same data states the same numbers without it
+        later = report.bench_markdown(timed, ', 2 threads', explained=True)
+        self.assertEqual(numbers(table_rows(later)['C'][0]), c)
+        self.assertIn('bench_step.py --n=10000', first)
+        self.assertNotIn('bench_step.py --n=10000', later)
         kernels = {'context': {'num_cpus': 2, 'mhz_per_cpu': 2450, 'date': 'today'},
                    'benchmarks': [{'name': 'C/with_dashpot', 'run_type': 'iteration', 'items_per_second': 8.0e7},
                                   {'name': 'C/with_dashpot_mean', 'run_type': 'aggregate', 'items_per_second': 1.0e7}]}
-        table = report.kernels_markdown(kernels)
-        self.assertIn('| C/with_dashpot | type C with the dashpot | 12.50 |', table)   # 1e9 / 8e7 ns
-        self.assertNotIn('_mean', table)                                               # repetitions' aggregates left out
+        rows = table_rows(report.kernels_markdown(kernels))
+        self.assertAlmostEqual(numbers(rows['C/with_dashpot'][0])[-1], 1e9 / 8e7)   # ns per contact update
+        self.assertNotIn('C/with_dashpot_mean', rows)                                 # repetitions' aggregates left out
         counted = {'3000': dict(instructions_per_step={'none': 1.7e7, 'C-bare': 1.9e7}, ratio_to_none={'none': 1.0, 'C-bare': 1.1176},
                                 instructions_per_contact_over_none={'none': 0.0, 'C-bare': 146.0}, contacts=13700, dt=1.5e-5, steps=20, threads=1)}
-        self.assertIn('| C-bare | 1.9e+07 | 1.1176 | 146 |', report.instructions_markdown(counted))
+        self.assertEqual(numbers(table_rows(report.instructions_markdown(counted))['C-bare'][0]), [1.9e7, 1.1176, 146])
         counted['3000'].update(cache_model='test cache', l1_misses_per_step={'none': 1e6, 'C-bare': 1.1e6}, ll_misses_per_step={'none': 5e5, 'C-bare': 5.2e5},
                                ll_misses_per_contact_over_none={'none': 0.0, 'C-bare': 1.46}, cycle_estimate_ratio_to_none={'none': 1.0, 'C-bare': 1.1})
-        table = report.cache_markdown(counted)
-        self.assertIn('test cache', table)
-        self.assertIn('| C-bare | 1.1176 | 1.1e+06 | 5.2e+05 | 1.46 | 1.1000 |', table)
+        self.assertEqual(numbers(table_rows(report.cache_markdown(counted))['C-bare'][0]), [1.1176, 1.1e6, 5.2e5, 1.46, 1.1])
+
+    def test_full_sandpile_record_facts(self):
+        # a record of the shape scripts/sandpile_full.py writes, with heights chosen so that every fact is known
+        def rec(model, seed, h):
+            t = [0.1 * k for k in range(1, 501)]
+            return dict(model=model, spec=dict(seed=seed), t=t, height=[h(x) for x in t], kinetic=[0.0] * 500, wall_time=3600.0,
+                        angle_deg=25.0, final=[(0.0, 0.01, 0.004)])
+        records = {'C-seed1': rec('C', 1, lambda t: 0.27), 'C-seed2': rec('C', 2, lambda t: 0.25),
+                   'A-seed1': rec('A', 1, lambda t: 0.25 - 0.001 * t), 'B-seed1': rec('B', 1, lambda t: 0.19)}
+        f = report.sandpile_full_facts(records)
+        self.assertAlmostEqual(f['models']['C']['heights'][0], 0.26)          # mean over the two seeds
+        self.assertAlmostEqual(f['models']['C']['scatter'], 0.02)
+        self.assertAlmostEqual(f['models']['A']['heights'][1], 0.25 - 0.0195)   # interpolated at 19.5 s
+        self.assertTrue(f['ordering_C_A_B'])
+        self.assertAlmostEqual(f['A_settling'], -0.001 * (48.4 - 9.6))
+        out = tempfile.mkdtemp()
+        md, figs = report.sandpile_full_markdown(records, out)
+        row = numbers(table_rows(md)['C'][0])
+        # seeds 1, 2; then at each of Ai's times ours / Ai's / difference in %; the angle; the wall times in hours
+        self.assertEqual(row[:2], [1, 2])
+        self.assertAlmostEqual(row[2], 0.26)
+        self.assertAlmostEqual(row[3], 0.272)
+        self.assertAlmostEqual(row[4], 100 * (0.26 - 0.272) / 0.272, places=1)
+        self.assertEqual(len(figs), 2)
+        for fig in figs:
+            self.assertGreater(os.path.getsize(os.path.join(out, fig)), 1000)
+
+    def test_sweep_record_facts(self):
+        rows = [dict(model=m, mu_r=mu, discs=300, t_flow=4.0, height=0.05 + 0.1 * mu, angle_deg=10 + 40 * mu, height_drift=0.0,
+                     kinetic=1e-9, wall_time=60.0) for m in ('A', 'C') for mu in (0.0, 0.1, 0.3)]
+        out = tempfile.mkdtemp()
+        md, figs = report.sweep_markdown(dict(command='cmd', commit='abc', date='today', rows=rows), out)
+        table = table_rows(md)
+        self.assertEqual(len(table['C']), 3)
+        self.assertEqual(numbers(table['C'][2])[:3], [0.3, 0.08, 22])
+        self.assertGreater(os.path.getsize(os.path.join(out, figs[0])), 1000)
+
+
+def table_rows(md):
+    """{first cell: [cells of each row]} of the Markdown table rows in md."""
+    rows = {}
+    for line in md.splitlines():
+        if line.startswith('|') and not line.startswith('|---'):
+            cells = [c.strip() for c in line.strip().strip('|').split('|')]
+            rows.setdefault(cells[0], []).append(cells)
+    return rows
+
+
+def numbers(cells):
+    """Every number in a row's cells after the first (or in a string), in order."""
+    import re
+    text = ' '.join(cells[1:]) if isinstance(cells, list) else cells
+    return [float(x) if any(c in x for c in '.e') else int(x) for x in re.findall(r'(?<![0-9.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?', text)]
 
 
 if __name__ == '__main__':
