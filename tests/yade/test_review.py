@@ -35,6 +35,24 @@ def _two_spheres(ig2, ip2, law2, r=0.01, overlap=1e-4, young=1e7, dynamic=True, 
     return ids
 
 
+def _loaded_epsd_pair(test, twisting=False, energy=False):
+    """Two fixed spheres with type C whose spring (and twisting spring) is loaded below its cap by 200
+    steps of relative rotation of sphere 1 (0.05 rad/s about y, and about x with twisting)."""
+    mat = W.RollingMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2000, rollingFriction=0.2, twistingFriction=0.2)
+    ids = _two_spheres(W.Ig2_Sphere_Sphere_ScGeom(), W.Ip2_RollingMat_RollingMat_EpsdPhys(twisting=twisting), W.Law2_ScGeom_EpsdPhys_Epsd(),
+                       dynamic=False, mat=mat)
+    O.trackEnergy = energy
+    O.bodies[ids[0]].state.angVel = (0.05 if twisting else 0, 0.05, 0)   # M^k along -y, below the cap
+    for _ in range(200):
+        O.step()
+    O.bodies[ids[0]].state.angVel = (0, 0, 0)
+    O.step()
+    ph = O.interactions[0, 1].phys
+    test.assertFalse(ph.fullyMobilised)
+    test.assertGreater(ph.springTorque.norm(), 0)
+    return ids, ph
+
+
 class RejectedValueIsNotKept(unittest.TestCase):
     """1. A rejected assignment leaves the object as it was."""
 
@@ -129,15 +147,7 @@ class StoredTorqueIsObjective(unittest.TestCase):
     """4. Type C's M^k turns with the contact: with the pair's twist about n, and with the normal."""
 
     def loaded_pair(self):
-        ids = _two_spheres(W.Ig2_Sphere_Sphere_ScGeom(), W.Ip2_RollingMat_RollingMat_EpsdPhys(), W.Law2_ScGeom_EpsdPhys_Epsd(), dynamic=False)
-        O.bodies[ids[0]].state.angVel = (0, 0.05, 0)     # relative rolling about y: M^k along -y, below the cap
-        for _ in range(200):
-            O.step()
-        O.bodies[ids[0]].state.angVel = (0, 0, 0)
-        O.step()
-        ph = O.interactions[0, 1].phys
-        self.assertFalse(ph.fullyMobilised)
-        self.assertGreater(ph.springTorque.norm(), 0)
+        ids, ph = _loaded_epsd_pair(self)
         return ids, yade.Vector3(ph.springTorque)
 
     def test_twist_of_the_pair_about_the_normal(self):
@@ -177,18 +187,7 @@ class SpringEnergyIsNotLost(unittest.TestCase):
     or the contact opens; the springs' ledger (stored + dissipated) is exact."""
 
     def loaded(self, twisting=False):
-        mat = W.RollingMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2000, rollingFriction=0.2, twistingFriction=0.2)
-        ids = _two_spheres(W.Ig2_Sphere_Sphere_ScGeom(), W.Ip2_RollingMat_RollingMat_EpsdPhys(twisting=twisting), W.Law2_ScGeom_EpsdPhys_Epsd(),
-                           dynamic=False, mat=mat)
-        O.trackEnergy = True
-        O.bodies[ids[0]].state.angVel = (0.05 if twisting else 0, 0.05, 0)
-        for _ in range(200):
-            O.step()
-        O.bodies[ids[0]].state.angVel = (0, 0, 0)
-        O.step()
-        ph = O.interactions[0, 1].phys
-        self.assertFalse(ph.fullyMobilised)
-        return ids, ph
+        return _loaded_epsd_pair(self, twisting, energy=True)
 
     def test_cap_falls(self):
         ids, ph = self.loaded()
