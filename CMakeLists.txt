@@ -61,6 +61,23 @@ target_link_libraries(kernel_tests PRIVATE rolling_kernels GTest::gtest_main)
 target_compile_options(kernel_tests PRIVATE ${ROLLING_MODULE_OPTIONS} -Wall -Wextra)
 gtest_discover_tests(kernel_tests TEST_PREFIX "kernel." PROPERTIES LABELS kernel)
 
+# pile geometry (CGAL, header-only): its unit tests, and the C entry points Python loads with ctypes
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  add_executable(geometry_tests tests/geometry/test_pile_geometry.cpp)
+  target_link_libraries(geometry_tests PRIVATE CGAL::CGAL GTest::gtest_main)
+  gtest_discover_tests(geometry_tests TEST_PREFIX "geometry." PROPERTIES LABELS kernel)
+  add_library(pile_geometry MODULE pkg/rolling/PileGeometryC.cpp)
+  target_link_libraries(pile_geometry PRIVATE CGAL::CGAL)
+  # not lib*.so: YADE's plugin scan of its libDir would try to load it as a plugin
+  set_target_properties(pile_geometry PROPERTIES PREFIX "" OUTPUT_NAME "_pile_geometry")
+  add_test(NAME python.test_pile_geometry COMMAND /usr/bin/python3 -m unittest -v test_pile_geometry
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python.test_pile_geometry PROPERTIES LABELS python ENVIRONMENT "YADE_ROLLING_PILE_GEOMETRY=$<TARGET_FILE:pile_geometry>")
+else()
+  message(WARNING "CGAL not found (Debian: libcgal-dev): the pile geometry (alpha shape, power cells) is not built")
+endif()
+
 # analytic answers: plain Debian python, no YADE
 add_test(NAME python.test_analytic COMMAND /usr/bin/python3 -m unittest -v test_analytic
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
@@ -88,6 +105,9 @@ if(YADE_BUILD_DIR)
   install(TARGETS yade_rolling LIBRARY DESTINATION "${YADE_LIBDIR}")
   # our Python package beside YADE's own (libDir/py is on YADE's sys.path)
   install(DIRECTORY py/yade_rolling DESTINATION "${YADE_LIBDIR}/py" PATTERN "__pycache__" EXCLUDE)
+  if(CGAL_FOUND)
+    install(TARGETS pile_geometry LIBRARY DESTINATION "${YADE_LIBDIR}/py/yade_rolling")
+  endif()
 
   # YADE-level tests: each module is a unittest suite run by `yade -n -x`.
   file(GLOB _yade_tests RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade" "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade/test_*.py")

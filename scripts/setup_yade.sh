@@ -44,6 +44,7 @@ APT_BUILD_DEPS=(
   python3-dev python3-numpy python3-ipython python3-matplotlib python3-pygraphviz python3-xlib
   python3-sphinx python3-tk python3-mpmath
   libgtest-dev libbenchmark-dev
+  libcgal-dev libgmp-dev libmpfr-dev
 )
 
 log() { printf '[setup %s] %s\n' "$(date +%H:%M:%S)" "$*" >&2; }

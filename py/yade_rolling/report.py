@@ -96,13 +96,14 @@ def tables(results):
     if rows:
         n = rows[0].params['n_discs']
         out.append('### Sandpile (%d discs, %.1f s of flow, μ_r = %.2f)\n' % (n, rows[0].params['t_flow'], rows[0].params['mu_r']))
-        out.append('| model | final height [m] | Ai full-size height [m] | angle of repose [deg] | height change, last quarter [m] | kinetic energy [J] | wall time [s] |')
-        out.append('|---|---|---|---|---|---|---|')
+        out.append('| model | final height [m] | Ai full-size height [m] | angle of repose, alpha shape [deg] | angle, column maximum [deg] | '
+                   'packing fraction of the core | height change, last quarter [m] | kinetic energy [J] | wall time [s] |')
+        out.append('|---|---|---|---|---|---|---|---|---|')
         for r in rows:
             m = r.measured
-            out.append('| %s | %.4f | %s | %s | %s | %.3g | %.0f |' % (
-                r.model, m['final_height'], _fmt(r.analytic.get('ai_height_full')), _fmt(m['angle_deg'], 3),
-                _fmt(m['height_drift'], 2), m['kinetic'], r.wall_time))
+            out.append('| %s | %.4f | %s | %s | %s | %s | %s | %.3g | %.0f |' % (
+                r.model, m['final_height'], _fmt(r.analytic.get('ai_height_full')), _fmt(m.get('angle_alpha_deg'), 3), _fmt(m['angle_deg'], 3),
+                _fmt(m.get('packing_fraction_core'), 3), _fmt(m['height_drift'], 2), m['kinetic'], r.wall_time))
         hs = {r.model: r.measured['final_height'] for r in rows}
         if all(k in hs for k in 'ABC'):
             order = ' > '.join(sorted('ABC', key=lambda k: -hs[k]))
@@ -390,6 +391,23 @@ def _height_at(rec, t):
     return hs[-1]
 
 
+def _record_geometry(rec):
+    """Alpha-shape angle of repose and core packing fraction of a record's final pile (the discs below
+    the channel's exit), measured from its final positions with CGAL."""
+    from . import pile_geometry
+    try:
+        exit_z = max(0.6 * math.sqrt(rec['spec'].get('n_discs', 3000) / 3000.0), 0.12)
+        rows = [p for p in rec['final'] if p[1] < exit_z - 0.009]
+        if len(rows) < 20:
+            return None, None
+        x, z, r = (list(c) for c in zip(*rows))
+        angle, surface = pile_geometry.angle_of_repose(x, z, r)
+        region = pile_geometry.core_region(surface, d=2 * sum(r) / len(r))
+        return angle, (pile_geometry.packing_fraction(x, z, r, region)[0] if region else None)
+    except RuntimeError:   # the CGAL library is not built
+        return rec.get('angle_alpha_deg'), rec.get('packing_fraction_core')
+
+
 def sandpile_full_facts(records):
     """What the full-size record says, as numbers: per class the heights at Ai's four times (seed
     means), the seed scatter, the ordering and A's trend."""
@@ -405,9 +423,11 @@ def sandpile_full_facts(records):
             vals = [h[k] for h in per_seed if h[k] is not None]
             means.append(sum(vals) / len(vals) if vals else None)
         final = [r['height'][-1] for r in recs]
+        geometry = [_record_geometry(r) for r in recs]
         facts['models'][m] = dict(seeds=[r['spec']['seed'] for r in recs], heights=means, final=final,
                                   scatter=(max(final) - min(final)) if len(final) > 1 else None,
-                                  angle=[r.get('angle_deg') for r in recs], wall_time=[r['wall_time'] for r in recs],
+                                  angle=[g[0] for g in geometry], angle_column=[r.get('angle_deg') for r in recs],
+                                  packing=[g[1] for g in geometry], wall_time=[r['wall_time'] for r in recs],
                                   ai=[h for _, h in sandpile.AI_HEIGHTS[m]] if m in sandpile.AI_HEIGHTS else None)
     fm = facts['models']
     if all(m in fm for m in 'CAB'):
@@ -427,8 +447,9 @@ def sandpile_full_markdown(records, out):
     lines = ['\n## Full-size sandpile (record)\n',
              'Read from `records/sandpile_full/` (made by `bash scripts/run.sh sandpile-full`; commit and date in each record), '
              'not re-run. Height of the pile against Ai et al.\'s digitised heights at their four times (mean over seeds):\n',
-             '| class | seeds | ' + ' | '.join('t = %g s: ours / Ai [m] (diff)' % t for t in f['times']) + ' | angle [deg] | wall time [h] |',
-             '|---' * (len(f['times']) + 4) + '|']
+             '| class | seeds | ' + ' | '.join('t = %g s: ours / Ai [m] (diff)' % t for t in f['times'])
+             + ' | angle, alpha shape [deg] | angle, column maximum [deg] | packing fraction of the core | wall time [h] |',
+             '|---' * (len(f['times']) + 6) + '|']
     for m, d in f['models'].items():
         cells = []
         for k, h in enumerate(d['heights']):
@@ -439,10 +460,12 @@ def sandpile_full_markdown(records, out):
                 cells.append('%.4f / %.3f (%+.1f %%)' % (h, ai, 100 * (h - ai) / ai))
             else:
                 cells.append('%.4f' % h)
-        angles = [a for a in d['angle'] if a is not None]
-        lines.append('| %s | %s | %s | %s | %s |' % (m, ', '.join(str(s) for s in d['seeds']), ' | '.join(cells),
-                                                  ('%.1f' % (sum(angles) / len(angles))) if angles else '—',
-                                                  ', '.join('%.2f' % (w / 3600) for w in d['wall_time'])))
+        def mean(v, fmt):
+            v = [a for a in v if a is not None]
+            return (fmt % (sum(v) / len(v))) if v else '—'
+        lines.append('| %s | %s | %s | %s | %s | %s | %s |' % (m, ', '.join(str(s) for s in d['seeds']), ' | '.join(cells),
+                                                            mean(d['angle'], '%.1f'), mean(d['angle_column'], '%.1f'), mean(d['packing'], '%.3f'),
+                                                            ', '.join('%.2f' % (w / 3600) for w in d['wall_time'])))
     lines.append('')
     for m, d in f['models'].items():
         if d['scatter'] is not None:

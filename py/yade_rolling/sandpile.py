@@ -13,10 +13,11 @@ Choices (documented, parameters where users may disagree):
   gives none). NewtonIntegrator.damping is 0: YADE's local damping would also damp the rotations
   and blur the difference between the rolling models.
 - k_s/k_n = 2(1-nu)/(2-nu) (Mindlin's ratio for nu = 0.49).
-- Surface of the pile: the top of the resting discs (|v| < 0.05 m/s) per column one mean diameter
-  wide; the angle of repose is the mean of straight-line fits to both flanks between 20 % and 80 %
-  of the pile height. CGAL's alpha shapes would trace the same surface more finely; they are not
-  needed at this resolution and CGAL is left out of the YADE build to keep it under 20 minutes.
+- Surface of the pile, measured: the upper envelope of the alpha shape (CGAL, squared radius (1.5
+  mean diameters)^2) of the resting discs (|v| < 0.05 m/s), `angle_alpha_deg`; the packing fraction
+  of the pile's core from the discs' power cells (pile_geometry.py). The column maximum (the top of
+  the resting discs per column one diameter wide, `angle_deg`) stays as a cross-check. Both angles
+  are the mean of straight-line fits to both flanks between 20 % and 80 % of the pile height.
 - Hopper and channel walls are strips of short facets (`wall_segment`, 0.03 m by default): the
   bounding box of one facet spanning a whole hopper wall covers every disc on that side of the
   hopper, and the contact loop then tests all of them against it at every step. Discs crossing a
@@ -218,13 +219,34 @@ def kinetic_energy(ids):
     return e
 
 
+def measured_geometry(ids, channel_bottom, d):
+    """Angle of repose from the alpha shape of the resting discs (CGAL) and the packing fraction of
+    the pile's core from their power cells; (None, None, None) when there is no pile yet."""
+    from . import pile_geometry
+    rows = []
+    for i in ids:
+        b = O.bodies[i]
+        st = b.state
+        if st.pos[2] < channel_bottom - d and st.vel.norm() < 0.05:
+            rows.append((st.pos[0], st.pos[2], b.shape.radius))
+    if len(rows) < 20:
+        return None, None, None
+    x, z, r = (np.array(c) for c in zip(*rows))
+    angle, surface = pile_geometry.angle_of_repose(x, z, r)
+    region = pile_geometry.core_region(surface, d=2 * float(np.mean(r)))
+    phi = pile_geometry.packing_fraction(x, z, r, region)[0] if region else None
+    return angle, phi, [list(surface[0]), list(surface[1])]
+
+
 def _result(model, s, ids, channel_bottom, dt, times, heights, wall):
     d = s.d_small
     angle, shape = angle_of_repose(ids, channel_bottom, d)
+    angle_alpha, packing, surface = measured_geometry(ids, channel_bottom, d)
     res = Result(case='sandpile', model=model, params=dict(vars(s), dt_used=dt), wall_time=wall, steps=O.iter)
     res.series = dict(t=times, height=heights, surface=shape,
                       final=[(O.bodies[i].state.pos[0], O.bodies[i].state.pos[2], O.bodies[i].shape.radius) for i in ids])
-    res.measured = dict(final_height=heights[-1], angle_deg=angle,
+    res.series['surface_alpha'] = surface
+    res.measured = dict(final_height=heights[-1], angle_deg=angle, angle_alpha_deg=angle_alpha, packing_fraction_core=packing,
                         height_drift=(heights[-1] - heights[len(heights) * 3 // 4]) if len(heights) > 4 else None,
                         kinetic=kinetic_energy(ids))
     if model in AI_HEIGHTS:
@@ -360,7 +382,9 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
                   started=meta['started'], finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z',
                   sessions=meta['sessions'], provenance=provenance or {},
                   t=meta['t'], height=meta['height'], kinetic=meta['kinetic'],
-                  angle_deg=res.measured['angle_deg'], surface=res.series['surface'], final=res.series['final'],
+                  angle_deg=res.measured['angle_deg'], angle_alpha_deg=res.measured['angle_alpha_deg'],
+                  packing_fraction_core=res.measured['packing_fraction_core'], surface_alpha=res.series['surface_alpha'],
+                  surface=res.series['surface'], final=res.series['final'],
                   ai_heights=AI_HEIGHTS.get(model))
     tmp = record_path + '.tmp'
     with open(tmp, 'w') as f:

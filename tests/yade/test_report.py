@@ -27,6 +27,14 @@ class Sandpile(unittest.TestCase):
         # B has no resistance at rest: a much flatter heap (measured 0.57 and 0.53 of C's height)
         self.assertLess(h['B'], 0.75 * min(h['A'], h['C']), h)
         self.assertLess(r['B']['angle_deg'], 0.5 * min(r['A']['angle_deg'], r['C']['angle_deg']), r)
+        # the measured surface (alpha shape, CGAL) against the column-maximum cross-check: the same slope
+        # to within the column binning (one diameter wide; measured 3.2 and 3.5 deg apart for C and A)
+        for m in ('C', 'A'):
+            self.assertLess(abs(r[m]['angle_alpha_deg'] - r[m]['angle_deg']), 5.0, r[m])
+            # the core's packing fraction (power cells) of a random pile of bidisperse discs: measured 0.77-0.78,
+            # between random loose and random close packing, well below the hexagonal 0.907
+            self.assertGreater(r[m]['packing_fraction_core'], 0.72, r[m])
+            self.assertLess(r[m]['packing_fraction_core'], 0.86, r[m])
 
 
 class Report(unittest.TestCase):
@@ -87,8 +95,10 @@ class Report(unittest.TestCase):
         # a record of the shape scripts/sandpile_full.py writes, with heights chosen so that every fact is known
         def rec(model, seed, h):
             t = [0.1 * k for k in range(1, 501)]
-            return dict(model=model, spec=dict(seed=seed), t=t, height=[h(x) for x in t], kinetic=[0.0] * 500, wall_time=3600.0,
-                        angle_deg=25.0, final=[(0.0, 0.01, 0.004)])
+            # final positions: a hexagonal heap with 60 deg flanks (each row one disc shorter at both ends)
+            final = [(-0.15 + 0.004 * j + 0.008 * i, 0.004 + 0.004 * 3 ** 0.5 * j, 0.004) for j in range(20) for i in range(40 - j)]
+            return dict(model=model, spec=dict(seed=seed, n_discs=3000), t=t, height=[h(x) for x in t], kinetic=[0.0] * 500, wall_time=3600.0,
+                        angle_deg=25.0, final=final)
         records = {'C-seed1': rec('C', 1, lambda t: 0.27), 'C-seed2': rec('C', 2, lambda t: 0.25),
                    'A-seed1': rec('A', 1, lambda t: 0.25 - 0.001 * t), 'B-seed1': rec('B', 1, lambda t: 0.19)}
         f = report.sandpile_full_facts(records)
@@ -97,10 +107,12 @@ class Report(unittest.TestCase):
         self.assertAlmostEqual(f['models']['A']['heights'][1], 0.25 - 0.0195)   # interpolated at 19.5 s
         self.assertTrue(f['ordering_C_A_B'])
         self.assertAlmostEqual(f['A_settling'], -0.001 * (48.4 - 9.6))
+        self.assertAlmostEqual(f['models']['C']['angle'][0], 60.0, delta=0.5)             # measured from the final positions
+        self.assertAlmostEqual(f['models']['C']['packing'][0], 3.14159265 / (2 * 3 ** 0.5), delta=1e-6)
         out = tempfile.mkdtemp()
         md, figs = report.sandpile_full_markdown(records, out)
         row = numbers(table_rows(md)['C'][0])
-        # seeds 1, 2; then at each of Ai's times ours / Ai's / difference in %; the angle; the wall times in hours
+        # seeds 1, 2; then at each of Ai's times ours / Ai's / difference in %; the angles, packing, wall times in hours
         self.assertEqual(row[:2], [1, 2])
         self.assertAlmostEqual(row[2], 0.26)
         self.assertAlmostEqual(row[3], 0.272)
