@@ -23,8 +23,8 @@ for seg in (0.0, sandpile.SandpileSpec().wall_segment):
     for _ in range(steps):
         O.step()
     wall = time.time() - t0
-    potential = sum(1 for i in O.interactions if not i.isReal)
     real = O.interactions.countReal()
+    potential = len(O.interactions) - real   # pairs whose bounding boxes overlap, visited every step
     per = {e.__class__.__name__: e.execTime / 1e6 / steps for e in O.engines}
     print('SANDPILE_TIMING wall_segment=%g model=%s t=%.3f s: %.3f ms per step (%s), %d real and %d potential interactions, dt=%.3g s'
           % (seg, model, O.time, 1e3 * wall / steps, ', '.join('%s %.3f' % kv for kv in per.items()), real, potential, dt), flush=True)
