@@ -18,6 +18,7 @@ ap.add_argument('--sandpile-discs', type=int, default=300)
 ap.add_argument('--sandpile-time', type=float, default=4.0, help='simulated flow time [s]')
 ap.add_argument('--no-accuracy', action='store_true', help='skip the accuracy-cost sweep')
 ap.add_argument('--quick', action='store_true', help='3D only, fewer bisection steps, tiny sandpile (for tests)')
+ap.add_argument('--records', default='records', help='the committed measured records (default: records, from the checkout root, where scripts/run.sh runs)')
 args = ap.parse_args(sys.argv[1:])
 
 t0 = time.time()
@@ -52,12 +53,12 @@ if os.path.exists(instructions):   # written by scripts/bench_instructions.sh
 cache = os.path.join(args.out, 'bench_cache.json')
 if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
     extra_md += report.cache_markdown(json.load(open(cache)))
-# the full-size sandpile from its committed record (never re-run here)
-here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-full_md, full_figs = report.sandpile_full_markdown(report.load_sandpile_records(os.path.join(here, 'records', 'sandpile_full')), args.out)
+# the full-size sandpile from its committed record (never re-run here); yade -x gives no usable
+# __file__ (it is yade's own path), so the records are found from the working directory
+full_md, full_figs = report.sandpile_full_markdown(report.load_sandpile_records(os.path.join(args.records, 'sandpile_full')), args.out)
 extra_md += full_md
 extra_figs = list(extra_figs) + full_figs
-sweep_path = os.path.join(here, 'records', 'sandpile_mu_r.json')
+sweep_path = os.path.join(args.records, 'sandpile_mu_r.json')
 if os.path.exists(sweep_path):   # written by scripts/run.sh sweep
     sweep_md, sweep_figs = report.sweep_markdown(json.load(open(sweep_path)), args.out)
     extra_md += sweep_md
