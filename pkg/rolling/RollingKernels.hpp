@@ -152,16 +152,6 @@ namespace rolling { namespace kernel {
 		S       plasticWork;     // energy dissipated by the radial return this step [J]
 	};
 
-	// Keep a stored tangential vector in the current tangent plane with its magnitude.
-	template <class S> inline void reprojectToTangentPlane(Vec3<S>& v, const Vec3<S>& n)
-	{
-		const S mag2 = v.squaredNorm(); // 0: v stays 0 (d = 0, newMag2 = 0), no test needed
-		const S d    = v.dot(n);
-		v -= d * n;
-		const S newMag2 = mag2 - d * d; // |v - (v.n)n|^2 for a unit n, without a second squared norm
-		if (newMag2 > 0) v *= scalar::sqrt(mag2 / newMag2);
-	}
-
 	// Type C's M^k must be objective: turned with the contact at every step before its increment.
 	// The law turns it with YADE's own rotation of the contact (ScGeom::rotate, as for the shear
 	// force: about turnAxis = n_prev x n, the normal's small rotation, and about twistAxis =

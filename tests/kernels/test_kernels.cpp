@@ -211,14 +211,14 @@ TEST(TypeC, ReprojectionKeepsZeroAndSmallTilts)
 {
 	const V n = V(0.1, -0.2, 1).normalized();
 	V       zero = V::Zero();
-	reprojectToTangentPlane<double>(zero, n);
+	backToTangentPlane<double>(zero, n, 0.0);
 	EXPECT_EQ(zero, V::Zero()); // a spring at rest stays exactly at rest (no test on |v| = 0 inside)
-	// a tilt of 1e-5 rad per step, the usual size: |v - (v.n)n|^2 taken as |v|^2 - (v.n)^2 keeps
-	// the magnitude to round-off and gives the tangential direction
+	// a tilt of 1e-5 rad per step, the usual size: the magnitude is restored to round-off and the
+	// direction is the tangential one
 	const double a = 1e-5;
 	const V      t = (V(1, 0, 0) - n.x() * n).normalized();
 	V            v = 0.7 * (std::cos(a) * t + std::sin(a) * n);
-	reprojectToTangentPlane<double>(v, n);
+	backToTangentPlane<double>(v, n, 0.49);
 	EXPECT_NEAR(v.dot(n), 0.0, 1e-16);
 	EXPECT_NEAR((v - 0.7 * t).norm(), 0.0, 4e-16);
 }
