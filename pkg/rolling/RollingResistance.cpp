@@ -8,6 +8,7 @@
 #include <pkg/common/Sphere.hpp>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 namespace yade {
@@ -309,9 +310,57 @@ template <class PhysT> shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::
 	return nullptr;
 }
 
+template <class PhysT>
+std::string Ip2_RollingMat_RollingMat_RollingPhys::checkDerived(
+        const PhysT& p, const RollingMat& m1, const RollingMat& m2, const Interaction& I, std::initializer_list<Derived> own) const
+{
+	const Derived common[] = {
+		{ "k_n", p.kn, "N/m", "young, the radii" },
+		{ "k_s", p.ks, "N/m", "young, poisson, the radii" },
+		{ "tan(frictionAngle)", p.tangensOfFrictionAngle, "-", "frictionAngle" },
+		{ "R_r", p.rollingRadius, "m", "the radii" },
+		{ "mu_r R_r (cap per newton of f_n)", p.rollingFriction * p.rollingRadius, "m", "rollingFriction, the radii" },
+		{ "I_r", p.rollingInertia, "kg m^2", "the masses, inertias and radii" },
+		{ "c_n", p.normalDampingCoefficient, "N s/m", "normalDamping, k_n, the masses" },
+		{ "k_tw", p.ktw, "N m/rad", "twistStiffnessFactor, k_s, R_r" },
+	};
+	auto bad = [](const Derived& d, bool positive) {
+		const double v = static_cast<double>(d.value);
+		return !std::isfinite(v) || v < 0 || (positive && !(v > 0));
+	};
+	const Derived* failed = nullptr;
+	for (size_t i = 0; i < sizeof(common) / sizeof(common[0]); ++i)
+		if (!failed && bad(common[i], /*k_n and R_r must be > 0*/ i == 0 || i == 3)) failed = &common[i];
+	for (const auto& d : own)
+		if (!failed && bad(d, false)) failed = &d;
+	if (!failed) return std::string();
+	auto num = [](Real v) {
+		std::ostringstream o;
+		o << static_cast<double>(v);
+		return o.str();
+	};
+	auto mat = [&](const RollingMat& m) {
+		return "young=" + num(m.young) + ", poisson=" + num(m.poisson) + ", rollingFriction=" + num(m.rollingFriction)
+		        + ", viscousRollingFriction=" + num(m.viscousRollingFriction) + ", rollingDamping=" + num(m.rollingDamping);
+	};
+	return "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()) + ": the derived " + failed->name + " = " + num(failed->value)
+	        + " " + failed->unit + " is not a finite number >= 0 (from " + failed->inputs + "; materials: " + mat(m1) + " | " + mat(m2)
+	        + "). Check those parameters' magnitudes.";
+}
+
+template <class PhysT>
+void Ip2_RollingMat_RollingMat_RollingPhys::install(
+        Interaction& I, const shared_ptr<PhysT>& phys, const RollingMat& m1, const RollingMat& m2, std::initializer_list<Derived> own) const
+{
+	const std::string error = checkDerived(*phys, m1, m2, I, own);
+	if (error.empty()) I.phys = phys;
+	else
+		putAside(I, error);
+}
+
 void Ip2_RollingMat_RollingMat_ConstantTorquePhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
 {
-	if (auto phys = makePhys<ConstantTorquePhys>(m1, m2, I)) I.phys = phys;
+	if (auto phys = makePhys<ConstantTorquePhys>(m1, m2, I)) install(I, phys, m1, m2, {});
 }
 
 void Ip2_RollingMat_RollingMat_ViscousRollingPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
@@ -319,7 +368,7 @@ void Ip2_RollingMat_RollingMat_ViscousRollingPhys::createPhys(const RollingMat& 
 	auto phys = makePhys<ViscousRollingPhys>(m1, m2, I);
 	if (!phys) return;
 	phys->viscousRollingFriction = math::min(m1.viscousRollingFriction, m2.viscousRollingFriction);
-	I.phys                       = phys;
+	install(I, phys, m1, m2, { { "mu_rv R_r", phys->viscousRollingFriction * phys->rollingRadius, "s", "viscousRollingFriction, the radii" } });
 }
 
 void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_EpsdPhys&)
@@ -343,12 +392,14 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::createPhys(const RollingMat& m1, const 
 	phys->rollingDamping     = math::min(m1.rollingDamping, m2.rollingDamping);
 	phys->plasticDamping     = math::min(m1.plasticDamping, m2.plasticDamping);
 	phys->dampingCoefficient = kr::rollingDampingCoefficient<Real>(phys->rollingDamping, phys->rollingInertia, phys->kr);
-	I.phys                   = phys;
+	install(I, phys, m1, m2,
+	        { { "k_r", phys->kr, "N m/rad", "rollingFriction, stiffnessRule, k_n, R_r" },
+	          { "C_r", phys->dampingCoefficient, "N m s/rad", "rollingDamping, k_r, I_r" } });
 }
 
 void Ip2_RollingMat_RollingMat_ParticleTorquePhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
 {
-	if (auto phys = makePhys<ParticleTorquePhys>(m1, m2, I)) I.phys = phys;
+	if (auto phys = makePhys<ParticleTorquePhys>(m1, m2, I)) install(I, phys, m1, m2, {});
 }
 
 // ------------------------------------------------------------------------------------------------

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -189,6 +190,18 @@ protected:
 	virtual void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const;
 	// a contact that cannot be used: no force on it, the error raised from the next step (RollingInputError)
 	void putAside(Interaction& I, const std::string& message) const;
+	// A quantity derived from the materials when the contact is made, with the inputs it comes from.
+	struct Derived {
+		const char* name;
+		Real        value;
+		const char* unit;
+		const char* inputs;
+	};
+	// An error message if a derived quantity (the common ones, then `own`) is not finite or negative
+	// (k_n and R_r: not positive), else empty. Run once per new contact; nothing is checked per step.
+	template <class PhysT> std::string checkDerived(const PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I, std::initializer_list<Derived> own) const;
+	// I.phys = phys if checkDerived passes, else the contact is put aside
+	template <class PhysT> void install(Interaction& I, const shared_ptr<PhysT>& phys, const RollingMat& m1, const RollingMat& m2, std::initializer_list<Derived> own) const;
 
 public:
 	void postLoad(Ip2_RollingMat_RollingMat_RollingPhys&);

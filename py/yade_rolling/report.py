@@ -510,11 +510,13 @@ def sweep_markdown(record, out):
     md = ['\n## Reduced sandpile against μ_r (yade-batch sweep, record)\n',
           'Read from `records/sandpile_mu_r.json` (`%s`, commit %s, %s): %d discs, %g s of flow per job.\n'
           % (record['command'], record['commit'], record['date'], rows[0]['discs'], rows[0]['t_flow']),
-          '| class | μ_r | height [m] | angle of repose [deg] | height change, last quarter [m] | kinetic energy [J] | wall time [s] |',
-          '|---|---|---|---|---|---|---|']
+          '| class | μ_r | height [m] | angle of repose, column maximum [deg] | angle, alpha shape [deg] | packing fraction of the core | '
+          'height change, last quarter [m] | kinetic energy [J] | wall time [s] |',
+          '|---|---|---|---|---|---|---|---|---|']
     for r in rows:
-        md.append('| %s | %g | %.4f | %s | %s | %.3g | %.0f |' % (r['model'], r['mu_r'], r['height'], _fmt(r['angle_deg'], 3),
-                                                              _fmt(r['height_drift'], 2), r['kinetic'], r['wall_time']))
+        md.append('| %s | %g | %.4f | %s | %s | %s | %s | %.3g | %.0f |' % (
+            r['model'], r['mu_r'], r['height'], _fmt(r['angle_deg'], 3), _fmt(r.get('angle_alpha_deg'), 3),
+            _fmt(r.get('packing_fraction_core'), 3), _fmt(r['height_drift'], 2), r['kinetic'], r['wall_time']))
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.5))
     for m in sorted(set(r['model'] for r in rows)):
         sel = [r for r in rows if r['model'] == m]

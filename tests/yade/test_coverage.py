@@ -189,6 +189,33 @@ class SaveLoadWithOptions(unittest.TestCase):
                 self.assertAlmostEqual(got[-1][k], v, delta=1e-12 * max(1e-12, abs(v)), msg='%s %s' % (model, k))
 
 
+class DerivedQuantitiesChecked(unittest.TestCase):
+    """(issue 15, first part) Parameters inside their documented ranges whose derived quantities
+    overflow: the contact is refused once, when it is made, with the quantity, its value and its inputs
+    named, before any NaN reaches the bodies."""
+
+    def test_overflowing_inputs_are_named(self):
+        # mu_r^2 overflows in k_r; E r overflows in k_n's harmonic mean; the twisting factor times k_s R_r^2
+        for kw, ip2kw, law, words in ((dict(rollingFriction=1e300), {}, 'Epsd', ['k_r', 'inf', 'rollingFriction=1']),
+                                      (dict(young=1e307), {}, 'ConstantTorque', ['k_n', 'young=1']),
+                                      ({}, dict(twisting=True, twistStiffnessFactor=1e308), 'ViscousRolling', ['k_tw', 'twistStiffnessFactor'])):
+            mat = W.RollingMat(**dict(dict(young=1e7, poisson=0.3, frictionAngle=0.5, density=2000), **kw))
+            phys = {'Epsd': 'EpsdPhys', 'ConstantTorque': 'ConstantTorquePhys', 'ViscousRolling': 'ViscousRollingPhys'}[law]
+            pair(getattr(W, 'Ip2_RollingMat_RollingMat_' + phys)(**ip2kw), getattr(W, 'Law2_ScGeom_%s_%s' % (phys, law))(), mats=[mat], dynamic=True)
+            O.step()
+            with self.assertRaises(ValueError) as ctx:
+                O.step()
+            for w in words + ['#0+#1']:
+                self.assertIn(w, str(ctx.exception), kw)
+            for b in O.bodies:
+                self.assertTrue(all(math.isfinite(c) for c in tuple(b.state.pos) + tuple(b.state.vel) + tuple(b.state.angVel)), kw)
+        # in range and finite: accepted
+        pair(W.Ip2_RollingMat_RollingMat_EpsdPhys(), W.Law2_ScGeom_EpsdPhys_Epsd())
+        O.step()
+        O.step()
+        self.assertTrue(O.interactions[0, 1].isReal)
+
+
 class TimeStepperSeesRollingStiffness(unittest.TestCase):
     def dt_with(self, k_r):
         pair(W.Ip2_RollingMat_RollingMat_EpsdPhys(stiffnessRule='given', rollingStiffness=k_r), W.Law2_ScGeom_EpsdPhys_Epsd(), dynamic=True)

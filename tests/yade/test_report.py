@@ -128,7 +128,7 @@ class Report(unittest.TestCase):
         md, figs = report.sweep_markdown(dict(command='cmd', commit='abc', date='today', rows=rows), out)
         table = table_rows(md)
         self.assertEqual(len(table['C']), 3)
-        self.assertEqual(numbers(table['C'][2])[:3], [0.3, 0.08, 22])
+        self.assertEqual(numbers(table["C"][2])[:3], [0.3, 0.08, 22])   # mu_r, height, column angle
         self.assertGreater(os.path.getsize(os.path.join(out, figs[0])), 1000)
 
 
