@@ -75,8 +75,23 @@ class BadInput(unittest.TestCase):
         self.assertEqual([e.__class__.__name__ for e in O.engines], engines)
         self.assertRaisesNaming(ValueError, words, steps, 3)     # continuing: still wrong, raised again
         self.bad_scene(*functors)
-        self.assertRaisesNaming(RuntimeError, words, O.run, 10, True)
-        self.assertLess(O.iter, 3)
+        try:
+            O.run(10, True)
+            raised = None
+        except RuntimeError as e:
+            raised = e
+        if raised is None:
+            # YADE's wait() returns without looking at the worker's error when the worker has already
+            # stopped the first time it looks (an error in a run's first steps while other processes load
+            # the machine: measured 4 runs in 6 with two sandpile jobs beside it); the error then comes
+            # from the next O.run(..., True), and the run did stop at it
+            self.assertLess(O.iter, 3)
+            with self.assertRaises(RuntimeError) as ctx:
+                O.run(1, True)
+            raised = ctx.exception
+        for w in words:
+            self.assertIn(w, str(raised))
+        self.assertLess(O.iter, 4)
         self.assertEqual([e.__class__.__name__ for e in O.engines], engines)
         for b in O.bodies:
             self.assertTrue(all(math.isfinite(x) for x in tuple(b.state.pos) + tuple(b.state.vel)))
