@@ -5,7 +5,10 @@
 #include <core/Omega.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
+#include <pkg/common/Box.hpp>
+#include <pkg/common/Facet.hpp>
 #include <pkg/common/Sphere.hpp>
+#include <pkg/common/Wall.hpp>
 
 #include <cmath>
 #include <sstream>
@@ -146,11 +149,15 @@ const std::vector<Ip2_RollingMat_RollingMat_RollingPhys::AcceptedGeometry>& Ip2_
 {
 	// sphere contacts only: the laws read the sphere's radius, and treat a partner that is not a
 	// sphere as a wall (rolling radius = the sphere's, rolling inertia of the sphere alone)
+	// (exact dynamic types, compared at each new contact without building names)
 	static const std::vector<AcceptedGeometry> list {
-		{ "Ig2_Sphere_Sphere_ScGeom", "Sphere", "Sphere", "ScGeom" }, { "Ig2_Sphere_Sphere_ScGeom6D", "Sphere", "Sphere", "ScGeom6D" },
-		{ "Ig2_Facet_Sphere_ScGeom", "Facet", "Sphere", "ScGeom" },   { "Ig2_Facet_Sphere_ScGeom6D", "Facet", "Sphere", "ScGeom6D" },
-		{ "Ig2_Box_Sphere_ScGeom", "Box", "Sphere", "ScGeom" },       { "Ig2_Box_Sphere_ScGeom6D", "Box", "Sphere", "ScGeom6D" },
-		{ "Ig2_Wall_Sphere_ScGeom", "Wall", "Sphere", "ScGeom" },
+		{ "Ig2_Sphere_Sphere_ScGeom", typeid(Sphere), typeid(Sphere), typeid(ScGeom) },
+		{ "Ig2_Sphere_Sphere_ScGeom6D", typeid(Sphere), typeid(Sphere), typeid(ScGeom6D) },
+		{ "Ig2_Facet_Sphere_ScGeom", typeid(Facet), typeid(Sphere), typeid(ScGeom) },
+		{ "Ig2_Facet_Sphere_ScGeom6D", typeid(Facet), typeid(Sphere), typeid(ScGeom6D) },
+		{ "Ig2_Box_Sphere_ScGeom", typeid(Box), typeid(Sphere), typeid(ScGeom) },
+		{ "Ig2_Box_Sphere_ScGeom6D", typeid(Box), typeid(Sphere), typeid(ScGeom6D) },
+		{ "Ig2_Wall_Sphere_ScGeom", typeid(Wall), typeid(Sphere), typeid(ScGeom) },
 	};
 	return list;
 }
@@ -177,12 +184,12 @@ std::string Ip2_RollingMat_RollingMat_RollingPhys::checkLawFor(const shared_ptr<
 		shared_ptr<IPhys> ph   = phys;
 		bool              swap = false;
 		const auto        law  = loop->lawDispatcher->getFunctor2D(geom, ph, swap);
+		if (law && dynamic_cast<const Law2_ScGeom_RollingPhys_Rolling*>(law.get())) return std::string();
+		// (the message only when it is needed: this runs for every new contact)
 		const std::string pair = getClassName() + " makes " + phys->getClassName() + ", which only " + lawName() + " handles";
 		if (!law) return pair + ": no Law2 functor of the InteractionLoop accepts it (add " + lawName() + ").";
-		if (!dynamic_cast<const Law2_ScGeom_RollingPhys_Rolling*>(law.get()))
-			return pair + "; the InteractionLoop would give it to " + law->getClassName() + ", which applies no rolling resistance (use " + lawName()
-			        + ").";
-		return std::string();
+		return pair + "; the InteractionLoop would give it to " + law->getClassName() + ", which applies no rolling resistance (use " + lawName()
+		        + ").";
 	}
 	return std::string();
 }
@@ -224,18 +231,21 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 {
 	const Body& b1      = *Body::byId(I.getId1(), scene);
 	const Body& b2      = *Body::byId(I.getId2(), scene);
-	const auto  contact = "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2());
+	auto        contact = [&I] { return "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()); };
 	// exact classes: grid and PFacet geometries derive from ScGeom (and GridNode from Sphere) but are
 	// not sphere contacts
-	const std::string g = I.geom ? I.geom->getClassName() : std::string("no geometry"), sh1 = b1.shape->getClassName(), sh2 = b2.shape->getClassName();
-	bool              accepted = false;
-	for (const auto& a : acceptedGeometries())
-		accepted = accepted || (g == a.geom && ((sh1 == a.shape1 && sh2 == a.shape2) || (sh1 == a.shape2 && sh2 == a.shape1)));
+	bool accepted = false;
+	if (I.geom) {
+		const std::type_info &g = typeid(*I.geom), &s1 = typeid(*b1.shape), &s2 = typeid(*b2.shape);
+		for (const auto& a : acceptedGeometries())
+			accepted = accepted || (g == a.geom && ((s1 == a.shape1 && s2 == a.shape2) || (s1 == a.shape2 && s2 == a.shape1)));
+	}
 	if (!accepted) {
-		std::string names;
+		const std::string g = I.geom ? I.geom->getClassName() : std::string("no geometry"), sh1 = b1.shape->getClassName(), sh2 = b2.shape->getClassName();
+		std::string       names;
 		for (const auto& n : acceptedGeometryFunctors())
 			names += (names.empty() ? "" : ", ") + n;
-		return "the rolling laws accept sphere contacts made by " + names + "; " + contact + " is " + sh1 + "-" + sh2 + " with " + g + ".";
+		return "the rolling laws accept sphere contacts made by " + names + "; " + contact() + " is " + sh1 + "-" + sh2 + " with " + g + ".";
 	}
 	const ScGeom* geom = static_cast<const ScGeom*>(I.geom.get());
 	// Normal/shear stiffness and friction exactly as Ip2_FrictMat_FrictMat_FrictPhys, so that the
@@ -275,7 +285,7 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 		if (scene->isPeriodic)
 			return "RollingMat.normalDamping > 0 is not supported in periodic cells yet (the dashpot would miss the cell's velocity across the "
 			       "boundary); "
-			        + contact + " has beta_n = " + std::to_string(static_cast<double>(betaN)) + ": set normalDamping = 0.";
+			        + contact() + " has beta_n = " + std::to_string(static_cast<double>(betaN)) + ": set normalDamping = 0.";
 		auto       invMass = [&](const Body& b) -> Real { return rigid(b).isDynamic() ? 1 / rigid(b).state->mass : 0; };
 		const Real inv     = invMass(b1) + invMass(b2);
 		if (inv > 0) phys.normalDampingCoefficient = 2 * betaN * math::sqrt(phys.kn / inv);

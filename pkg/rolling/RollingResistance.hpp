@@ -19,6 +19,7 @@
 #include <initializer_list>
 #include <string>
 #include <tuple>
+#include <typeinfo>
 #include <vector>
 
 namespace yade {
@@ -209,10 +210,10 @@ public:
 	FUNCTOR2D(RollingMat,RollingMat);
 	// the contact geometries the laws accept, one entry per Ig2 functor: the only list (Python reads geometryFunctors)
 	struct AcceptedGeometry {
-		const char* ig2;
-		const char* shape1;
-		const char* shape2;
-		const char* geom;
+		const char*           ig2;
+		const std::type_info& shape1;
+		const std::type_info& shape2;
+		const std::type_info& geom;
 	};
 	static const std::vector<AcceptedGeometry>& acceptedGeometries();
 	static std::vector<std::string>             acceptedGeometryFunctors();
