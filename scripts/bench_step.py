@@ -5,7 +5,7 @@
 # shared machine the speed drifts, and a ratio is taken between times of the same round.
 #   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=60] [--steps=5 at 10k spheres] [--repeats=1] [--out=results/bench_step.json]
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
-#   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-twist C-energy D cohfrict;
+#   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-nocheck C-twist C-energy D cohfrict;
 #     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off)
 #   --instructions: count instructions per step instead of timing (repeatable on a noisy machine); run
 #     under callgrind, see scripts/bench_instructions.sh (--cache there: simulated cache misses too)
@@ -62,6 +62,8 @@ def build(variant, pts, width):
         ip2, law2 = functors(model, p)
         if variant.endswith('-bare'):   # optional effects compiled out: what the off switches cost
             law2 = {'A': W.Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare, 'C': W.Law2_ScGeom_EpsdPhys_EpsdBare}[model]()
+        if variant == 'C-nocheck':      # the time-step check off: what it costs (new contacts, a pass when dt changes)
+            ip2.timeStepCheck = 'off'
     for x, y, z, r in pts:
         O.bodies.append(utils.sphere((x, y, z), r, material=mat))
     # rigid box flush with the lattice (same overlap as between spheres) so that the uniformly

@@ -15,7 +15,8 @@ rows = stability.measure(geometries=('wall', 'pair 1:1') if quick else stability
                          iterations=iterations)
 spun = [stability.spun_sphere_on_floor(dt) for dt in ((1e-5, 2e-6) if not quick else (1e-5,))]
 try:
-    commit = subprocess.check_output(['git', 'rev-parse', '--short', 'HEAD'], text=True).strip()
+    # (-dirty: made by a working tree with uncommitted changes, which are then committed with the record)
+    commit = subprocess.check_output(['git', 'describe', '--always', '--dirty'], text=True).strip()
 except Exception:
     commit = 'unknown'
 record = dict(command='yade -n -x scripts/stability_line.py ' + ' '.join(sys.argv[1:]), commit=commit,

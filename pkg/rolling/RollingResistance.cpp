@@ -5,6 +5,7 @@
 #include <core/Omega.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
+#include <pkg/dem/NewtonIntegrator.hpp>
 #include <pkg/common/Box.hpp>
 #include <pkg/common/Facet.hpp>
 #include <pkg/common/Sphere.hpp>
@@ -16,7 +17,7 @@
 
 namespace yade {
 
-YADE_PLUGIN((RollingInputError)(RollingMat)(OptionalContactState)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
+YADE_PLUGIN((RollingInputError)(RollingTimeStepCheck)(RollingMat)(OptionalContactState)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
         Ip2_RollingMat_RollingMat_ConstantTorquePhys)(Ip2_RollingMat_RollingMat_ViscousRollingPhys)(Ip2_RollingMat_RollingMat_EpsdPhys)(
         Ip2_RollingMat_RollingMat_ParticleTorquePhys)(Law2_ScGeom_RollingPhys_Rolling)(Law2_ScGeom_ConstantTorquePhys_ConstantTorque)(
         Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque)(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare)(Law2_ScGeom_EpsdPhys_EpsdBare));
@@ -43,7 +44,9 @@ namespace {
 		        std::string(cls) + "." + name + " = " + std::to_string(static_cast<double>(v)) + " is outside its allowed range " + range
 		        + " (finite values only).");
 	}
-	const Real inf = std::numeric_limits<Real>::infinity();
+	const Real inf                    = std::numeric_limits<Real>::infinity();
+	const Real maxFrictionCoefficient = 1e3; // of rolling and twisting, see RollingMat::postLoad
+	const Real absurdMagnitude        = 1e100; // of a contact's forces [N] and torques [N m], see Law2_ScGeom_RollingPhys_Rolling::finish
 
 	// Run the checks of a postLoad; if one fails, put the checked attributes back to their last
 	// accepted values before the error reaches Python (YADE's setter has already assigned the new
@@ -98,40 +101,192 @@ namespace {
 } // namespace
 
 // ------------------------------------------------------------------------------------------------
+RollingInputError& RollingInputError::front(Scene* scene, const std::string& message)
+{
+	// engines of the next step: those already scheduled (O.engines set during this step) or the current ones
+	std::vector<shared_ptr<Engine>> next = scene->_nextEngines.empty() ? scene->engines : scene->_nextEngines;
+	if (next.empty() || !dynamic_cast<RollingInputError*>(next.front().get())) {
+		auto raiser     = shared_ptr<RollingInputError>(new RollingInputError);
+		raiser->message = message;
+		next.insert(next.begin(), raiser);
+		scene->_nextEngines = next;
+	}
+	auto& raiser = static_cast<RollingInputError&>(*scene->_nextEngines.front());
+	// one scheduled only to add a callback has no error yet: this one is it (the first error is kept)
+	if (raiser.message.empty()) raiser.message = message;
+	return raiser;
+}
+
 void RollingInputError::schedule(Scene* scene, const std::string& message)
 {
 #pragma omp critical(yade_rolling_input_error)
+	front(scene, message);
+}
+
+void RollingInputError::scheduleNonFinite(Scene* scene, const std::string& message)
+{
+#pragma omp critical(yade_rolling_input_error)
 	{
-		// engines of the next step: those already scheduled (O.engines set during this step) or the current ones
-		std::vector<shared_ptr<Engine>> next = scene->_nextEngines.empty() ? scene->engines : scene->_nextEngines;
-		if (next.empty() || !dynamic_cast<RollingInputError*>(next.front().get())) {
-			auto raiser     = shared_ptr<RollingInputError>(new RollingInputError);
-			raiser->message = message;
-			next.insert(next.begin(), raiser);
-			scene->_nextEngines = next;
+		RollingInputError& r = front(scene, message);
+		if (r.rewind.on) ++r.moreContacts;
+		else {
+			if (r.message != message) r.message += " Also: " + message; // an input error found earlier in this step
+			r.rewind.on   = true;
+			r.rewind.iter = scene->iter;
+			r.rewind.time = scene->time;
+			if (scene->isPeriodic) {
+				// this step's prologue has moved the cell: hSize = F prevHSize and trsf = F trsf_before with one F
+				const Cell& cell = *scene->cell;
+				r.rewind.hSize   = cell.prevHSize;
+				r.rewind.trsf    = cell.prevHSize * cell.hSize.inverse() * cell.trsf;
+			}
+			// this step's integration would move the bodies with the loop's forces: skipped
+			for (const auto& e : scene->engines)
+				if (dynamic_cast<NewtonIntegrator*>(e.get()) && !e->dead) {
+					e->dead = true;
+					r.rewind.integrators.push_back(e);
+				}
 		}
 	}
 }
 
+void RollingInputError::scheduleInstall(Scene* scene, InteractionLoop* loop, const shared_ptr<IntrCallback>& cb)
+{
+#pragma omp critical(yade_rolling_input_error)
+	front(scene, std::string()).installs.emplace_back(loop, cb);
+}
+
 void RollingInputError::action()
 {
+	for (auto& [loop, cb] : installs) {
+		bool present = false;
+		for (const auto& c : loop->callbacks)
+			present = present || c == cb;
+		if (!present) loop->callbacks.push_back(cb);
+	}
+	installs.clear();
 	// out of the engines again from the next step on (O.engines shows the user's list), then raise
 	std::vector<shared_ptr<Engine>> rest;
 	for (const auto& e : scene->engines)
 		if (e.get() != this) rest.push_back(e);
 	scene->_nextEngines = rest;
-	throw std::invalid_argument("yade-rolling: " + message);
+	if (rewind.on) {
+		// the step that produced the non-finite force moved no body: the counters (and the cell) back to its start
+		for (const auto& e : rewind.integrators)
+			e->dead = false;
+		scene->iter = rewind.iter;
+		scene->time = rewind.time;
+		if (scene->isPeriodic) {
+			scene->cell->hSize = rewind.hSize;
+			scene->cell->trsf  = rewind.trsf;
+			scene->cell->integrateAndUpdate(0); // its derived quantities
+		}
+		if (moreContacts > 0) message += " (" + std::to_string(moreContacts) + " more contact(s) of the same step were non-finite too.)";
+	}
+	if (!message.empty()) throw std::invalid_argument("yade-rolling: " + message);
+}
+
+// ------------------------------------------------------------------------------------------------
+CREATE_LOGGER(RollingTimeStepCheck);
+
+Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I)
+{
+	const auto* phys = dynamic_cast<const EpsdPhys*>(I.phys.get());
+	return phys ? stableStep(scene, I, *phys) : inf;
+}
+
+Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I, const EpsdPhys& phys)
+{
+	if (!(phys.kr > 0)) return inf;
+	// Explicit limit of the contact's tangential oscillator: rolling spring on the relative rotation
+	// and shear spring on the contact point's relative displacement, coupled through the arms. The
+	// trace of M^-1 K bounds its largest eigenvalue from above (the measured line is within 3 % of
+	// it, docs/models.md); the rolling dashpot's rate C_r/I damps the rotation.
+	Real invI = 0, invM = 0, armsOverI = 0;
+	for (const Body::id_t id : { I.getId1(), I.getId2() }) {
+		const Body& b    = *scene.bodies->body[id];
+		const Body& body = b.isClumpMember() ? *scene.bodies->body[b.clumpId] : b;
+		if (!body.isDynamic()) continue;
+		const Real r  = id == I.getId1() ? phys.radius1 : phys.radius2; // 0 for a wall, facet or box
+		const Real Ic = body.state->inertia.maxCoeff() + (b.isClumpMember() ? body.state->mass * (b.state->pos - body.state->pos).squaredNorm() : Real(0));
+		invI += 1 / Ic;
+		invM += 1 / body.state->mass;
+		armsOverI += r * r / Ic;
+	}
+	const Real omega2 = phys.kr * invI + phys.ks * (invM + armsOverI);
+	if (!(omega2 > 0)) return inf;
+	const Real omega = math::sqrt(omega2), eta = phys.dampingCoefficient * invI / (2 * omega);
+	return 2 / omega * (math::sqrt(1 + eta * eta) - eta);
+}
+
+IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
+{
+	if (scene->dt == checkedDt && !recheck) return nullptr;
+	recheck = false;
+	// the mode of the Ip2 whose loop this check is in
+	const Ip2_RollingMat_RollingMat_EpsdPhys* ip2 = nullptr;
+	for (const auto& e : scene->engines)
+		if (const auto* loop = dynamic_cast<const InteractionLoop*>(e.get())) {
+			bool mine = false;
+			for (const auto& c : loop->callbacks)
+				mine = mine || c.get() == this;
+			if (mine)
+				for (const auto& f : loop->physDispatcher->functors)
+					if (!ip2) ip2 = dynamic_cast<const Ip2_RollingMat_RollingMat_EpsdPhys*>(f.get());
+		}
+	checkedDt = scene->dt;
+	if (!ip2 || ip2->timeStepCheck == "off") return nullptr;
+	worstStableStep = inf;
+	worstContact    = Vector2i(-1, -1);
+	const Interaction* worst = nullptr;
+	for (const auto& I : *scene->interactions) {
+		if (!I->isReal()) continue;
+		const Real s = stableStep(*scene, *I);
+		if (s < worstStableStep) {
+			worstStableStep = s;
+			worstContact    = Vector2i(I->getId1(), I->getId2());
+			worst           = I.get();
+		}
+	}
+	if (!(scene->dt > worstStableStep)) {
+		warned = false;
+		return nullptr;
+	}
+	const auto& p   = static_cast<const EpsdPhys&>(*worst->phys);
+	auto        num = [](Real v) {
+                std::ostringstream o;
+                o << static_cast<double>(v);
+                return o.str();
+	};
+	message = "O.dt = " + num(scene->dt) + " s is " + num(scene->dt / worstStableStep) + " times the stable step of type C contact #"
+	        + std::to_string(worstContact[0]) + "+#" + std::to_string(worstContact[1]) + ", " + num(worstStableStep) + " s (k_r = " + num(p.kr)
+	        + " N m/rad, k_s = " + num(p.ks) + " N/m, C_r = " + num(p.dampingCoefficient)
+	        + " N m s/rad): above it the rolling spring cannot come to rest and chatters at its cap, like type A. Lower O.dt below "
+	        + num(worstStableStep) + " s (yade_rolling.models.stable_dt()['stable']), or k_r (rollingFriction, Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule), or set "
+	          "Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck = 'off'.";
+	if (ip2->timeStepCheck == "raise") {
+		checkedDt = std::numeric_limits<Real>::quiet_NaN(); // raised again at the next step until it is fixed
+		// the step is abandoned inside the loop: the next one starts from its first engine
+		if (scene->_nextEngines.empty()) scene->_nextEngines = scene->engines;
+		throw std::invalid_argument("yade-rolling: " + message);
+	}
+	if (!warned) LOG_WARN(message);
+	warned = true;
+	return nullptr;
 }
 
 // ------------------------------------------------------------------------------------------------
 void RollingMat::postLoad(RollingMat&)
 {
 	acceptOrRestore(checked(), accepted, [this] {
-		requireRange("RollingMat", "rollingFriction", rollingFriction, 0, inf);
+		// mu_r = tan(beta): 1e3 is beta = 89.94 deg. Larger values come only from a typo or a unit
+		// mix-up, and types A and D apply the cap mu_r R_r f_n directly: at 1e300 the spin it gives
+		// overflows the integrator's rotation (|omega|^2), which no check of the law's torque can see.
+		requireRange("RollingMat", "rollingFriction", rollingFriction, 0, maxFrictionCoefficient);
 		requireRange("RollingMat", "viscousRollingFriction", viscousRollingFriction, 0, inf);
 		requireRange("RollingMat", "rollingDamping", rollingDamping, 0, inf);
 		requireRange("RollingMat", "plasticDamping", plasticDamping, 0, 1);
-		requireRange("RollingMat", "twistingFriction", twistingFriction, 0, inf);
+		requireRange("RollingMat", "twistingFriction", twistingFriction, 0, maxFrictionCoefficient);
 		requireRange("RollingMat", "twistingDamping", twistingDamping, 0, inf);
 		requireRange("RollingMat", "normalDamping", normalDamping, 0, 0.999999);
 	});
@@ -170,16 +325,19 @@ std::vector<std::string> Ip2_RollingMat_RollingMat_RollingPhys::acceptedGeometry
 	return names;
 }
 
+InteractionLoop* Ip2_RollingMat_RollingMat_RollingPhys::ownLoop() const
+{
+	for (const auto& e : scene->engines)
+		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
+			for (const auto& f : loop->physDispatcher->functors)
+				if (f.get() == this) return loop;
+	return nullptr;
+}
+
 std::string Ip2_RollingMat_RollingMat_RollingPhys::checkLawFor(const shared_ptr<IPhys>& phys, Interaction& I) const
 {
 	// the InteractionLoop this functor runs in (none: called from elsewhere, nothing to check)
-	for (const auto& e : scene->engines) {
-		const auto* loop = dynamic_cast<const InteractionLoop*>(e.get());
-		if (!loop) continue;
-		bool mine = false;
-		for (const auto& f : loop->physDispatcher->functors)
-			mine = mine || f.get() == this;
-		if (!mine) continue;
+	if (const InteractionLoop* loop = ownLoop()) {
 		shared_ptr<IGeom> geom = I.geom;
 		shared_ptr<IPhys> ph   = phys;
 		bool              swap = false;
@@ -390,8 +548,36 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_Epsd
 		requireRange("Ip2_RollingMat_RollingMat_EpsdPhys", "rollingStiffness", rollingStiffness, 0, inf);
 		if (stiffnessRule == "given" && !(rollingStiffness > 0))
 			throw std::invalid_argument("Ip2_RollingMat_RollingMat_EpsdPhys.rollingStiffness must be > 0 [N m/rad] with stiffnessRule='given'.");
+		if (timeStepCheck != "warn" && timeStepCheck != "raise" && timeStepCheck != "off")
+			throw std::invalid_argument("Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck = '" + timeStepCheck + "' is not one of 'warn', 'raise', 'off'.");
 	});
-	rule = parsed;
+	rule      = parsed;
+	checkMode = timeStepCheck == "off" ? CheckMode::Off : (timeStepCheck == "raise" ? CheckMode::Raise : CheckMode::Warn);
+}
+
+void Ip2_RollingMat_RollingMat_EpsdPhys::checkTimeStep(const Interaction& I) const
+{
+	if (checkMode == CheckMode::Off || !I.phys) return;
+	if (!check) {
+#pragma omp critical(yade_rolling_time_step_check)
+		if (!check) {
+			// the check of this loop: the one it has (a scene saved and loaded), or a new one added at the next step
+			InteractionLoop* loop = ownLoop();
+			if (loop) {
+				for (const auto& c : loop->callbacks)
+					if (!check) check = boost::dynamic_pointer_cast<RollingTimeStepCheck>(c);
+				if (!check) {
+					check = shared_ptr<RollingTimeStepCheck>(new RollingTimeStepCheck);
+					RollingInputError::scheduleInstall(scene, loop, check);
+				}
+			}
+		}
+		if (!check) return; // not run by an InteractionLoop
+	}
+	if (scene->dt > RollingTimeStepCheck::stableStep(*scene, I, static_cast<const EpsdPhys&>(*I.phys))) {
+#pragma omp atomic write
+		check->recheck = true;
+	}
 }
 
 void Ip2_RollingMat_RollingMat_EpsdPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
@@ -405,6 +591,7 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::createPhys(const RollingMat& m1, const 
 	install(I, phys, m1, m2,
 	        { { "k_r", phys->kr, "N m/rad", "rollingFriction, stiffnessRule, k_n, R_r" },
 	          { "C_r", phys->dampingCoefficient, "N m s/rad", "rollingDamping, k_r, I_r" } });
+	if (I.phys == phys) checkTimeStep(I);
 }
 
 void Ip2_RollingMat_RollingMat_ParticleTorquePhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
@@ -492,7 +679,7 @@ ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(Rollin
 	c.moment1          = torqueOn1; // moment2 = -moment1 is implied (finish<Options, /*Pair*/ true>)
 }
 
-template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c)
+template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c)
 {
 	if (Options && phys.ktw > 0) {
 		// (a ktw given from Python to a contact made without twisting finds a zero cap: no twisting torque)
@@ -524,6 +711,16 @@ template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE void Law2_
 		torque2 += c.moment2;
 	// the normal dashpot acts through the centres: in the force, not in the moments
 	const Vector3r force1 = Options ? Vector3r(c.force - c.normalDampingForce * geom.normal) : c.force, force2 = -force1;
+	// One test per contact for a result that is not finite: a non-finite contact force or rolling
+	// torque leaves torque1 non-finite (its moment arm is finite and inf*0 is NaN), so the sum of
+	// torque1's components stands for all of them (D's own torque on 2 has the same coefficient and
+	// normal force as its torque on 1; the normal dashpot is added). The bound is not the largest
+	// double but 1e100 (N m): a finite torque of 1e296 turns into a spin whose square overflows
+	// NewtonIntegrator's rotation, which is past this point; no physical contact comes within 80
+	// orders of magnitude of it. Squared rather than abs(): one instruction less (the budget is 0.5 %).
+	Real sum = torque1[0] + torque1[1] + torque1[2];
+	if (Options) sum += c.normalDampingForce;
+	if (__builtin_expect(!(absurdMagnitude * absurdMagnitude >= sum * sum), 0)) return nonFinite(I, phys, geom, c.fn);
 	// The container takes references: handing it copies keeps c itself out of memory (were its
 	// address to escape, every member written above would be stored to the stack first).
 	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
@@ -531,6 +728,27 @@ template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE void Law2_
 	scene->forces.addForce(id2, force2);
 	scene->forces.addTorque(id1, torque1);
 	scene->forces.addTorque(id2, torque2);
+	return true;
+}
+
+__attribute__((noinline, cold)) bool Law2_ScGeom_RollingPhys_Rolling::nonFinite(
+        const Interaction* I, const RollingPhys& phys, const ScGeom& geom, Real normalForce) const
+{
+	auto num = [](Real v) {
+		std::ostringstream o;
+		o << static_cast<double>(v);
+		return o.str();
+	};
+	const std::string message = "contact #" + std::to_string(I->getId1()) + "+#" + std::to_string(I->getId2()) + " (" + phys.getClassName() + ", "
+	        + getClassName() + ") produced a force or torque that is not finite (or beyond 1e100 in magnitude, where the integration overflows) at iteration " + std::to_string(scene->iter)
+	        + " (normal force " + num(normalForce) + " N); k_n = " + num(phys.kn)
+	        + " N/m, k_s = " + num(phys.ks) + " N/m, k_r = " + num(phys.kr) + " N m/rad, mu_r = " + num(phys.rollingFriction) + ", overlap "
+	        + num(geom.penetrationDepth) + " m, O.dt = " + num(scene->dt)
+	        + " s. That step was not integrated: the bodies, O.iter and O.time are as at the end of the last good step, and the contact "
+	          "is made anew from the materials at the next step. Usual causes: O.dt above the contact's stable step (see "
+	          "yade_rolling.models.stable_dt()) or a stiffness or coefficient whose magnitude overflows.";
+	RollingInputError::scheduleNonFinite(scene, message);
+	return false;
 }
 
 void Law2_ScGeom_RollingPhys_Rolling::addEnergy(Real value, const char* name, int& index, bool reset)
@@ -595,8 +813,7 @@ template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_
 	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
 	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
-	finish<Options, true>(I, phys, geom, c);
-	return true;
+	return finish<Options, true>(I, phys, geom, c);
 }
 
 bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
@@ -638,8 +855,7 @@ template <bool Options, bool Objective> ROLLING_PER_CONTACT bool Law2_ScGeom_Vis
 	}
 	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
-	finish<Options, true>(I, phys, geom, c);
-	return true;
+	return finish<Options, true>(I, phys, geom, c);
 }
 
 bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
@@ -680,8 +896,7 @@ template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdP
 	if (Dashpot) addTorquePair(phys, c, phys.springTorque - step.dashpot * c.rel.omegaRolling);
 	else
 		addTorquePair(phys, c, phys.springTorque);
-	finish<Options, true>(I, phys, geom, c);
-	return true;
+	return finish<Options, true>(I, phys, geom, c);
 }
 
 bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
@@ -716,8 +931,7 @@ template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_
 	phys.torque2       = M.onParticle2;
 	c.moment1          = M.onParticle1;
 	c.moment2          = M.onParticle2;
-	finish<Options, false>(I, phys, geom, c);
-	return true;
+	return finish<Options, false>(I, phys, geom, c);
 }
 
 bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <core/Dispatching.hpp>
+#include <core/Callbacks.hpp>
 #include <core/GlobalEngine.hpp>
 #include <pkg/common/ElastMat.hpp>
 #include <pkg/dem/ElasticContactLaw.hpp>
@@ -24,6 +25,9 @@
 
 namespace yade {
 
+class InteractionLoop;
+class EpsdPhys;
+
 // clang-format off
 class RollingMat : public FrictMat {
 	// the checked attributes as last accepted, restored when an assignment is rejected
@@ -34,11 +38,11 @@ public:
 	virtual ~RollingMat() = default;
 	void postLoad(RollingMat&);
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingMat,FrictMat,"Frictional material carrying the rolling-resistance coefficients of [Ai2011]_ for the yade-rolling laws (types A, B, C, D). Walls, facets and boxes touching such particles must use this material too.\n\nMixing rule for unlike materials: every coefficient below takes the smaller of the two values (the weaker surface governs, as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` does for the friction angle). Negative, NaN or infinite values raise ``ValueError``, and the rejected assignment leaves the material as it was.",
-		((Real,rollingFriction,0,Attr::triggerPostLoad,"Coefficient of rolling resistance $\\mu_r=\\tan\\beta$ [-] (types A, C, D); the torque cap is $\\mu_r R_r f_n$. Must be >= 0."))
+		((Real,rollingFriction,0,Attr::triggerPostLoad,"Coefficient of rolling resistance $\\mu_r=\\tan\\beta$ [-] (types A, C, D); the torque cap is $\\mu_r R_r f_n$. Must be in [0, 1000] (1000 is $\\beta$ = 89.94°; larger values come only from typos, and overflow the rotation of types A and D)."))
 		((Real,viscousRollingFriction,0,Attr::triggerPostLoad,"Viscous rolling coefficient $\\mu_{rv}$ [s/m] (type B): $M_r=-\\mu_{rv} R_r f_n |V_\\omega|\\,\\omega_t/|\\omega_t|$. Must be >= 0."))
 		((Real,rollingDamping,0,Attr::triggerPostLoad,"Rolling damping ratio $\\eta_r$ [-] (type C): $C_r=\\eta_r\\,2\\sqrt{I_r k_r}$. Must be >= 0."))
 		((Real,plasticDamping,0,Attr::triggerPostLoad,"Factor $f$ in [0, 1] [-] (type C) applied to the rolling dashpot once the spring torque is fully mobilised (Ai's default 0)."))
-		((Real,twistingFriction,0,Attr::triggerPostLoad,"Coefficient of twisting resistance $\\mu_{tw}$ [-] (optional twisting, all types): cap $\\mu_{tw} R_r f_n$. Must be >= 0."))
+		((Real,twistingFriction,0,Attr::triggerPostLoad,"Coefficient of twisting resistance $\\mu_{tw}$ [-] (optional twisting, all types): cap $\\mu_{tw} R_r f_n$. Must be in [0, 1000]."))
 		((Real,twistingDamping,0,Attr::triggerPostLoad,"Twisting damping ratio $\\eta_{tw}$ [-] (optional twisting). Must be >= 0."))
 		((Real,normalDamping,0,Attr::triggerPostLoad,"Optional normal viscous damping ratio $\\beta_n$ [-] (all types; not part of the rolling models, off by default): a dashpot $c_n=2\\beta_n\\sqrt{k_nm_{eff}}$ along the normal, never making the normal force tensile. Restitution $e=\\exp(-\\pi\\beta_n/\\sqrt{1-\\beta_n^2})$. Must be in [0, 1). Not supported in periodic cells yet (the contact is refused with an error)."))
 		,
@@ -162,15 +166,58 @@ template <class PhysT> OptionalContactState& optionalState(PhysT& phys)
 // engine at the front of the next step, where it takes itself out of the engines again and raises
 // the error as a Python exception from O.step() / O.run().
 class RollingInputError : public GlobalEngine {
+	// After a non-finite force: the integrators switched off for the step it was found in (so that no
+	// body moved), and the step counters and periodic cell to put back before raising.
+	struct Rewind {
+		bool                            on = false;
+		long                            iter;
+		Real                            time;
+		Matrix3r                        hSize, trsf;
+		std::vector<shared_ptr<Engine>> integrators;
+	};
+	Rewind rewind;
+	long   moreContacts = 0; // non-finite contacts of the same step beyond the one named
+	// callbacks to add to an InteractionLoop (which cannot change while it runs): done first, then
+	// the error raised if there is one
+	std::vector<std::pair<InteractionLoop*, shared_ptr<IntrCallback>>> installs;
+	// the raiser at the front of the next step's engines, made if there is none (call inside the critical section)
+	static RollingInputError& front(Scene* scene, const std::string& message);
+
 public:
 	// Called from inside the loop (any thread): schedule the error once for this step.
 	static void schedule(Scene* scene, const std::string& message);
+	// The same for a contact whose force or torque is not finite; besides, this step's integrators
+	// are switched off, and the raiser puts the step counters (and the cell) back before raising, so
+	// that the bodies are as at the end of the last good step.
+	static void scheduleNonFinite(Scene* scene, const std::string& message);
+	// Add cb to loop's callbacks at the start of the next step (no error raised for it).
+	static void scheduleInstall(Scene* scene, InteractionLoop* loop, const shared_ptr<IntrCallback>& cb);
 	void        action() override;
-	YADE_CLASS_BASE_DOC_ATTRS(RollingInputError,GlobalEngine,"Raises an input error found by a yade-rolling functor inside :yref:`InteractionLoop` (for instance a rolling law given a contact geometry it cannot use) as a Python ``ValueError`` from ``O.step()`` (``RuntimeError`` with the same message from ``O.run(..., wait=True)``/``O.wait()``, which is how YADE reports errors of a running simulation). Inserted by the functors themselves at the front of the next step and removed again when it fires; never needed in a script.",
+	YADE_CLASS_BASE_DOC_ATTRS(RollingInputError,GlobalEngine,"Raises an input error found by a yade-rolling functor inside :yref:`InteractionLoop` (for instance a rolling law given a contact geometry it cannot use, or a contact whose force came out infinite or NaN) as a Python ``ValueError`` from ``O.step()`` (``RuntimeError`` with the same message from ``O.run(..., wait=True)``/``O.wait()``, which is how YADE reports errors of a running simulation). Inserted by the functors themselves at the front of the next step and removed again when it fires (it also adds :yref:`RollingTimeStepCheck` to the loop's callbacks, which cannot change while the loop runs); never needed in a script. After a non-finite force the step it was found in is not integrated (:yref:`NewtonIntegrator` is skipped for it), and this engine puts ``O.iter``, ``O.time`` and a periodic cell back to the end of the last good step before raising.",
 		((string,message,"",,"The error to raise."))
 	);
 };
 REGISTER_SERIALIZABLE(RollingInputError);
+
+// The time step against the stable step of every type C contact, checked once at the start of a
+// step's loop when O.dt has changed or a new contact was made above its limit; nothing per contact.
+class RollingTimeStepCheck : public IntrCallback {
+public:
+	DECLARE_LOGGER;
+	bool        recheck = true; // a contact made during the last step is above its limit (set inside the loop)
+	FuncPtr     stepInit() override;
+	// the stable step of one type C contact [s] (inf: nothing that rolls), the formula of docs/models.md
+	static Real stableStep(const Scene& scene, const Interaction& I);
+	static Real stableStep(const Scene& scene, const Interaction& I, const EpsdPhys& phys);
+	YADE_CLASS_BASE_DOC_ATTRS(RollingTimeStepCheck,IntrCallback,"Checks ``O.dt`` against the stable step of the type C contacts (:yref:`Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck`): added to the :yref:`InteractionLoop`'s callbacks by the Ip2 when it makes its first contact. At the start of a step's loop, and only when ``O.dt`` has changed (by hand or by :yref:`GlobalStiffnessTimeStepper`) or a contact was made above its limit, it finds the contact with the smallest stable step and warns (once, until a check passes again) or raises. It adds nothing per contact (its per-interaction function is not activated).",
+		((Real,checkedDt,NaN,(Attr::readonly|Attr::noSave),"O.dt of the last check [s]."))
+		((Real,worstStableStep,NaN,(Attr::readonly|Attr::noSave),"Smallest stable step found at the last check [s] (inf: no type C contact)."))
+		((Vector2i,worstContact,Vector2i(-1,-1),(Attr::readonly|Attr::noSave),"Bodies of the contact with that stable step."))
+		((bool,warned,false,(Attr::readonly|Attr::noSave),"A warning has been given and no check has passed since."))
+		((string,message,"",(Attr::readonly|Attr::noSave),"The last warning or error given (empty: none)."))
+	);
+};
+REGISTER_SERIALIZABLE(RollingTimeStepCheck);
 
 // ------------------------------------------------------------------------------------------------
 // Ip2: the shared part (stiffnesses as Ip2_FrictMat_FrictMat_FrictPhys, rolling radius and inertia,
@@ -181,6 +228,8 @@ class Ip2_RollingMat_RollingMat_RollingPhys : public IPhysFunctor {
 protected:
 	// the Law2 class that handles this Ip2's phys (checked when a contact is made)
 	virtual const char* lawName() const { return "(none: a base class)"; }
+	// the InteractionLoop whose Ip2 dispatcher holds this functor (null: none)
+	InteractionLoop* ownLoop() const;
 	// an error message if the loop running this functor has no rolling Law2 for phys, else empty
 	std::string checkLawFor(const shared_ptr<IPhys>& phys, Interaction& I) const;
 	// the common part of the phys; an error message if the contact cannot be used, else empty
@@ -253,8 +302,13 @@ class Ip2_RollingMat_RollingMat_EpsdPhys : public Ip2_RollingMat_RollingMat_Roll
 	const char* lawName() const override { return "Law2_ScGeom_EpsdPhys_Epsd"; }
 	// stiffnessRule and twoD, parsed once when they are set
 	rolling::kernel::StiffnessRule rule = rolling::kernel::StiffnessRule::Aigner3D;
-	std::tuple<bool, std::string, Real, Real> accepted { false, "auto", 2.25, 0 };
-	auto checked() { return std::tie(twoD, stiffnessRule, stiffnessFactor, rollingStiffness); }
+	std::tuple<bool, std::string, Real, Real, std::string> accepted { false, "auto", 2.25, 0, "warn" };
+	auto checked() { return std::tie(twoD, stiffnessRule, stiffnessFactor, rollingStiffness, timeStepCheck); }
+	// the check of this functor's loop, once added (see RollingTimeStepCheck)
+	enum class CheckMode { Warn, Raise, Off } checkMode = CheckMode::Warn;
+	mutable shared_ptr<RollingTimeStepCheck> check;
+	// at a new contact (inside the loop): the check added to the loop if it is not yet, told to run if I is above its limit
+	void checkTimeStep(const Interaction& I) const;
 
 	void createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
 
@@ -266,6 +320,7 @@ public:
 		((string,stiffnessRule,"auto",Attr::triggerPostLoad,"How $k_r$ [N m/rad] is computed: ``'auto'`` (``'ai2D'`` if :yref:`twoD<Ip2_RollingMat_RollingMat_EpsdPhys.twoD>`, else ``'aigner3D'``), ``'ai2D'`` ($3k_n\\mu_r^2R_r^2$, Ai 2011), ``'aigner3D'`` ($2.25k_n\\mu_r^2R_r^2$, LIGGGHTS epsd), ``'shear'`` ($k_sR_r^2$, Iwashita & Oda, LIGGGHTS epsd2), ``'factor'`` ($c\\,k_n\\mu_r^2R_r^2$ with $c$ = :yref:`stiffnessFactor<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessFactor>`, LIGGGHTS epsd3), ``'given'`` (:yref:`rollingStiffness<Ip2_RollingMat_RollingMat_EpsdPhys.rollingStiffness>`)."))
 		((Real,stiffnessFactor,2.25,Attr::triggerPostLoad,"Factor $c$ [-] of the ``'factor'`` rule. Must be > 0."))
 		((Real,rollingStiffness,0,Attr::triggerPostLoad,"$k_r$ [N m/rad] of the ``'given'`` rule. Must be > 0 when that rule is used."))
+		((string,timeStepCheck,"warn",Attr::triggerPostLoad,"What to do when ``O.dt`` is above a contact's stable step (the rolling spring with the shear spring's coupling, docs/models.md; above it the spring cannot come to rest and chatters at its cap): ``'warn'`` (default: one warning naming the worst contact, its limit and what to change, repeated only after a check has passed again), ``'raise'`` (``ValueError`` from the next ``O.step()``, before anything moves) or ``'off'``. Checked when a contact is made and when ``O.dt`` changes, by :yref:`RollingTimeStepCheck`; nothing per contact and step."))
 	);
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_EpsdPhys);
@@ -325,7 +380,13 @@ protected:
 	static void splitRelativeRotation(const ScGeom& geom, Contact& c);
 	// Optional twisting (when phys.ktw > 0), then force and torques applied to both particles.
 	// Pair: the torque on 2 is -moment1 (types A, B, C); otherwise moment2 (D).
-	template <bool Options, bool Pair, class PhysT> void finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c);
+	// False (nothing applied) if the force or a torque is not finite: see nonFinite.
+	template <bool Options, bool Pair, class PhysT> bool finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c);
+	// A contact whose force or torque is not finite (an overflowing parameter, an unstable step):
+	// nothing applied, this step not integrated, the error raised from the next step naming the
+	// contact (RollingInputError::scheduleNonFinite); false, so that the loop removes the contact.
+	// (scalars only: a vector handed by reference would be stored to memory on the hot path too)
+	bool nonFinite(const Interaction* I, const RollingPhys& phys, const ScGeom& geom, Real normalForce) const;
 	// Rolling torque on 1, its reaction on 2 (types A, B, C).
 	static void addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1);
 	// scene->energy->add(value, name, index, reset), the name built only while the index is unknown

@@ -97,15 +97,22 @@ def stable_dt(O=None):
       smaller than the reference's contact-point estimate, which is returned too:
     - 'rolling_contact_point': the same with I_r (series of I + m r^2) and eta_r, the reference's
       formula (2/w_r)(sqrt(1+eta_r^2)-eta_r), w_r = sqrt(k_r/I_r);
+    - 'rolling_coupled': the limit the Ip2's time-step check uses (RollingTimeStepCheck, the same
+      formula in C++): the rolling spring with the shear spring's coupling, w^2 = k_r sum(1/I_c) +
+      k_s sum(1/m + r^2/I_c) (the trace of M^-1 K of the contact's tangential oscillator, an upper
+      bound of its largest eigenvalue), damping rate C_r sum(1/I_c), eta = rate/(2w), limit
+      (2/w)(sqrt(1+eta^2)-eta). Measured single contacts become unstable within 0-3 % above it
+      (records/stability_line.json, docs/models.md); 'rolling' misses the coupling, which matters
+      when k_r is not much larger than k_s r^2 (small mu_r);
     - 'normal': min of 2/w_n, w_n = sqrt(k_n/m_eff);
     - 'pwave': YADE's utils.PWaveTimeStep();
-    - 'stable': the smallest of 'rolling', 'normal' and 'pwave'.
+    - 'stable': the smallest of 'rolling', 'rolling_coupled', 'normal' and 'pwave'.
     """
     import yade
     from yade import utils
     O = O or yade.Omega()
     inf = float('inf')
-    dt_roll, dt_roll_cp, dt_norm = inf, inf, inf
+    dt_roll, dt_roll_cp, dt_norm, dt_coupled = inf, inf, inf, inf
     for I in O.interactions:
         if not I.isReal:
             continue
@@ -121,6 +128,7 @@ def stable_dt(O=None):
                 eta_c = getattr(ph, 'dampingCoefficient', 0.0) / (2 * math.sqrt(Ic * kr))
                 dt_roll = min(dt_roll, rolling_stable_dt(kr, Ic, eta_c))
             dt_roll_cp = min(dt_roll_cp, rolling_stable_dt(kr, Ir, getattr(ph, 'rollingDamping', 0.0)))
+            dt_coupled = min(dt_coupled, coupled_stable_dt(O, I))
         if dyn and ph.kn > 0:
             masses = [b.state.mass for b in dyn]
             meff = masses[0] if len(masses) == 1 else masses[0] * masses[1] / (masses[0] + masses[1])
@@ -129,7 +137,34 @@ def stable_dt(O=None):
         pw = utils.PWaveTimeStep()
     except Exception:
         pw = inf
-    return dict(rolling=dt_roll, rolling_contact_point=dt_roll_cp, normal=dt_norm, pwave=pw, stable=min(dt_roll, dt_norm, pw))
+    return dict(rolling=dt_roll, rolling_contact_point=dt_roll_cp, rolling_coupled=dt_coupled, normal=dt_norm, pwave=pw,
+                stable=min(dt_roll, dt_coupled, dt_norm, pw))
+
+
+def coupled_stable_dt(O, I):
+    """Stable step of one type C contact with the shear spring's coupling [s] (see stable_dt)."""
+    ph = I.phys
+    kr = getattr(ph, 'kr', 0.0)
+    if not kr > 0 or not hasattr(ph, 'dampingCoefficient'):
+        return float('inf')
+    inv_i = inv_m = arms = 0.0
+    for b in (O.bodies[I.id1], O.bodies[I.id2]):
+        body = O.bodies[b.clumpId] if b.isClumpMember else b
+        if not body.dynamic:
+            continue
+        ic = max(body.state.inertia)
+        if b.isClumpMember:
+            ic += body.state.mass * (b.state.pos - body.state.pos).squaredNorm()
+        r = b.shape.radius if isinstance(b.shape, W.Sphere) else 0.0
+        inv_i += 1.0 / ic
+        inv_m += 1.0 / body.state.mass
+        arms += r * r / ic
+    w2 = kr * inv_i + ph.ks * (inv_m + arms)
+    if not w2 > 0:
+        return float('inf')
+    w = math.sqrt(w2)
+    eta = ph.dampingCoefficient * inv_i / (2 * w)
+    return 2.0 / w * (math.sqrt(1 + eta * eta) - eta)
 
 
 def rolling_stable_dt(kr, Ir, eta):

@@ -195,8 +195,8 @@ class DerivedQuantitiesChecked(unittest.TestCase):
     named, before any NaN reaches the bodies."""
 
     def test_overflowing_inputs_are_named(self):
-        # mu_r^2 overflows in k_r; E r overflows in k_n's harmonic mean; the twisting factor times k_s R_r^2
-        for kw, ip2kw, law, words in ((dict(rollingFriction=1e300), {}, 'Epsd', ['k_r', 'inf', 'rollingFriction=1']),
+        # c k_n mu_r^2 R_r^2 overflows in k_r; E r overflows in k_n's harmonic mean; the twisting factor times k_s R_r^2
+        for kw, ip2kw, law, words in ((dict(rollingFriction=1e3), dict(stiffnessRule='factor', stiffnessFactor=1e308), 'Epsd', ['k_r', 'inf', 'rollingFriction=1000']),
                                       (dict(young=1e307), {}, 'ConstantTorque', ['k_n', 'young=1']),
                                       ({}, dict(twisting=True, twistStiffnessFactor=1e308), 'ViscousRolling', ['k_tw', 'twistStiffnessFactor'])):
             mat = W.RollingMat(**dict(dict(young=1e7, poisson=0.3, frictionAngle=0.5, density=2000), **kw))

@@ -73,7 +73,7 @@ def max_late_spin(eta, frac, w0=1e-5):
     O.dt = 1e-9
     O.step()
     dts = stable_dt(O)
-    assert dts['stable'] == dts['rolling'], dts
+    assert dts['stable'] in (dts['rolling'], dts['rolling_coupled']), dts
     O.dt = frac * dts['rolling']
     O.bodies[b].state.angVel = (0, w0, 0)
     O.run(2000, True)
@@ -275,3 +275,30 @@ class HeapSettling(unittest.TestCase):
 
 if __name__ == '__main__':
     unittest.main()
+
+
+class MeasuredStabilityLine(unittest.TestCase):
+    """The time-step check's line (stable_dt()['rolling_coupled'], the same formula as
+    RollingTimeStepCheck): single contacts stay stable just below it and go unstable within 2.2x above
+    it (the full measurement, records/stability_line.json: 1.00-1.05x for walls and 1:10 pairs, up to
+    2.15x for the equal pair, whose rolling and shear modes do not couple, so that the trace bound adds
+    them), where the rolling estimate alone is up to 1.8x too large (unstable at 0.55x of it) when k_r is
+    not much above k_s r^2."""
+
+    def test_line_brackets_the_instability(self):
+        from yade_rolling import stability
+        for mu_r in (10.0, 0.3):
+            p = Params(young=4e7, mu_r=mu_r, stiffness_rule='aigner3D')
+            for geometry in ('wall', 'pair 1:1', 'pair 1:10'):
+                for eta in (0.0, 1.0):
+                    _, (rolling, coupled) = stability.trial(geometry, p, eta, True, 1.0)
+                    q = coupled / rolling
+                    below, _ = stability.trial(geometry, p, eta, True, 0.97 * q)
+                    above, _ = stability.trial(geometry, p, eta, True, 2.2 * q)
+                    print('line: mu_r=%g %s eta=%.1f: coupled/rolling %.3f, stable at 0.97x %s, unstable at 2.2x %s'
+                          % (mu_r, geometry, eta, q, not below, above))
+                    self.assertFalse(below, (mu_r, geometry, eta))
+                    self.assertTrue(above, (mu_r, geometry, eta))
+        # the rolling estimate alone is not a safe line: a wall contact at mu_r = 0.3 with the shear spring
+        p = Params(young=4e7, mu_r=0.3, stiffness_rule='aigner3D')
+        self.assertTrue(stability.trial('wall', p, 0.0, True, 0.9)[0])
