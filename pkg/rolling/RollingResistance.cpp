@@ -14,13 +14,17 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace yade {
 
 YADE_PLUGIN((RollingInputError)(RollingTimeStepCheck)(RollingMat)(OptionalContactState)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
         Ip2_RollingMat_RollingMat_ConstantTorquePhys)(Ip2_RollingMat_RollingMat_ViscousRollingPhys)(Ip2_RollingMat_RollingMat_EpsdPhys)(
         Ip2_RollingMat_RollingMat_ParticleTorquePhys)(Law2_ScGeom_RollingPhys_Rolling)(Law2_ScGeom_ConstantTorquePhys_ConstantTorque)(
-        Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque)(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare)(Law2_ScGeom_EpsdPhys_EpsdBare));
+        Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque)(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare)(Law2_ScGeom_EpsdPhys_EpsdBare)(ConstantTorqueMindlinPhys)(ViscousRollingMindlinPhys)(
+        EpsdMindlinPhys)(ParticleTorqueMindlinPhys)(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys)(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys)(
+        Ip2_RollingMat_RollingMat_EpsdMindlinPhys)(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys)(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin)(
+        Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin)(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin)(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin));
 
 namespace kr = rolling::kernel;
 
@@ -385,11 +389,10 @@ void Ip2_RollingMat_RollingMat_RollingPhys::putAside(Interaction& I, const std::
 	RollingInputError::schedule(scene, message);
 }
 
-template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
+std::string Ip2_RollingMat_RollingMat_RollingPhys::checkGeometry(const Interaction& I) const
 {
-	const Body& b1      = *Body::byId(I.getId1(), scene);
-	const Body& b2      = *Body::byId(I.getId2(), scene);
-	auto        contact = [&I] { return "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()); };
+	const Body& b1 = *Body::byId(I.getId1(), scene);
+	const Body& b2 = *Body::byId(I.getId2(), scene);
 	// exact classes: grid and PFacet geometries derive from ScGeom (and GridNode from Sphere) but are
 	// not sphere contacts
 	bool accepted = false;
@@ -398,26 +401,22 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 		for (const auto& a : acceptedGeometries())
 			accepted = accepted || (g == a.geom && ((s1 == a.shape1 && s2 == a.shape2) || (s1 == a.shape2 && s2 == a.shape1)));
 	}
-	if (!accepted) {
-		const std::string g = I.geom ? I.geom->getClassName() : std::string("no geometry"), sh1 = b1.shape->getClassName(), sh2 = b2.shape->getClassName();
-		std::string       names;
-		for (const auto& n : acceptedGeometryFunctors())
-			names += (names.empty() ? "" : ", ") + n;
-		return "the rolling laws accept sphere contacts made by " + names + "; " + contact() + " is " + sh1 + "-" + sh2 + " with " + g + ".";
-	}
-	const ScGeom* geom = static_cast<const ScGeom*>(I.geom.get());
-	// Normal/shear stiffness and friction exactly as Ip2_FrictMat_FrictMat_FrictPhys, so that the
-	// comparison against Law2_ScGeom_FrictPhys_CundallStrack differs only by the rolling torque.
-	const Real Ra = geom->refR1 > 0 ? geom->refR1 : geom->refR2;
-	const Real Rb = geom->refR2 > 0 ? geom->refR2 : geom->refR1;
-	const Real kna = m1.young * Ra, knb = m2.young * Rb;
-	const Real ksa = kna * m1.poisson, ksb = knb * m2.poisson;
-	phys.kn                     = 2 * kna * knb / (kna + knb);
-	phys.ks                     = (ksa + ksb) > 0 ? 2 * ksa * ksb / (ksa + ksb) : 0;
-	phys.tangensOfFrictionAngle = math::tan(math::min(m1.frictionAngle, m2.frictionAngle));
+	if (accepted) return std::string();
+	const std::string g = I.geom ? I.geom->getClassName() : std::string("no geometry"), sh1 = b1.shape->getClassName(), sh2 = b2.shape->getClassName();
+	std::string       names;
+	for (const auto& n : acceptedGeometryFunctors())
+		names += (names.empty() ? "" : ", ") + n;
+	return "the rolling laws accept sphere contacts made by " + names + "; contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2())
+	        + " is " + sh1 + "-" + sh2 + " with " + g + ".";
+}
 
-	phys.radius1 = sphereRadius(b1);
-	phys.radius2 = sphereRadius(b2);
+template <class PhysT> void Ip2_RollingMat_RollingMat_RollingPhys::fillRolling(PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
+{
+	const Body&   b1   = *Body::byId(I.getId1(), scene);
+	const Body&   b2   = *Body::byId(I.getId2(), scene);
+	const ScGeom* geom = static_cast<const ScGeom*>(I.geom.get());
+	phys.radius1       = sphereRadius(b1);
+	phys.radius2       = sphereRadius(b2);
 	phys.rollingRadius = (phys.radius1 > 0 && phys.radius2 > 0) ? kr::rollingRadius(phys.radius1, phys.radius2) : math::max(phys.radius1, phys.radius2);
 
 	// The rigid body a particle moves with: its clump for a clump member (whose own mass and inertia
@@ -435,8 +434,29 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 	};
 	phys.rollingInertia = inSeries(contactInertia(b1, phys.radius1, 1), contactInertia(b2, phys.radius2, -1));
 	if (std::isinf(static_cast<double>(phys.rollingInertia))) phys.rollingInertia = 0; // two fixed bodies: nothing rolls
-
 	phys.rollingFriction = math::min(m1.rollingFriction, m2.rollingFriction);
+}
+
+template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCommon(PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const
+{
+	const Body& b1      = *Body::byId(I.getId1(), scene);
+	const Body& b2      = *Body::byId(I.getId2(), scene);
+	auto        contact = [&I] { return "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()); };
+	const std::string wrong = checkGeometry(I);
+	if (!wrong.empty()) return wrong;
+	const ScGeom* geom = static_cast<const ScGeom*>(I.geom.get());
+	// Normal/shear stiffness and friction exactly as Ip2_FrictMat_FrictMat_FrictPhys, so that the
+	// comparison against Law2_ScGeom_FrictPhys_CundallStrack differs only by the rolling torque.
+	const Real Ra = geom->refR1 > 0 ? geom->refR1 : geom->refR2;
+	const Real Rb = geom->refR2 > 0 ? geom->refR2 : geom->refR1;
+	const Real kna = m1.young * Ra, knb = m2.young * Rb;
+	const Real ksa = kna * m1.poisson, ksb = knb * m2.poisson;
+	phys.kn                     = 2 * kna * knb / (kna + knb);
+	phys.ks                     = (ksa + ksb) > 0 ? 2 * ksa * ksb / (ksa + ksb) : 0;
+	phys.tangensOfFrictionAngle = math::tan(math::min(m1.frictionAngle, m2.frictionAngle));
+
+	fillRolling(phys, m1, m2, I);
+	auto rigid = [this](const Body& b) -> const Body& { return b.isClumpMember() ? *Body::byId(b.clumpId, scene) : b; };
 	const Real betaN     = math::min(m1.normalDamping, m2.normalDamping);
 	if (betaN > 0) {
 		// its approach speed would miss the cell's shift velocity across a periodic boundary
@@ -479,26 +499,72 @@ template <class PhysT> shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::
 }
 
 template <class PhysT>
+shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makeMindlinPhys(
+        const RollingMat& m1, const RollingMat& m2, Interaction& I, const shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>& hertz) const
+{
+	std::string error = checkGeometry(I);
+	const auto  contact = "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2());
+	if (error.empty() && !hertz) error = getClassName() + ".hertz is None: give it an Ip2_FrictMat_FrictMat_MindlinPhys.";
+	if (error.empty() && (hertz->krot != 0 || hertz->ktwist != 0 || hertz->eta != 0))
+		error = getClassName() + ".hertz has krot, ktwist or eta set: Hertz-Mindlin's own rolling moment would be added to this class's; set them to 0.";
+	if (error.empty() && twisting) error = getClassName() + ": twisting is not available on the Hertz-Mindlin family yet (use the linear one, or twisting=False).";
+	if (error.empty() && (m1.normalDamping > 0 || m2.normalDamping > 0))
+		error = "RollingMat.normalDamping is the linear family's dashpot; on Hertz-Mindlin (" + contact
+		        + ") set the damping on the Ip2's hertz (betan, en) and normalDamping = 0.";
+	if (!error.empty()) {
+		putAside(I, error);
+		return nullptr;
+	}
+	// YADE's own Ip2 makes the MindlinPhys (it reads the materials and the geometry), copied into ours;
+	// its go() wants shared pointers: non-owning ones to objects that outlive the call
+	const shared_ptr<Material>    a(shared_ptr<Material>(), const_cast<RollingMat*>(&m1));
+	const shared_ptr<Material>    b(shared_ptr<Material>(), const_cast<RollingMat*>(&m2));
+	const shared_ptr<Interaction> in(shared_ptr<Interaction>(), &I);
+	hertz->scene = scene;
+	hertz->go(a, b, in);
+	auto phys = shared_ptr<PhysT>(new PhysT);
+	static_cast<MindlinPhys&>(*phys) = static_cast<const MindlinPhys&>(*I.phys);
+	I.phys.reset();
+	fillRolling(*phys, m1, m2, I);
+	error = checkLawFor(phys, I);
+	if (error.empty()) return phys;
+	putAside(I, error);
+	return nullptr;
+}
+
+template <class PhysT> std::vector<Ip2_RollingMat_RollingMat_RollingPhys::Derived> Ip2_RollingMat_RollingMat_RollingPhys::commonDerived(const PhysT& p) const
+{
+	// (the first must be > 0, and the fourth: the normal stiffness and R_r)
+	if constexpr (std::is_base_of_v<MindlinPhys, PhysT>)
+		return { { "k_no (Hertz: f_n = k_no u_n^1.5)", p.kno, "N/m^1.5", "young, poisson, the radii" },
+			 { "k_so (Mindlin)", p.kso, "N/m^0.5", "young, poisson, the radii" },
+			 { "tan(frictionAngle)", p.tangensOfFrictionAngle, "-", "frictionAngle" },
+			 { "R_r", p.rollingRadius, "m", "the radii" },
+			 { "mu_r R_r (cap per newton of f_n)", p.rollingFriction * p.rollingRadius, "m", "rollingFriction, the radii" },
+			 { "I_r", p.rollingInertia, "kg m^2", "the masses, inertias and radii" } };
+	else
+		return { { "k_n", p.kn, "N/m", "young, the radii" },
+			 { "k_s", p.ks, "N/m", "young, poisson, the radii" },
+			 { "tan(frictionAngle)", p.tangensOfFrictionAngle, "-", "frictionAngle" },
+			 { "R_r", p.rollingRadius, "m", "the radii" },
+			 { "mu_r R_r (cap per newton of f_n)", p.rollingFriction * p.rollingRadius, "m", "rollingFriction, the radii" },
+			 { "I_r", p.rollingInertia, "kg m^2", "the masses, inertias and radii" },
+			 { "c_n", p.normalDampingCoefficient, "N s/m", "normalDamping, k_n, the masses" },
+			 { "k_tw", p.ktw, "N m/rad", "twistStiffnessFactor, k_s, R_r" } };
+}
+
+template <class PhysT>
 std::string Ip2_RollingMat_RollingMat_RollingPhys::checkDerived(
         const PhysT& p, const RollingMat& m1, const RollingMat& m2, const Interaction& I, std::initializer_list<Derived> own) const
 {
-	const Derived common[] = {
-		{ "k_n", p.kn, "N/m", "young, the radii" },
-		{ "k_s", p.ks, "N/m", "young, poisson, the radii" },
-		{ "tan(frictionAngle)", p.tangensOfFrictionAngle, "-", "frictionAngle" },
-		{ "R_r", p.rollingRadius, "m", "the radii" },
-		{ "mu_r R_r (cap per newton of f_n)", p.rollingFriction * p.rollingRadius, "m", "rollingFriction, the radii" },
-		{ "I_r", p.rollingInertia, "kg m^2", "the masses, inertias and radii" },
-		{ "c_n", p.normalDampingCoefficient, "N s/m", "normalDamping, k_n, the masses" },
-		{ "k_tw", p.ktw, "N m/rad", "twistStiffnessFactor, k_s, R_r" },
-	};
-	auto bad = [](const Derived& d, bool positive) {
-		const double v = static_cast<double>(d.value);
-		return !std::isfinite(v) || v < 0 || (positive && !(v > 0));
+	const std::vector<Derived> common = commonDerived(p);
+	auto                       bad    = [](const Derived& d, bool positive) {
+                const double v = static_cast<double>(d.value);
+                return !std::isfinite(v) || v < 0 || (positive && !(v > 0));
 	};
 	const Derived* failed = nullptr;
-	for (size_t i = 0; i < sizeof(common) / sizeof(common[0]); ++i)
-		if (!failed && bad(common[i], /*k_n and R_r must be > 0*/ i == 0 || i == 3)) failed = &common[i];
+	for (size_t i = 0; i < common.size(); ++i)
+		if (!failed && bad(common[i], /*the normal stiffness and R_r must be > 0*/ i == 0 || i == 3)) failed = &common[i];
 	for (const auto& d : own)
 		if (!failed && bad(d, false)) failed = &d;
 	if (!failed) return std::string();
@@ -599,6 +665,45 @@ void Ip2_RollingMat_RollingMat_ParticleTorquePhys::createPhys(const RollingMat& 
 	if (auto phys = makePhys<ParticleTorquePhys>(m1, m2, I)) install(I, phys, m1, m2, {});
 }
 
+// Hertz-Mindlin family: the same class-specific lines on the phys YADE's own Ip2 made
+void Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
+{
+	if (auto phys = makeMindlinPhys<ConstantTorqueMindlinPhys>(m1, m2, I, hertz)) install(I, phys, m1, m2, {});
+}
+
+void Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
+{
+	auto phys = makeMindlinPhys<ViscousRollingMindlinPhys>(m1, m2, I, hertz);
+	if (!phys) return;
+	phys->viscousRollingFriction = math::min(m1.viscousRollingFriction, m2.viscousRollingFriction);
+	install(I, phys, m1, m2, { { "mu_rv R_r", phys->viscousRollingFriction * phys->rollingRadius, "s", "viscousRollingFriction, the radii" } });
+}
+
+void Ip2_RollingMat_RollingMat_EpsdMindlinPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
+{
+	auto phys = makeMindlinPhys<EpsdMindlinPhys>(m1, m2, I, hertz);
+	if (!phys) return;
+	// k_r = krPerKn k_n + krPerKs k_s at every step with the tangent stiffnesses of that step (the rule
+	// is linear in them); 'given': constant
+	if (rule == kr::StiffnessRule::Given) phys->kr = rollingStiffness;
+	else {
+		phys->krPerKn = kr::rollingStiffness<Real>(rule, 1, 0, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
+		phys->krPerKs = kr::rollingStiffness<Real>(rule, 0, 1, phys->rollingFriction, phys->rollingRadius, stiffnessFactor, rollingStiffness);
+	}
+	phys->rollingDamping     = math::min(m1.rollingDamping, m2.rollingDamping);
+	phys->plasticDamping     = math::min(m1.plasticDamping, m2.plasticDamping);
+	phys->dampingCoefficient = kr::rollingDampingCoefficient<Real>(phys->rollingDamping, phys->rollingInertia, phys->kr);
+	install(I, phys, m1, m2,
+	        { { "k_r/k_n", phys->krPerKn, "m^2/rad", "rollingFriction, stiffnessRule, R_r" },
+	          { "k_r/k_s", phys->krPerKs, "m^2/rad", "stiffnessRule, R_r" },
+	          { "k_r", phys->kr, "N m/rad", "rollingStiffness" } });
+}
+
+void Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
+{
+	if (auto phys = makeMindlinPhys<ParticleTorqueMindlinPhys>(m1, m2, I, hertz)) install(I, phys, m1, m2, {});
+}
+
 // ------------------------------------------------------------------------------------------------
 void Law2_ScGeom_RollingPhys_Rolling::postLoad(Law2_ScGeom_RollingPhys_Rolling&)
 {
@@ -673,7 +778,7 @@ ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::splitRelativeRotatio
 	c.rel = kr::splitRelativeRotation<Real>(c.s1->angVel - c.s2->angVel, geom.normal);
 }
 
-ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1)
+template <class PhysT> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::addTorquePair(PhysT& phys, Contact& c, const Vector3r& torqueOn1)
 {
 	phys.rollingTorque = torqueOn1;
 	c.moment1          = torqueOn1; // moment2 = -moment1 is implied (finish<Options, /*Pair*/ true>)
@@ -731,8 +836,8 @@ template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE bool Law2_
 	return true;
 }
 
-__attribute__((noinline, cold)) bool Law2_ScGeom_RollingPhys_Rolling::nonFinite(
-        const Interaction* I, const RollingPhys& phys, const ScGeom& geom, Real normalForce) const
+template <class PhysT>
+__attribute__((noinline, cold)) bool Law2_ScGeom_RollingPhys_Rolling::nonFinite(const Interaction* I, const PhysT& phys, const ScGeom& geom, Real normalForce) const
 {
 	auto num = [](Real v) {
 		std::ostringstream o;
@@ -777,17 +882,18 @@ template <class PhysT> void Law2_ScGeom_RollingPhys_Rolling::addPairRollingWork(
 	addRollingDissipation(alsoDissipated + lastStepWork(lastTorque, optionalState(phys).omegaPrev, omegaNow));
 }
 
+template <class PhysT>
 void Law2_ScGeom_RollingPhys_Rolling::releaseOnOpening(
-        RollingPhys& phys, const ScGeom& geom, const Interaction* I, const shared_ptr<OptionalContactState>& optional, Real rollingSpringEnergy, const Vector3r& lastDissipativeTorque)
+        PhysT& phys, const ScGeom& geom, const Interaction* I, Real rollingSpringEnergy, const Vector3r& lastDissipativeTorque, const Vector3r* torque2)
 {
-	Real work = rollingSpringEnergy;
+	Real        work     = rollingSpringEnergy;
+	const auto& optional = phys.optional;
 	if (optional) {
 		// last step's dissipative torque acted up to now: counted as at any other step
 		const auto& bodies = scene->bodies->body;
 		const auto& w1     = bodies[I->getId1()]->state->angVel;
 		const auto& w2     = bodies[I->getId2()]->state->angVel;
-		if (auto* d = dynamic_cast<ParticleTorquePhys*>(&phys))
-			work += lastStepWork(lastDissipativeTorque, optional->omegaPrev, w1) + lastStepWork(d->torque2, optional->omega2Prev, w2);
+		if (torque2) work += lastStepWork(lastDissipativeTorque, optional->omegaPrev, w1) + lastStepWork(*torque2, optional->omega2Prev, w2);
 		else
 			work += lastStepWork(lastDissipativeTorque, optional->omegaPrev, kr::tangentialPart<Real>(w1 - w2, geom.normal));
 		if (phys.ktw > 0) {
@@ -798,14 +904,79 @@ void Law2_ScGeom_RollingPhys_Rolling::releaseOnOpening(
 	addRollingDissipation(work);
 }
 
+// The contact-family slot ---------------------------------------------------------------------------
+// contact(): the normal and shear part, filling c (fn, s1, s2); false when the contact is gone.
+// finish(): the rolling torque (c.moment1, and c.moment2 when not Pair) and the family's forces
+// applied; false (nothing applied) for a non-finite result. rollingStiffness(): type C's k_r now.
+
+// Linear (Law2_ScGeom_FrictPhys_CundallStrack's arithmetic, fused with the rolling torque: one
+// addForce and one addTorque per particle)
+struct LinearFamily {
+	template <bool Options, class Law, class PhysT>
+	static ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>&, shared_ptr<IPhys>&, ScGeom& geom, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
+	{
+		return law.template linearContact<Options>(geom, phys, I, c);
+	}
+	template <bool Options, bool Pair, class Law, class PhysT>
+	static ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
+	{
+		return law.template finish<Options, Pair>(I, phys, geom, c);
+	}
+	template <class PhysT> static ROLLING_ALWAYS_INLINE Real rollingStiffness(PhysT& phys) { return phys.kr; }
+};
+
+// Hertz-Mindlin: YADE's own law computes and applies the normal and shear forces; the rolling torque
+// is added with one addTorque per particle
+struct MindlinFamily {
+	Law2_ScGeom_MindlinPhys_Mindlin* hertz;
+	template <bool Options, class Law, class PhysT>
+	ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, ScGeom&, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
+	{
+		if (!hertz) {
+			RollingInputError::schedule(law.scene, law.getClassName() + ".hertz is None: give it a Law2_ScGeom_MindlinPhys_Mindlin.");
+			return false;
+		}
+		hertz->scene = law.scene;
+		if (!hertz->go(ig, ip, I)) return false;
+		const auto& bodies = law.scene->bodies->body;
+		c.s1               = bodies[I->getId1()]->state.get();
+		c.s2               = bodies[I->getId2()]->state.get();
+		c.fn               = phys.normalForce.norm(); // the Hertz force (elastic; with DMT adhesion when on)
+		return true;
+	}
+	template <bool Options, bool Pair, class Law, class PhysT>
+	static ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
+	{
+		// the same one test per contact as the linear family's (there on torque1, here on the rolling torques)
+		Real sum = c.moment1[0] + c.moment1[1] + c.moment1[2];
+		if (!Pair) sum += c.moment2[0] + c.moment2[1] + c.moment2[2];
+		if (__builtin_expect(!(absurdMagnitude * absurdMagnitude >= sum * sum), 0)) return law.nonFinite(I, phys, geom, c.fn);
+		const Vector3r torque2 = Pair ? Vector3r(-c.moment1) : c.moment2;
+		law.scene->forces.addTorque(I->getId1(), c.moment1);
+		law.scene->forces.addTorque(I->getId2(), torque2);
+		return true;
+	}
+	// the rule's k_r with this step's tangent stiffnesses (Law2_ScGeom_MindlinPhys_Mindlin stores
+	// them in kn and ks), and the dashpot with it; 'given' keeps its constant k_r
+	template <class PhysT> static ROLLING_ALWAYS_INLINE Real rollingStiffness(PhysT& phys)
+	{
+		if (phys.krPerKn != 0 || phys.krPerKs != 0) {
+			phys.kr                 = phys.krPerKn * phys.kn + phys.krPerKs * phys.ks;
+			phys.dampingCoefficient = kr::rollingDampingCoefficient<Real>(phys.rollingDamping, phys.rollingInertia, phys.kr);
+		}
+		return phys.kr;
+	}
+};
+
 // Type A ------------------------------------------------------------------------------------------
-template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Family, class PhysT, bool Options>
+ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(const Family& family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
-	auto&   phys = static_cast<ConstantTorquePhys&>(*ip);
+	auto&   phys = static_cast<PhysT&>(*ip);
 	Contact c;
-	if (!linearContact<Options>(geom, phys, I, c)) {
-		if (Options && scene->trackEnergy) releaseOnOpening(phys, geom, I, phys.optional, 0, phys.rollingTorque);
+	if (!family.template contact<Options>(*this, ig, ip, geom, phys, I, c)) {
+		if (Options && scene->trackEnergy) releaseOnOpening(phys, geom, I, 0, phys.rollingTorque);
 		return false;
 	}
 	splitRelativeRotation(geom, c);
@@ -813,17 +984,26 @@ template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_
 	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
 	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
-	return finish<Options, true>(I, phys, geom, c);
+	return Family::template finish<Options, true>(*this, I, phys, geom, c);
 }
 
 bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	return (limitToStep || optionsOn(static_cast<const RollingPhys&>(*ip))) ? goImpl<true>(ig, ip, I) : goImpl<false>(ig, ip, I);
+	using P = ConstantTorquePhys;
+	return (limitToStep || optionsOn(static_cast<const RollingPhys&>(*ip))) ? goImpl<LinearFamily, P, true>(LinearFamily {}, ig, ip, I)
+	                                                                         : goImpl<LinearFamily, P, false>(LinearFamily {}, ig, ip, I);
 }
 
 bool Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	return goImpl<false>(ig, ip, I);
+	return goImpl<LinearFamily, ConstantTorquePhys, false>(LinearFamily {}, ig, ip, I);
+}
+
+bool Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	using P = ConstantTorqueMindlinPhys;
+	const MindlinFamily family { hertz.get() };
+	return (limitToStep || scene->trackEnergy) ? goImpl<MindlinFamily, P, true>(family, ig, ip, I) : goImpl<MindlinFamily, P, false>(family, ig, ip, I);
 }
 
 // Type B ------------------------------------------------------------------------------------------
@@ -835,13 +1015,14 @@ void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_Viscous
 	speedDef = parsed;
 }
 
-template <bool Options, bool Objective> ROLLING_PER_CONTACT bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Family, class PhysT, bool Options, bool Objective>
+ROLLING_PER_CONTACT bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(const Family& family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
-	auto&   phys = static_cast<ViscousRollingPhys&>(*ip);
+	auto&   phys = static_cast<PhysT&>(*ip);
 	Contact c;
-	if (!linearContact<Options>(geom, phys, I, c)) {
-		if (Options && scene->trackEnergy) releaseOnOpening(phys, geom, I, phys.optional, 0, phys.rollingTorque);
+	if (!family.template contact<Options>(*this, ig, ip, geom, phys, I, c)) {
+		if (Options && scene->trackEnergy) releaseOnOpening(phys, geom, I, 0, phys.rollingTorque);
 		return false;
 	}
 	splitRelativeRotation(geom, c);
@@ -855,26 +1036,40 @@ template <bool Options, bool Objective> ROLLING_PER_CONTACT bool Law2_ScGeom_Vis
 	}
 	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
-	return finish<Options, true>(I, phys, geom, c);
+	return Family::template finish<Options, true>(*this, I, phys, geom, c);
 }
 
 bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
+	using P              = ViscousRollingPhys;
+	const LinearFamily f = {};
 	const bool objective = speedDef == kr::RollingSpeed::Objective;
-	if (optionsOn(static_cast<const RollingPhys&>(*ip))) return objective ? goImpl<true, true>(ig, ip, I) : goImpl<true, false>(ig, ip, I);
-	return objective ? goImpl<false, true>(ig, ip, I) : goImpl<false, false>(ig, ip, I);
+	if (optionsOn(static_cast<const RollingPhys&>(*ip)))
+		return objective ? goImpl<LinearFamily, P, true, true>(f, ig, ip, I) : goImpl<LinearFamily, P, true, false>(f, ig, ip, I);
+	return objective ? goImpl<LinearFamily, P, false, true>(f, ig, ip, I) : goImpl<LinearFamily, P, false, false>(f, ig, ip, I);
+}
+
+bool Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	using P               = ViscousRollingMindlinPhys;
+	const MindlinFamily f = { hertz.get() };
+	const bool objective  = speedDef == kr::RollingSpeed::Objective;
+	if (scene->trackEnergy)
+		return objective ? goImpl<MindlinFamily, P, true, true>(f, ig, ip, I) : goImpl<MindlinFamily, P, true, false>(f, ig, ip, I);
+	return objective ? goImpl<MindlinFamily, P, false, true>(f, ig, ip, I) : goImpl<MindlinFamily, P, false, false>(f, ig, ip, I);
 }
 
 // Type C ------------------------------------------------------------------------------------------
-template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Family, class PhysT, bool Options, bool Dashpot>
+ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(const Family& family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
-	auto&   phys = static_cast<EpsdPhys&>(*ip);
+	auto&   phys = static_cast<PhysT&>(*ip);
 	Contact c;
-	if (!linearContact<Options>(geom, phys, I, c)) {
+	if (!family.template contact<Options>(*this, ig, ip, geom, phys, I, c)) {
 		// the spring's energy is released, and the dashpot's last torque did its work
 		if (Options && scene->trackEnergy)
-			releaseOnOpening(phys, geom, I, phys.optional, kr::springEnergy<Real>(phys.springTorque, phys.kr), phys.rollingTorque - phys.springTorque);
+			releaseOnOpening(phys, geom, I, kr::springEnergy<Real>(phys.springTorque, phys.kr), phys.rollingTorque - phys.springTorque);
 		return false;
 	}
 	splitRelativeRotation(geom, c);
@@ -887,7 +1082,8 @@ template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdP
 	const Real magnitude2 = phys.springTorque.squaredNorm();
 	geom.rotate(phys.springTorque);
 	kr::backToTangentPlane<Real>(phys.springTorque, geom.normal, magnitude2);
-	const auto step = kr::epsdUpdate<Real, Dashpot>(phys.springTorque, c.rel.omegaRolling, phys.kr, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
+	const Real kr_  = Family::rollingStiffness(phys);
+	const auto step = kr::epsdUpdate<Real, Dashpot>(phys.springTorque, c.rel.omegaRolling, kr_, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
 	if (energy) {
 		addPairRollingWork(phys, lastDamping, c.rel.omegaRolling, step.plasticWork);
@@ -896,26 +1092,40 @@ template <bool Options, bool Dashpot> ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdP
 	if (Dashpot) addTorquePair(phys, c, phys.springTorque - step.dashpot * c.rel.omegaRolling);
 	else
 		addTorquePair(phys, c, phys.springTorque);
-	return finish<Options, true>(I, phys, geom, c);
+	return Family::template finish<Options, true>(*this, I, phys, geom, c);
 }
 
 bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	const auto& phys = static_cast<const EpsdPhys&>(*ip);
-	if (optionsOn(phys)) return goImpl<true, true>(ig, ip, I); // the dashpot tested per contact inside
-	return notPlusZero(phys.dampingCoefficient) ? goImpl<false, true>(ig, ip, I) : goImpl<false, false>(ig, ip, I);
+	using P              = EpsdPhys;
+	const LinearFamily f = {};
+	const auto&        phys = static_cast<const P&>(*ip);
+	if (optionsOn(phys)) return goImpl<LinearFamily, P, true, true>(f, ig, ip, I); // the dashpot tested per contact inside
+	return notPlusZero(phys.dampingCoefficient) ? goImpl<LinearFamily, P, false, true>(f, ig, ip, I) : goImpl<LinearFamily, P, false, false>(f, ig, ip, I);
 }
 
-bool Law2_ScGeom_EpsdPhys_EpsdBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goImpl<false, false>(ig, ip, I); }
+bool Law2_ScGeom_EpsdPhys_EpsdBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return goImpl<LinearFamily, EpsdPhys, false, false>(LinearFamily {}, ig, ip, I);
+}
+
+bool Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	using P               = EpsdMindlinPhys;
+	const MindlinFamily f = { hertz.get() };
+	// (the dashpot coefficient changes with k_r at every step: tested inside)
+	return scene->trackEnergy ? goImpl<MindlinFamily, P, true, true>(f, ig, ip, I) : goImpl<MindlinFamily, P, false, true>(f, ig, ip, I);
+}
 
 // Type D ------------------------------------------------------------------------------------------
-template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goImpl(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Family, class PhysT, bool Options>
+ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goImpl(const Family& family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
-	auto&   phys = static_cast<ParticleTorquePhys&>(*ip);
+	auto&   phys = static_cast<PhysT&>(*ip);
 	Contact c;
-	if (!linearContact<Options>(geom, phys, I, c)) {
-		if (Options && scene->trackEnergy) releaseOnOpening(phys, geom, I, phys.optional, 0, phys.rollingTorque);
+	if (!family.template contact<Options>(*this, ig, ip, geom, phys, I, c)) {
+		if (Options && scene->trackEnergy) releaseOnOpening(phys, geom, I, 0, phys.rollingTorque, &phys.torque2);
 		return false;
 	}
 	// no relative rolling here: each sphere's own spin; the relative twist only if twisting is on
@@ -931,12 +1141,21 @@ template <bool Options> ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_
 	phys.torque2       = M.onParticle2;
 	c.moment1          = M.onParticle1;
 	c.moment2          = M.onParticle2;
-	return finish<Options, false>(I, phys, geom, c);
+	return Family::template finish<Options, false>(*this, I, phys, geom, c);
 }
 
 bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	return optionsOn(static_cast<const RollingPhys&>(*ip)) ? goImpl<true>(ig, ip, I) : goImpl<false>(ig, ip, I);
+	using P = ParticleTorquePhys;
+	return optionsOn(static_cast<const RollingPhys&>(*ip)) ? goImpl<LinearFamily, P, true>(LinearFamily {}, ig, ip, I)
+	                                                        : goImpl<LinearFamily, P, false>(LinearFamily {}, ig, ip, I);
+}
+
+bool Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	using P               = ParticleTorqueMindlinPhys;
+	const MindlinFamily f = { hertz.get() };
+	return scene->trackEnergy ? goImpl<MindlinFamily, P, true>(f, ig, ip, I) : goImpl<MindlinFamily, P, false>(f, ig, ip, I);
 }
 
 } // namespace yade

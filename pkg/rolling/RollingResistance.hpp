@@ -11,6 +11,7 @@
 #include <pkg/common/ElastMat.hpp>
 #include <pkg/dem/ElasticContactLaw.hpp>
 #include <pkg/dem/FrictPhys.hpp>
+#include <pkg/dem/HertzMindlin.hpp>
 #include <pkg/dem/ScGeom.hpp>
 
 #include "RollingKernels.hpp"
@@ -107,11 +108,24 @@ public:
 };
 REGISTER_SERIALIZABLE(ConstantTorquePhys);
 
+// Each class's own attributes, for its phys in every contact family (linear here, Hertz-Mindlin below).
+#define YADE_ROLLING_VISCOUS_ATTRS \
+		((Real,viscousRollingFriction,0,,"Mixed $\\mu_{rv}$ [s/m]."))
+#define YADE_ROLLING_EPSD_ATTRS \
+		((Vector3r,springTorque,Vector3r::Zero(),,"Stored elastic rolling torque $M^k$ acting on particle 1, kept in the tangent plane [N m].")) \
+		((Real,dampingCoefficient,0,,"Rolling dashpot coefficient $C_r=\\eta_r 2\\sqrt{I_rk_r}$ [N m s/rad].")) \
+		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation.")) \
+		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
+#define YADE_ROLLING_EPSD_COLD_ATTRS \
+		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
+#define YADE_ROLLING_PARTICLE_ATTRS \
+		((Vector3r,torque2,Vector3r::Zero(),(Attr::readonly),"Torque applied to particle 2 at the last step [N m]."))
+
 class ViscousRollingPhys : public RollingPhys {
 public:
 	virtual ~ViscousRollingPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ViscousRollingPhys,RollingPhys,"Interaction physics of the type B (viscous) rolling resistance, see :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`.",
-		((Real,viscousRollingFriction,0,,"Mixed $\\mu_{rv}$ [s/m]."))
+		YADE_ROLLING_VISCOUS_ATTRS
 		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
@@ -124,12 +138,9 @@ class EpsdPhys : public RollingPhys {
 public:
 	virtual ~EpsdPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(EpsdPhys,RollingPhys,"Interaction physics of the type C (elastic-plastic spring-dashpot, EPSD) rolling resistance, see :yref:`Law2_ScGeom_EpsdPhys_Epsd`. The spring torque is stored per contact and reset when the contact is created. The dashpot torque of the last step is :yref:`RollingPhys::rollingTorque` minus :yref:`springTorque<EpsdPhys.springTorque>`.",
-		((Vector3r,springTorque,Vector3r::Zero(),,"Stored elastic rolling torque $M^k$ acting on particle 1, kept in the tangent plane [N m]."))
-		((Real,dampingCoefficient,0,,"Rolling dashpot coefficient $C_r=\\eta_r 2\\sqrt{I_rk_r}$ [N m s/rad]."))
-		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation."))
-		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
+		YADE_ROLLING_EPSD_ATTRS
 		YADE_ROLLING_PHYS_COLD_ATTRS
-		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
+		YADE_ROLLING_EPSD_COLD_ATTRS
 		,
 		createIndex();
 	);
@@ -141,7 +152,7 @@ class ParticleTorquePhys : public RollingPhys {
 public:
 	virtual ~ParticleTorquePhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParticleTorquePhys,RollingPhys,"Interaction physics of the type D (contact-independent, particle-based) rolling resistance, see :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`. :yref:`RollingPhys::rollingTorque` holds the torque on particle 1; particle 2's own torque is in ``torque2``.",
-		((Vector3r,torque2,Vector3r::Zero(),(Attr::readonly),"Torque applied to particle 2 at the last step [N m]."))
+		YADE_ROLLING_PARTICLE_ATTRS
 		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
@@ -149,6 +160,28 @@ public:
 	REGISTER_CLASS_INDEX(ParticleTorquePhys,RollingPhys);
 };
 REGISTER_SERIALIZABLE(ParticleTorquePhys);
+
+// The Hertz-Mindlin family: MindlinPhys (normal and shear as Law2_ScGeom_MindlinPhys_Mindlin) plus
+// the same rolling attributes as the linear family's classes (kr, ktw: RotStiffFrictPhys, its base).
+#define YADE_ROLLING_MINDLIN_COMMON_ATTRS \
+		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m].")) \
+		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]; the cap is $\\mu_rR_rf_n$ with $f_n$ the Hertz normal force (:yref:`MindlinPhys` ``normalForce``, elastic).")) \
+		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
+#define YADE_ROLLING_MINDLIN_PHYS(Name, doc, own, cold) \
+	class Name : public MindlinPhys { \
+	public: \
+		virtual ~Name() = default; \
+		YADE_CLASS_BASE_DOC_ATTRS_CTOR(Name,MindlinPhys,doc, YADE_ROLLING_MINDLIN_COMMON_ATTRS own YADE_ROLLING_PHYS_COLD_ATTRS cold, createIndex();); \
+		REGISTER_CLASS_INDEX(Name,MindlinPhys); \
+	}; \
+	REGISTER_SERIALIZABLE(Name);
+
+YADE_ROLLING_MINDLIN_PHYS(ConstantTorqueMindlinPhys,"Type A (directional constant torque) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ConstantTorquePhys`; see :yref:`Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin`.",,)
+YADE_ROLLING_MINDLIN_PHYS(ViscousRollingMindlinPhys,"Type B (viscous) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ViscousRollingPhys`; see :yref:`Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin`.",YADE_ROLLING_VISCOUS_ATTRS,)
+YADE_ROLLING_MINDLIN_PHYS(EpsdMindlinPhys,"Type C (EPSD) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`EpsdPhys`. The rolling stiffness follows the contact's current stiffness: at every step $k_r$ = ``kr_per_kn`` $k_n$ + ``kr_per_ks`` $k_s$ with the tangent stiffnesses of that step (as LIGGGHTS's epsd models on Hertz), unless the rule is ``'given'``, and $C_r=\\eta_r2\\sqrt{I_rk_r}$ with it; see :yref:`Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin`.",YADE_ROLLING_EPSD_ATTRS
+		((Real,krPerKn,0,,"$k_r/k_n$ of the stiffness rule [m²/rad] ($c\\mu_r^2R_r^2$), 0 for the ``'shear'`` and ``'given'`` rules."))
+		((Real,krPerKs,0,,"$k_r/k_s$ of the stiffness rule [m²/rad] ($R_r^2$ for ``'shear'``), 0 otherwise.")),YADE_ROLLING_EPSD_COLD_ATTRS)
+YADE_ROLLING_MINDLIN_PHYS(ParticleTorqueMindlinPhys,"Type D (contact-independent, reconstructed) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ParticleTorquePhys`; see :yref:`Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin`.",YADE_ROLLING_PARTICLE_ATTRS,)
 
 // The optional state of a contact (the member optional of every phys class above), created at its
 // first use: by the Ip2 for a contact with twisting, by a law at its first step tracing energy (or
@@ -234,6 +267,13 @@ protected:
 	std::string checkLawFor(const shared_ptr<IPhys>& phys, Interaction& I) const;
 	// the common part of the phys; an error message if the contact cannot be used, else empty
 	template <class PhysT> std::string fillCommon(PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
+	// the parts every contact family shares: the geometry check, then radii, rolling inertia and mu_r
+	std::string checkGeometry(const Interaction& I) const;
+	template <class PhysT> void fillRolling(PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I) const;
+	// Hertz-Mindlin family: the MindlinPhys part made by `hertz` (YADE's own Ip2), the rolling part
+	// added; null after an input error (put aside)
+	template <class PhysT>
+	shared_ptr<PhysT> makeMindlinPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I, const shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>& hertz) const;
 	// a new phys of the class's type with the common part filled in; null after an input error
 	template <class PhysT> shared_ptr<PhysT> makePhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const;
 	// the phys of a new contact, once per contact (the base class refuses: it is not usable by itself)
@@ -250,6 +290,8 @@ protected:
 	// An error message if a derived quantity (the common ones, then `own`) is not finite or negative
 	// (k_n and R_r: not positive), else empty. Run once per new contact; nothing is checked per step.
 	template <class PhysT> std::string checkDerived(const PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I, std::initializer_list<Derived> own) const;
+	// the common quantities checked for each family (k_n, R_r: > 0)
+	template <class PhysT> std::vector<Derived> commonDerived(const PhysT& phys) const;
 	// I.phys = phys if checkDerived passes, else the contact is put aside
 	template <class PhysT> void install(Interaction& I, const shared_ptr<PhysT>& phys, const RollingMat& m1, const RollingMat& m2, std::initializer_list<Derived> own) const;
 
@@ -300,7 +342,9 @@ REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ViscousRollingPhys);
 
 class Ip2_RollingMat_RollingMat_EpsdPhys : public Ip2_RollingMat_RollingMat_RollingPhys {
 	const char* lawName() const override { return "Law2_ScGeom_EpsdPhys_Epsd"; }
-	// stiffnessRule and twoD, parsed once when they are set
+
+protected:
+	// stiffnessRule and twoD, parsed once when they are set (the Hertz-Mindlin Ip2 reads them too)
 	rolling::kernel::StiffnessRule rule = rolling::kernel::StiffnessRule::Aigner3D;
 	std::tuple<bool, std::string, Real, Real, std::string> accepted { false, "auto", 2.25, 0, "warn" };
 	auto checked() { return std::tie(twoD, stiffnessRule, stiffnessFactor, rollingStiffness, timeStepCheck); }
@@ -336,13 +380,40 @@ public:
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ParticleTorquePhys);
 
+// The Hertz-Mindlin family's Ip2s: each is its class's Ip2 (same rolling attributes and checks) with
+// the normal and shear part made by YADE's own Ip2_FrictMat_FrictMat_MindlinPhys, held in `hertz`
+// (its attributes: betan, betas, en, es, gamma...), so that the stiffnesses are exactly YADE's.
+#define YADE_ROLLING_HERTZ_IP2_ATTRS(cls) \
+		((shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>,hertz,shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>(new Ip2_FrictMat_FrictMat_MindlinPhys),,"YADE's Hertz-Mindlin Ip2 that computes the normal and shear part of the phys (set its damping, ``betan``/``en``..., there). Its rolling-moment attributes (``krot``, ``eta``) must stay 0: the rolling resistance is this class's."))
+#define YADE_ROLLING_HERTZ_IP2(Name, LinearIp2, PhysName, LawName, doc) \
+	class Name : public LinearIp2 { \
+		const char* lawName() const override { return LawName; } \
+		void        createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override; \
+	public: \
+		FUNCTOR2D(RollingMat,RollingMat); \
+		YADE_CLASS_BASE_DOC_ATTRS(Name,LinearIp2,doc,YADE_ROLLING_HERTZ_IP2_ATTRS(Name)); \
+	}; \
+	REGISTER_SERIALIZABLE(Name);
+
+YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys,Ip2_RollingMat_RollingMat_ConstantTorquePhys,ConstantTorqueMindlinPhys,"Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin","Create a :yref:`ConstantTorqueMindlinPhys` (type A on Hertz-Mindlin) from two :yref:`RollingMat`: the Hertz-Mindlin part by :yref:`hertz<Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys.hertz>` (YADE's :yref:`Ip2_FrictMat_FrictMat_MindlinPhys`, where ``poisson`` is Poisson's ratio), the rolling part as :yref:`Ip2_RollingMat_RollingMat_ConstantTorquePhys`. Twisting and ``RollingMat.normalDamping`` are not available on this family (Hertz-Mindlin has its own damping).")
+YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys,Ip2_RollingMat_RollingMat_ViscousRollingPhys,ViscousRollingMindlinPhys,"Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin","Create a :yref:`ViscousRollingMindlinPhys` (type B on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part.")
+YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_EpsdMindlinPhys,Ip2_RollingMat_RollingMat_EpsdPhys,EpsdMindlinPhys,"Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin","Create an :yref:`EpsdMindlinPhys` (type C on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part. The stiffness rules (:yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>`) use the contact's current tangent stiffnesses, updated at every step by the law.")
+YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys,Ip2_RollingMat_RollingMat_ParticleTorquePhys,ParticleTorqueMindlinPhys,"Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin","Create a :yref:`ParticleTorqueMindlinPhys` (type D on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part.")
+
 // ------------------------------------------------------------------------------------------------
 // Law2: the base computes the linear law's normal and shear forces (the arithmetic of
 // Law2_ScGeom_FrictPhys_CundallStrack) and the shared kinematics once; each class's go() adds its
 // rolling torque to the contact's torques, and the base applies force and torques with one addForce
 // and one addTorque per particle, as the linear law alone does.
+// The contact-family slot of the laws (RollingResistance.cpp): a family computes the normal and
+// shear part of a contact and applies the result; the rolling classes' go() is written once over it.
+struct LinearFamily;
+struct MindlinFamily;
+
 class Law2_ScGeom_RollingPhys_Rolling : public Law2_ScGeom_FrictPhys_CundallStrack {
 	Real acceptedOmegaThreshold = 1e-12;
+	friend struct LinearFamily;
+	friend struct MindlinFamily;
 
 protected:
 	struct Contact {
@@ -386,9 +457,9 @@ protected:
 	// nothing applied, this step not integrated, the error raised from the next step naming the
 	// contact (RollingInputError::scheduleNonFinite); false, so that the loop removes the contact.
 	// (scalars only: a vector handed by reference would be stored to memory on the hot path too)
-	bool nonFinite(const Interaction* I, const RollingPhys& phys, const ScGeom& geom, Real normalForce) const;
+	template <class PhysT> bool nonFinite(const Interaction* I, const PhysT& phys, const ScGeom& geom, Real normalForce) const;
 	// Rolling torque on 1, its reaction on 2 (types A, B, C).
-	static void addTorquePair(RollingPhys& phys, Contact& c, const Vector3r& torqueOn1);
+	template <class PhysT> static void addTorquePair(PhysT& phys, Contact& c, const Vector3r& torqueOn1);
 	// scene->energy->add(value, name, index, reset), the name built only while the index is unknown
 	void        addEnergy(Real value, const char* name, int& index, bool reset);
 	void        addRollingDissipation(Real work);
@@ -397,7 +468,9 @@ protected:
 	Real lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const;
 	// energy only, a contact opening (the law returns false): what its springs stored and the work of
 	// last step's dissipative torque go to rollDissip / twistDissip, so that the total stays balanced
-	void releaseOnOpening(RollingPhys& phys, const ScGeom& geom, const Interaction* I, const shared_ptr<OptionalContactState>& optional, Real rollingSpringEnergy, const Vector3r& lastDissipativeTorque);
+	// (torque2: type D's last torque on particle 2, whose own spin it did work on; null for a pair)
+	template <class PhysT>
+	void releaseOnOpening(PhysT& phys, const ScGeom& geom, const Interaction* I, Real rollingSpringEnergy, const Vector3r& lastDissipativeTorque, const Vector3r* torque2 = nullptr);
 	// energy only, types A, B, C: rollDissip += alsoDissipated + the work of last step's torque on the
 	// relative rolling, whose previous velocity is kept in the contact's optional state
 	template <class PhysT> void addPairRollingWork(PhysT& phys, const Vector3r& lastTorque, const Vector3r& omegaNow, Real alsoDissipated = 0);
@@ -419,7 +492,8 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_RollingPhys_Rolling);
 
 class Law2_ScGeom_ConstantTorquePhys_ConstantTorque : public Law2_ScGeom_RollingPhys_Rolling {
 protected:
-	template <bool Options> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	// one pass over a contact of `family` (LinearFamily or MindlinFamily) whose phys is PhysT
+	template <class Family, class PhysT, bool Options> bool goImpl(const Family&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
@@ -431,10 +505,12 @@ public:
 REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorque);
 
 class Law2_ScGeom_ViscousRollingPhys_ViscousRolling : public Law2_ScGeom_RollingPhys_Rolling {
-	rolling::kernel::RollingSpeed speedDef = rolling::kernel::RollingSpeed::Objective;
-	std::string                   acceptedRollingSpeed = "objective";
+	std::string acceptedRollingSpeed = "objective";
+
+protected:
+	rolling::kernel::RollingSpeed speedDef = rolling::kernel::RollingSpeed::Objective; // rollingSpeed, parsed
 	// Objective = true: the default speed, compiled without the others (they would share its registers)
-	template <bool Options, bool Objective> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	template <class Family, class PhysT, bool Options, bool Objective> bool goImpl(const Family&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	void postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&);
@@ -448,7 +524,7 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ViscousRollingPhys_ViscousRolling);
 
 class Law2_ScGeom_EpsdPhys_Epsd : public Law2_ScGeom_RollingPhys_Rolling {
 protected:
-	template <bool Options, bool Dashpot> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	template <class Family, class PhysT, bool Options, bool Dashpot> bool goImpl(const Family&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
@@ -479,7 +555,8 @@ public:
 REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_EpsdBare);
 
 class Law2_ScGeom_ParticleTorquePhys_ParticleTorque : public Law2_ScGeom_RollingPhys_Rolling {
-	template <bool Options> bool goImpl(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+protected:
+	template <class Family, class PhysT, bool Options> bool goImpl(const Family&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
@@ -488,6 +565,29 @@ public:
 	);
 };
 REGISTER_SERIALIZABLE(Law2_ScGeom_ParticleTorquePhys_ParticleTorque);
+
+// The Hertz-Mindlin family's laws: each is its class's law (same rolling arithmetic, one go() written
+// once over the family) on top of YADE's own Law2_ScGeom_MindlinPhys_Mindlin, held in `hertz`, which
+// computes and applies the normal and shear forces exactly as it does alone; the rolling torque is
+// then added with one addTorque per particle. Mindlin's energy keys are its own (its calcEnergy);
+// the rolling ones as for the linear family. The linear family's attributes inherited from
+// Law2_ScGeom_FrictPhys_CundallStrack (neverErase, sphericalBodies, traceEnergy) do not apply: use
+// hertz's.
+#define YADE_ROLLING_HERTZ_LAW2(Name, LinearLaw, PhysName, doc) \
+	class Name : public LinearLaw { \
+	public: \
+		bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override; \
+		FUNCTOR2D(ScGeom,PhysName); \
+		YADE_CLASS_BASE_DOC_ATTRS(Name,LinearLaw,doc, \
+			((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),,"YADE's Hertz-Mindlin law that computes and applies the normal and shear forces (set ``neverErase``, ``calcEnergy``, ``includeAdhesion`` there). Its ``includeMoment`` must stay False: the rolling resistance is this class's.")) \
+		); \
+	}; \
+	REGISTER_SERIALIZABLE(Name);
+
+YADE_ROLLING_HERTZ_LAW2(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,ConstantTorqueMindlinPhys,"Type A of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`'s torque, with $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin.hertz>`).")
+YADE_ROLLING_HERTZ_LAW2(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin,Law2_ScGeom_ViscousRollingPhys_ViscousRolling,ViscousRollingMindlinPhys,"Type B of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`'s torque added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin.hertz>`).")
+YADE_ROLLING_HERTZ_LAW2(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin,Law2_ScGeom_EpsdPhys_Epsd,EpsdMindlinPhys,"Type C of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_EpsdPhys_Epsd`'s spring-dashpot, with $k_r$ and $C_r$ from the contact's current tangent stiffnesses (:yref:`EpsdMindlinPhys`) and $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin.hertz>`).")
+YADE_ROLLING_HERTZ_LAW2(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin,Law2_ScGeom_ParticleTorquePhys_ParticleTorque,ParticleTorqueMindlinPhys,"Type D (reconstructed) on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`'s torques added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin.hertz>`).")
 // clang-format on
 
 } // namespace yade

@@ -23,6 +23,20 @@ MODELS = {
 }
 ROLLING_MODELS = ('A', 'B', 'C', 'D')
 
+# The same classes on Hertz-Mindlin contacts (the contact family is a choice of its own: Params.family),
+# with YADE's Hertz-Mindlin law alone as the anchor
+HERTZ_MODELS = {
+    'A': ('Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys', 'Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin',
+          'A on Hertz-Mindlin'),
+    'B': ('Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys', 'Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin',
+          'B on Hertz-Mindlin'),
+    'C': ('Ip2_RollingMat_RollingMat_EpsdMindlinPhys', 'Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin', 'C on Hertz-Mindlin'),
+    'D': ('Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys', 'Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin',
+          'D on Hertz-Mindlin'),
+    'none': ('Ip2_FrictMat_FrictMat_MindlinPhys', 'Law2_ScGeom_MindlinPhys_Mindlin', 'no rolling resistance (Law2_ScGeom_MindlinPhys_Mindlin)'),
+}
+FAMILIES = {'linear': MODELS, 'hertz': HERTZ_MODELS}
+
 
 @dataclass
 class Params:
@@ -42,6 +56,7 @@ class Params:
     dt: float = None               # time step [s]; None: safety * stable step
     safety: float = 0.1            # fraction of the stable step used when dt is None
     stiffness_rule: str = 'auto'   # type C rule, see Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule
+    family: str = 'linear'         # contact law: 'linear' (CundallStrack) or 'hertz' (Hertz-Mindlin; poisson is then Poisson's ratio)
     twisting: bool = False         # optional twisting resistance
     mu_tw: float = 0.0             # twisting coefficient [-]
     limiter: bool = False          # type A one-step limiter
@@ -66,10 +81,14 @@ def material(p, **over):
 
 
 def functors(model, p):
-    """(Ip2, Law2) instances of `model` ('A', 'B', 'C', 'D' or 'none') for parameters `p`."""
-    if model not in MODELS:
-        raise ValueError("model must be one of %s, got %r" % (', '.join(MODELS), model))
-    ip2name, law2name, _ = MODELS[model]
+    """(Ip2, Law2) instances of `model` ('A', 'B', 'C', 'D' or 'none') on the
+    contact family `p.family` ('linear' or 'hertz') for parameters `p`."""
+    table = FAMILIES.get(p.family)
+    if table is None:
+        raise ValueError("Params.family must be one of %s, got %r" % (', '.join(FAMILIES), p.family))
+    if model not in table:
+        raise ValueError("model must be one of %s for the %s family, got %r" % (', '.join(table), p.family, model))
+    ip2name, law2name, _ = table[model]
     ip2kw, law2kw = dict(p.ip2), dict(p.law2)
     if model in ROLLING_MODELS:
         ip2kw.setdefault('twisting', p.twisting)
@@ -81,8 +100,8 @@ def functors(model, p):
     return getattr(W, ip2name)(**ip2kw), getattr(W, law2name)(**law2kw)
 
 
-def label(model):
-    return MODELS[model][2]
+def label(model, family='linear'):
+    return FAMILIES[family][model][2]
 
 
 def stable_dt(O=None):
@@ -194,8 +213,8 @@ def check_engines(O=None):
     any step."""
     import yade
     O = O or yade.Omega()
-    ours = set(m[1] for k, m in MODELS.items() if k in ROLLING_MODELS)
-    law_of_ip2 = dict((MODELS[k][0], MODELS[k][1]) for k in ROLLING_MODELS)
+    ours = set(t[k][1] for t in FAMILIES.values() for k in ROLLING_MODELS)
+    law_of_ip2 = dict((t[k][0], t[k][1]) for t in FAMILIES.values() for k in ROLLING_MODELS)
     bases = ('Ip2_RollingMat_RollingMat_RollingPhys', 'Law2_ScGeom_RollingPhys_Rolling')
     allowed = geometry_functors()
     for e in O.engines:

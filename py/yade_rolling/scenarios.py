@@ -134,7 +134,14 @@ def particle_on_wall(model, p, slope=0.0, lift=0.0):
     mat = O.materials.append(material(p))
     wid = O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
     m, _ = _particle_mass_inertia(p)
-    overlap = m * g * math.cos(slope) / (p.young * p.radius)   # k_n = harmonic mean of E r and E r
+    weight = m * g * math.cos(slope)
+    if p.family == 'hertz':
+        # f_n = k_no u^1.5, k_no = 4/3 E* sqrt(R*) (Ip2_FrictMat_FrictMat_MindlinPhys; against a wall it
+        # takes the sphere's radius for both sides, R* = r/2)
+        e_star = p.young / (2 * (1 - p.poisson ** 2))
+        overlap = (weight / (4.0 / 3.0 * e_star * math.sqrt(p.radius / 2))) ** (2.0 / 3.0)
+    else:
+        overlap = weight / (p.young * p.radius)   # k_n = harmonic mean of E r and E r
     pid = add_particle(p, (0, 0, p.radius - overlap + lift), mat)
     O.engines = _engines(model, p, (-g * math.sin(slope), 0, -g * math.cos(slope)),
                          [W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()], [W.Ig2_Wall_Sphere_ScGeom()])
