@@ -6,6 +6,7 @@
 #   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=60] [--steps=5 at 10k spheres] [--repeats=1] [--out=results/bench_step.json]
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
 #   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-nocheck C-twist C-energy D cohfrict;
+#     hertz-none hertz-A hertz-B hertz-C hertz-D hertz-moment: the Hertz-Mindlin family and YADE's includeMoment;
 #     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off)
 #   --instructions: count instructions per step instead of timing (repeatable on a noisy machine); run
 #     under callgrind, see scripts/bench_instructions.sh (--cache there: simulated cache misses too)
@@ -50,7 +51,16 @@ def build(variant, pts, width):
     p = Params(mu_r=0.2, eta_r=0.0 if variant in ('C-nodashpot', 'C-bare') else 0.3, twisting=(variant == 'C-twist'), mu_tw=0.1,
                limiter=(variant == 'A-limiter'))
     model = variant.split('-')[0]
-    if model == 'cohfrict':
+    if model == 'hertz':   # the Hertz-Mindlin family: hertz-none (YADE's law alone), hertz-A ... hertz-D, hertz-moment (its includeMoment)
+        p.family, model = 'hertz', variant.split('-', 1)[1]
+    if model == 'moment':
+        mat = O.materials.append(material(p))
+        ig = [W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom()]
+        # YADE's rolling moment on Hertz-Mindlin: k_r = krot, plastic limit eta R f_n; the cost does not
+        # depend on krot's value (any stable one)
+        ip2 = W.Ip2_FrictMat_FrictMat_MindlinPhys(krot=1e-4, eta=p.mu_r)
+        law2 = W.Law2_ScGeom_MindlinPhys_Mindlin(includeMoment=True)
+    elif model == 'cohfrict':
         mat = O.materials.append(W.CohFrictMat(young=p.young, poisson=p.poisson, frictionAngle=math.atan(p.mu_s), density=p.density,
                                                isCohesive=False, momentRotationLaw=True, etaRoll=p.mu_r))
         ig = [W.Ig2_Sphere_Sphere_ScGeom6D(), W.Ig2_Box_Sphere_ScGeom6D()]

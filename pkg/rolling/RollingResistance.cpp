@@ -503,13 +503,14 @@ shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makeMindlinPhys(
         const RollingMat& m1, const RollingMat& m2, Interaction& I, const shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>& hertz) const
 {
 	std::string error = checkGeometry(I);
-	const auto  contact = "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2());
+	// (messages built only on error: this runs for every new contact)
+	auto contact = [&I] { return "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()); };
 	if (error.empty() && !hertz) error = getClassName() + ".hertz is None: give it an Ip2_FrictMat_FrictMat_MindlinPhys.";
 	if (error.empty() && (hertz->krot != 0 || hertz->ktwist != 0 || hertz->eta != 0))
 		error = getClassName() + ".hertz has krot, ktwist or eta set: Hertz-Mindlin's own rolling moment would be added to this class's; set them to 0.";
 	if (error.empty() && twisting) error = getClassName() + ": twisting is not available on the Hertz-Mindlin family yet (use the linear one, or twisting=False).";
 	if (error.empty() && (m1.normalDamping > 0 || m2.normalDamping > 0))
-		error = "RollingMat.normalDamping is the linear family's dashpot; on Hertz-Mindlin (" + contact
+		error = "RollingMat.normalDamping is the linear family's dashpot; on Hertz-Mindlin (" + contact()
 		        + ") set the damping on the Ip2's hertz (betan, en) and normalDamping = 0.";
 	if (!error.empty()) {
 		putAside(I, error);
@@ -532,38 +533,41 @@ shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makeMindlinPhys(
 	return nullptr;
 }
 
-template <class PhysT> std::vector<Ip2_RollingMat_RollingMat_RollingPhys::Derived> Ip2_RollingMat_RollingMat_RollingPhys::commonDerived(const PhysT& p) const
+template <class PhysT> size_t Ip2_RollingMat_RollingMat_RollingPhys::commonDerived(const PhysT& p, Derived (&out)[8]) const
 {
 	// (the first must be > 0, and the fourth: the normal stiffness and R_r)
-	if constexpr (std::is_base_of_v<MindlinPhys, PhysT>)
-		return { { "k_no (Hertz: f_n = k_no u_n^1.5)", p.kno, "N/m^1.5", "young, poisson, the radii" },
-			 { "k_so (Mindlin)", p.kso, "N/m^0.5", "young, poisson, the radii" },
-			 { "tan(frictionAngle)", p.tangensOfFrictionAngle, "-", "frictionAngle" },
-			 { "R_r", p.rollingRadius, "m", "the radii" },
-			 { "mu_r R_r (cap per newton of f_n)", p.rollingFriction * p.rollingRadius, "m", "rollingFriction, the radii" },
-			 { "I_r", p.rollingInertia, "kg m^2", "the masses, inertias and radii" } };
-	else
-		return { { "k_n", p.kn, "N/m", "young, the radii" },
-			 { "k_s", p.ks, "N/m", "young, poisson, the radii" },
-			 { "tan(frictionAngle)", p.tangensOfFrictionAngle, "-", "frictionAngle" },
-			 { "R_r", p.rollingRadius, "m", "the radii" },
-			 { "mu_r R_r (cap per newton of f_n)", p.rollingFriction * p.rollingRadius, "m", "rollingFriction, the radii" },
-			 { "I_r", p.rollingInertia, "kg m^2", "the masses, inertias and radii" },
-			 { "c_n", p.normalDampingCoefficient, "N s/m", "normalDamping, k_n, the masses" },
-			 { "k_tw", p.ktw, "N m/rad", "twistStiffnessFactor, k_s, R_r" } };
+	size_t n   = 0;
+	auto   add = [&](const char* name, Real value, const char* unit, const char* inputs) { out[n++] = Derived { name, value, unit, inputs }; };
+	if constexpr (std::is_base_of_v<MindlinPhys, PhysT>) {
+		add("k_no (Hertz: f_n = k_no u_n^1.5)", p.kno, "N/m^1.5", "young, poisson, the radii");
+		add("k_so (Mindlin)", p.kso, "N/m^0.5", "young, poisson, the radii");
+	} else {
+		add("k_n", p.kn, "N/m", "young, the radii");
+		add("k_s", p.ks, "N/m", "young, poisson, the radii");
+	}
+	add("tan(frictionAngle)", p.tangensOfFrictionAngle, "-", "frictionAngle");
+	add("R_r", p.rollingRadius, "m", "the radii");
+	add("mu_r R_r (cap per newton of f_n)", p.rollingFriction * p.rollingRadius, "m", "rollingFriction, the radii");
+	add("I_r", p.rollingInertia, "kg m^2", "the masses, inertias and radii");
+	if constexpr (!std::is_base_of_v<MindlinPhys, PhysT>) {
+		add("c_n", p.normalDampingCoefficient, "N s/m", "normalDamping, k_n, the masses");
+		add("k_tw", p.ktw, "N m/rad", "twistStiffnessFactor, k_s, R_r");
+	}
+	return n;
 }
 
 template <class PhysT>
 std::string Ip2_RollingMat_RollingMat_RollingPhys::checkDerived(
         const PhysT& p, const RollingMat& m1, const RollingMat& m2, const Interaction& I, std::initializer_list<Derived> own) const
 {
-	const std::vector<Derived> common = commonDerived(p);
-	auto                       bad    = [](const Derived& d, bool positive) {
+	Derived      common[8];
+	const size_t count = commonDerived(p, common);
+	auto         bad   = [](const Derived& d, bool positive) {
                 const double v = static_cast<double>(d.value);
                 return !std::isfinite(v) || v < 0 || (positive && !(v > 0));
 	};
 	const Derived* failed = nullptr;
-	for (size_t i = 0; i < common.size(); ++i)
+	for (size_t i = 0; i < count; ++i)
 		if (!failed && bad(common[i], /*the normal stiffness and R_r must be > 0*/ i == 0 || i == 3)) failed = &common[i];
 	for (const auto& d : own)
 		if (!failed && bad(d, false)) failed = &d;
@@ -970,7 +974,7 @@ struct MindlinFamily {
 
 // Type A ------------------------------------------------------------------------------------------
 template <class Family, class PhysT, bool Options>
-ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(const Family& family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(Family family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<PhysT&>(*ip);
@@ -1016,7 +1020,7 @@ void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_Viscous
 }
 
 template <class Family, class PhysT, bool Options, bool Objective>
-ROLLING_PER_CONTACT bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(const Family& family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+ROLLING_PER_CONTACT bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(Family family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<PhysT&>(*ip);
@@ -1061,7 +1065,7 @@ bool Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin::go(shared_ptr<
 
 // Type C ------------------------------------------------------------------------------------------
 template <class Family, class PhysT, bool Options, bool Dashpot>
-ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(const Family& family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(Family family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<PhysT&>(*ip);
@@ -1119,7 +1123,7 @@ bool Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin::go(shared_ptr<IGeom>& ig, shared_p
 
 // Type D ------------------------------------------------------------------------------------------
 template <class Family, class PhysT, bool Options>
-ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goImpl(const Family& family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goImpl(Family family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	auto&   geom = static_cast<ScGeom&>(*ig);
 	auto&   phys = static_cast<PhysT&>(*ip);

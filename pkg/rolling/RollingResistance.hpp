@@ -290,8 +290,9 @@ protected:
 	// An error message if a derived quantity (the common ones, then `own`) is not finite or negative
 	// (k_n and R_r: not positive), else empty. Run once per new contact; nothing is checked per step.
 	template <class PhysT> std::string checkDerived(const PhysT& phys, const RollingMat& m1, const RollingMat& m2, const Interaction& I, std::initializer_list<Derived> own) const;
-	// the common quantities checked for each family (k_n, R_r: > 0)
-	template <class PhysT> std::vector<Derived> commonDerived(const PhysT& phys) const;
+	// the common quantities checked for each family, into out; their count (the first and the fourth,
+	// the normal stiffness and R_r, must be > 0). A fixed array: this runs for every new contact.
+	template <class PhysT> size_t commonDerived(const PhysT& phys, Derived (&out)[8]) const;
 	// I.phys = phys if checkDerived passes, else the contact is put aside
 	template <class PhysT> void install(Interaction& I, const shared_ptr<PhysT>& phys, const RollingMat& m1, const RollingMat& m2, std::initializer_list<Derived> own) const;
 
@@ -492,8 +493,8 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_RollingPhys_Rolling);
 
 class Law2_ScGeom_ConstantTorquePhys_ConstantTorque : public Law2_ScGeom_RollingPhys_Rolling {
 protected:
-	// one pass over a contact of `family` (LinearFamily or MindlinFamily) whose phys is PhysT
-	template <class Family, class PhysT, bool Options> bool goImpl(const Family&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	// one pass over a contact of `family` (LinearFamily or MindlinFamily, by value: the linear one is empty) whose phys is PhysT
+	template <class Family, class PhysT, bool Options> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
@@ -510,7 +511,7 @@ class Law2_ScGeom_ViscousRollingPhys_ViscousRolling : public Law2_ScGeom_Rolling
 protected:
 	rolling::kernel::RollingSpeed speedDef = rolling::kernel::RollingSpeed::Objective; // rollingSpeed, parsed
 	// Objective = true: the default speed, compiled without the others (they would share its registers)
-	template <class Family, class PhysT, bool Options, bool Objective> bool goImpl(const Family&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	template <class Family, class PhysT, bool Options, bool Objective> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	void postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&);
@@ -524,7 +525,7 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ViscousRollingPhys_ViscousRolling);
 
 class Law2_ScGeom_EpsdPhys_Epsd : public Law2_ScGeom_RollingPhys_Rolling {
 protected:
-	template <class Family, class PhysT, bool Options, bool Dashpot> bool goImpl(const Family&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	template <class Family, class PhysT, bool Options, bool Dashpot> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
@@ -556,7 +557,7 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_EpsdBare);
 
 class Law2_ScGeom_ParticleTorquePhys_ParticleTorque : public Law2_ScGeom_RollingPhys_Rolling {
 protected:
-	template <class Family, class PhysT, bool Options> bool goImpl(const Family&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	template <class Family, class PhysT, bool Options> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;

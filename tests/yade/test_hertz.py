@@ -123,13 +123,14 @@ class HertzFamily(unittest.TestCase):
 
 
 class HertzCases(unittest.TestCase):
-    def test_case1_stop_A_C_D(self):
+    def test_case1_stop_A_C(self):
         # C's spring is loaded elastically before it slips at the cap, by theta_m = mu_r R_r f_n / k_r.
         # On Hertz at this load (E = 1e7 Pa, f_n = m g) the tangent k_n is 1.3e3 N/m, 37 times the
         # linear family's E r, so theta_m is 37 times larger (1.8e-3 rad) and C stops 0.5 % early:
         # with a stiffer material (E = 1e9 Pa: k_n 21.5 times larger) C is within the linear family's
         # 0.5 %; at E = 1e7 the tolerance is 1 %, A and D (no spring) keep 0.5 %.
-        for model, young, tol in (('A', 1e7, TOL), ('D', 1e7, TOL), ('C', 1e7, 2 * TOL), ('C', 1e9, TOL)):
+        # (D against a wall is A bit for bit: tests/yade/test_cases.py; not run again here)
+        for model, young, tol in (('A', 1e7, TOL), ('C', 1e7, 2 * TOL), ('C', 1e9, TOL)):
             r = scenarios.rolling_on_wall(model, Params(family='hertz', dim='3D', young=young), slope_deg=0, t_after=0.15)
             for key in ('t_stop', 'distance'):
                 err = r.error(key)
@@ -155,7 +156,8 @@ class HertzCases(unittest.TestCase):
         self.assertLess(ra.measured['creep_speed'], -10 * max(abs(rc.measured['creep_speed']), 1e-7))
 
     def test_case0_recovers_mu_r(self):
-        for model in ('C', 'A'):
+        # type C, the class with the elastic phase the normal law changes (A's torque does not depend on it)
+        for model in ('C',):
             r = scenarios.critical_angle(model, Params(family='hertz', dim='3D', mu_r=0.2), iterations=9)
             err = abs(r.measured['tan_beta'] - 0.2) / 0.2
             print('hertz case 0 %s: tan(beta) %.4f' % (model, r.measured['tan_beta']))
