@@ -743,7 +743,8 @@ template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolli
 	const Real maxFs = phys.normalForce.squaredNorm() * math::pow(phys.tangensOfFrictionAngle, 2);
 	if (shearForce.squaredNorm() > maxFs) {
 		const Real ratio = math::sqrt(maxFs) / shearForce.norm();
-		if (scene->trackEnergy || traceEnergy) {
+		// (Options = false runs only while O.trackEnergy is off: its test is compiled out there)
+		if ((Options && scene->trackEnergy) || traceEnergy) {
 			const Vector3r trial = shearForce;
 			shearForce *= ratio;
 			const Real dissip = ((1 / phys.ks) * (trial - shearForce)).dot(shearForce); // plastic slip times the force
@@ -753,7 +754,7 @@ template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolli
 		} else
 			shearForce *= ratio;
 	}
-	if (scene->trackEnergy || traceEnergy) // as the linear law does
+	if ((Options && scene->trackEnergy) || traceEnergy) // as the linear law does
 		addEnergy(
 		        0.5 * (phys.normalForce.squaredNorm() / phys.kn + shearForce.squaredNorm() / phys.ks), "elastPotential", elastPotentialIx, /*reset*/ true);
 

@@ -84,14 +84,15 @@ class BadInput(unittest.TestCase):
             # YADE's wait() returns without looking at the worker's error when the worker has already
             # stopped the first time it looks (an error in a run's first steps while other processes load
             # the machine: measured 4 runs in 6 with two sandpile jobs beside it); the error then comes
-            # from the next O.run(..., True), and the run did stop at it
+            # from the next O.run(..., True), and the run did stop at it. That run needs three steps: the
+            # contact put aside is reset (1), made again and put aside again (2), the error raised (3)
             self.assertLess(O.iter, 3)
             with self.assertRaises(RuntimeError) as ctx:
-                O.run(1, True)
+                O.run(5, True)
             raised = ctx.exception
         for w in words:
             self.assertIn(w, str(raised))
-        self.assertLess(O.iter, 4)
+        self.assertLess(O.iter, 6)
         self.assertEqual([e.__class__.__name__ for e in O.engines], engines)
         for b in O.bodies:
             self.assertTrue(all(math.isfinite(x) for x in tuple(b.state.pos) + tuple(b.state.vel)))
