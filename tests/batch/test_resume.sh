@@ -21,8 +21,11 @@ for _ in $(seq 600); do
 done
 pkill -9 -P $pid 2>/dev/null || true; kill -9 $pid 2>/dev/null || true; wait $pid 2>/dev/null || true
 [ ! -f "$work/killed/$job/record.json" ] || { echo "the job ended before it could be killed"; exit 1; }
-# corrupt the newest checkpoint as a kill during O.save would leave it
-newest=$(ls -t "$work/killed/$job"/ckpt-*.yade.gz | head -1)
+# corrupt the newest checkpoint as a kill during O.save would leave it: the newest by step number, as
+# the resume orders them (not by mtime: two checkpoints can share a second, and a partial
+# ckpt-N.tmp.yade.gz left by the kill matches the glob too)
+newest_json=$(ls "$work/killed/$job"/ckpt-*.json | sed 's/.*ckpt-\([0-9]*\)\.json$/\1 &/' | sort -n | tail -1 | cut -d' ' -f2)
+newest="${newest_json%.json}.yade.gz"
 head -c 1000 "$newest" > "$newest.part" && mv "$newest.part" "$newest"
 YADE_ROLLING_RUNS="$work/killed" "$yade" -n -x "$here/scripts/sandpile_full.py" "${args[@]}" >"$work/killed2.log" 2>&1
 grep -q "unusable" "$work/killed2.log" || { echo "the corrupted checkpoint was not detected"; cat "$work/killed2.log"; exit 1; }
