@@ -51,6 +51,12 @@ namespace {
 	const Real inf                    = std::numeric_limits<Real>::infinity();
 	const Real maxFrictionCoefficient = 1e3; // of rolling and twisting, see RollingMat::postLoad
 	const Real absurdMagnitude        = 1e100; // of a contact's forces [N] and torques [N m], see Law2_ScGeom_RollingPhys_Rolling::finish
+	// The one test per contact of both families: sum (of a torque's components) not finite or beyond
+	// absurdMagnitude; squared rather than abs(), one instruction less
+	inline bool nonFiniteSum(Real sum) { return __builtin_expect(!(absurdMagnitude * absurdMagnitude >= sum * sum), 0); }
+	// The rigid body a particle moves with: its clump for a clump member (whose own mass and inertia
+	// do not move), else itself
+	inline const Body& rigidBody(const Scene& scene, const Body& b) { return b.isClumpMember() ? *scene.bodies->body[b.clumpId] : b; }
 
 	// Run the checks of a postLoad; if one fails, put the checked attributes back to their last
 	// accepted values before the error reaches Python (YADE's setter has already assigned the new
@@ -209,7 +215,7 @@ Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I, 
 	Real invI = 0, invM = 0, armsOverI = 0;
 	for (const Body::id_t id : { I.getId1(), I.getId2() }) {
 		const Body& b    = *scene.bodies->body[id];
-		const Body& body = b.isClumpMember() ? *scene.bodies->body[b.clumpId] : b;
+		const Body& body = rigidBody(scene, b);
 		if (!body.isDynamic()) continue;
 		const Real r  = id == I.getId1() ? phys.radius1 : phys.radius2; // 0 for a wall, facet or box
 		const Real Ic = body.state->inertia.maxCoeff() + (b.isClumpMember() ? body.state->mass * (b.state->pos - body.state->pos).squaredNorm() : Real(0));
@@ -419,11 +425,10 @@ template <class PhysT> void Ip2_RollingMat_RollingMat_RollingPhys::fillRolling(P
 	phys.radius2       = sphereRadius(b2);
 	phys.rollingRadius = (phys.radius1 > 0 && phys.radius2 > 0) ? kr::rollingRadius(phys.radius1, phys.radius2) : math::max(phys.radius1, phys.radius2);
 
-	// The rigid body a particle moves with: its clump for a clump member (whose own mass and inertia
-	// do not move), else itself. A body that is not dynamic (held by the user) acts like a wall:
+	// The rigid body a particle moves with (rigidBody). A body that is not dynamic (held by the user) acts like a wall:
 	// infinite inertia. The centroidal inertia is the largest principal value (spheres are isotropic;
 	// a 2D disc is given its m r^2/2 about the out-of-plane axis, which is then the largest).
-	auto rigid = [this](const Body& b) -> const Body& { return b.isClumpMember() ? *Body::byId(b.clumpId, scene) : b; };
+	auto rigid = [this](const Body& b) -> const Body& { return rigidBody(*scene, b); };
 	// from the rigid body's centre of mass to the particle's surface point at the contact (n points from 1 to 2)
 	auto arm = [&](const Body& b, Real r, Real side) -> Vector3r { return b.state->pos - rigid(b).state->pos + side * r * geom->normal; };
 	auto contactInertia = [&](const Body& b, Real r, Real side) -> Real {
@@ -456,7 +461,7 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 	phys.tangensOfFrictionAngle = math::tan(math::min(m1.frictionAngle, m2.frictionAngle));
 
 	fillRolling(phys, m1, m2, I);
-	auto rigid = [this](const Body& b) -> const Body& { return b.isClumpMember() ? *Body::byId(b.clumpId, scene) : b; };
+	auto rigid = [this](const Body& b) -> const Body& { return rigidBody(*scene, b); };
 	const Real betaN     = math::min(m1.normalDamping, m2.normalDamping);
 	if (betaN > 0) {
 		// its approach speed would miss the cell's shift velocity across a periodic boundary
@@ -830,7 +835,7 @@ template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE bool Law2_
 	// orders of magnitude of it. Squared rather than abs(): one instruction less (the budget is 0.5 %).
 	Real sum = torque1[0] + torque1[1] + torque1[2];
 	if (Options) sum += c.normalDampingForce;
-	if (__builtin_expect(!(absurdMagnitude * absurdMagnitude >= sum * sum), 0)) return nonFinite(I, phys, geom, c.fn);
+	if (nonFiniteSum(sum)) return nonFinite(I, phys, geom, c.fn);
 	// The container takes references: handing it copies keeps c itself out of memory (were its
 	// address to escape, every member written above would be stored to the stack first).
 	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
@@ -955,7 +960,7 @@ struct MindlinFamily {
 		// the same one test per contact as the linear family's (there on torque1, here on the rolling torques)
 		Real sum = c.moment1[0] + c.moment1[1] + c.moment1[2];
 		if (!Pair) sum += c.moment2[0] + c.moment2[1] + c.moment2[2];
-		if (__builtin_expect(!(absurdMagnitude * absurdMagnitude >= sum * sum), 0)) return law.nonFinite(I, phys, geom, c.fn);
+		if (nonFiniteSum(sum)) return law.nonFinite(I, phys, geom, c.fn);
 		const Vector3r torque2 = Pair ? Vector3r(-c.moment1) : c.moment2;
 		law.scene->forces.addTorque(I->getId1(), c.moment1);
 		law.scene->forces.addTorque(I->getId2(), torque2);
