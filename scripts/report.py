@@ -29,7 +29,8 @@ if not args.no_sandpile:
     if args.quick:
         spec = sandpile.SandpileSpec(n_discs=60, t_flow=0.6)
 results = report.run_suite(dims=('3D',) if args.quick else ('2D', '3D'), sandpile_spec=spec,
-                           case0_iterations=6 if args.quick else 10)
+                           case0_iterations=6 if args.quick else 10,
+                           hertz_models=('C', 'moment') if args.quick else report.HERTZ_SUITE)
 extra_md, extra_figs = '', []
 if not (args.quick or args.no_accuracy):
     report.log('accuracy-cost sweep (dt from 0.03x to 5x the stable step)')

@@ -34,6 +34,9 @@ HERTZ_MODELS = {
     'D': ('Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys', 'Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin',
           'D on Hertz-Mindlin'),
     'none': ('Ip2_FrictMat_FrictMat_MindlinPhys', 'Law2_ScGeom_MindlinPhys_Mindlin', 'no rolling resistance (Law2_ScGeom_MindlinPhys_Mindlin)'),
+    # YADE's built-in rolling resistance, the report's anchor: an elastic-plastic spring without dashpot
+    'moment': ('Ip2_FrictMat_FrictMat_MindlinPhys', 'Law2_ScGeom_MindlinPhys_Mindlin',
+               "YADE's includeMoment (Law2_ScGeom_MindlinPhys_Mindlin)"),
 }
 FAMILIES = {'linear': MODELS, 'hertz': HERTZ_MODELS}
 
@@ -97,7 +100,36 @@ def functors(model, p):
         ip2kw.setdefault('stiffnessRule', p.stiffness_rule)
     if model == 'A':
         law2kw.setdefault('limitToStep', p.limiter)
+    if model == 'moment':
+        # cap maxBendPl f_n with maxBendPl = eta (r1+r2)/2: eta = mu_r gives type C's cap mu_r R_r f_n
+        # on walls and equal pairs; krot constant (its spring does not follow the Hertz stiffness)
+        ip2kw.setdefault('eta', p.mu_r)
+        ip2kw.setdefault('krot', moment_krot(p))
+        law2kw.setdefault('includeMoment', True)
     return getattr(W, ip2name)(**ip2kw), getattr(W, law2name)(**law2kw)
+
+
+def hertz_wall_overlap(p, weight):
+    """Overlap [m] at which a sphere of radius p.radius carries `weight` [N] on a wall with Hertz's
+    f_n = k_no u^1.5, k_no = 4/3 E* sqrt(R*) (Ip2_FrictMat_FrictMat_MindlinPhys; against a wall it takes
+    the sphere's radius for both sides: R* = r/2, E* = E/(2(1-nu^2)))."""
+    return (weight / hertz_k_no(p)) ** (2.0 / 3.0)
+
+
+def hertz_k_no(p):
+    e_star = p.young / (2 * (1 - p.poisson ** 2))
+    return 4.0 / 3.0 * e_star * math.sqrt(p.radius / 2)
+
+
+def moment_krot(p):
+    """The constant k_r [N m/rad] given to YADE's includeMoment anchor: type C's 'auto' rule (3 k_n mu_r^2 r^2
+    in 2D, 2.25 k_n mu_r^2 r^2 in 3D) with the Hertz tangent k_n = 3/2 k_no sqrt(u) of the scenarios'
+    particle at rest on a flat wall, so that its spring is C's at rest in Cases 1 and 2."""
+    from .analytic import G
+    from .scenarios import particle_mass_inertia   # (scenarios imports this module)
+    m, _ = particle_mass_inertia(p)
+    kn = 1.5 * hertz_k_no(p) * math.sqrt(hertz_wall_overlap(p, m * G))
+    return (3.0 if p.dim == '2D' else 2.25) * kn * p.mu_r ** 2 * p.radius ** 2
 
 
 def label(model, family='linear'):

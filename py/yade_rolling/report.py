@@ -21,8 +21,12 @@ def log(msg):
     print('[report %s] %s' % (time.strftime('%H:%M:%S'), msg), flush=True)
 
 
-def run_suite(models=ROLLING_MODELS, dims=('2D', '3D'), sandpile_spec=None, case0_iterations=10):
-    """All results of the standard suite, as a list of scenarios.Result."""
+HERTZ_SUITE = ROLLING_MODELS + ('moment',)
+
+
+def run_suite(models=ROLLING_MODELS, dims=('2D', '3D'), sandpile_spec=None, case0_iterations=10, hertz_models=HERTZ_SUITE):
+    """All results of the standard suite, as a list of scenarios.Result. Cases 1 and 2 are also run in 3D
+    on Hertz-Mindlin contacts for `hertz_models`, with YADE's includeMoment ('moment') as the anchor."""
     results = []
     for dim in dims:
         for model in models:
@@ -33,6 +37,12 @@ def run_suite(models=ROLLING_MODELS, dims=('2D', '3D'), sandpile_spec=None, case
                 results.append(r)
             r = scenarios.critical_angle(model, Params(dim=dim), iterations=case0_iterations)
             log('case0 %s %s: tan(beta) %s (analytic %.3f), %.1f s wall' % (model, dim, _fmt(r.measured['tan_beta']), r.analytic['tan_beta'], r.wall_time))
+            results.append(r)
+    for model in hertz_models:
+        for slope in (0, 10):
+            r = scenarios.rolling_on_wall(model, Params(dim='3D', family='hertz'), slope_deg=slope, t_after=0.3)
+            log('case%d %s 3D Hertz-Mindlin: t_stop %s (analytic %.4f s), %.1f s wall' % (
+                1 if slope == 0 else 2, model, _fmt(r.measured.get('t_stop')), r.analytic['t_stop'], r.wall_time))
             results.append(r)
     if sandpile_spec is not None:
         for model in models:
@@ -57,6 +67,18 @@ def _err(r, key):
     return '—' if e is None else '%+.3f %%' % (100 * e)
 
 
+def _family(r):
+    return r.params.get('family', 'linear')
+
+
+def _contact(r):
+    return 'Hertz-Mindlin' if _family(r) == 'hertz' else 'linear'
+
+
+def _model_name(r):
+    return "YADE includeMoment" if r.model == 'moment' else r.model
+
+
 def tables(results):
     """Markdown tables, one per case."""
     out = []
@@ -67,8 +89,8 @@ def tables(results):
         if not rows:
             continue
         out.append('### ' + title + '\n')
-        out.append('| model | dim | stop time [s] | analytic | error | distance [m] | analytic | error | after the stop | wall time [s] |')
-        out.append('|---|---|---|---|---|---|---|---|---|---|')
+        out.append('| model | contact | dim | stop time [s] | analytic | error | distance [m] | analytic | error | after the stop | wall time [s] |')
+        out.append('|---|---|---|---|---|---|---|---|---|---|---|')
         for r in rows:
             m = r.measured
             if m.get('t_stop') is None:
@@ -77,9 +99,15 @@ def tables(results):
             else:
                 after = ('holds' if m.get('holds') else 'moves') + ', drift %s m/s, residual spin %s rad/s, rocking %s m' % (
                     _fmt(m.get('creep_speed'), 2), _fmt(m.get('chatter_omega'), 2), _fmt(m.get('rocking_x'), 2))
-            out.append('| %s | %s | %s | %.4f | %s | %s | %.4f | %s | %s | %.2f |' % (
-                r.model, r.params['dim'], _fmt(m.get('t_stop')), r.analytic['t_stop'], _err(r, 't_stop'),
+            out.append('| %s | %s | %s | %s | %.4f | %s | %s | %.4f | %s | %s | %.2f |' % (
+                _model_name(r), _contact(r), r.params['dim'], _fmt(m.get('t_stop')), r.analytic['t_stop'], _err(r, 't_stop'),
                 _fmt(m.get('distance')), r.analytic['distance'], _err(r, 'distance'), after, r.wall_time))
+        if any(_family(r) == 'hertz' for r in rows):
+            out.append('\nHertz-Mindlin rows: `Law2_ScGeom_MindlinPhys_Mindlin`\'s normal and tangential forces (ν = 0.3 as '
+                       'Poisson\'s ratio, no viscous damping) with each class\'s rolling torque; type C\'s k_r follows the '
+                       'tangent k_n. YADE\'s own `includeMoment` is the anchor: an elastic-plastic rolling spring without '
+                       'dashpot, cap `eta` (r1+r2)/2 f_n with eta = μ_r, and a constant `krot` set to C\'s k_r at rest '
+                       '(`models.moment_krot`), so its residual spin after the stop is the undamped spring\'s rocking.')
         out.append('')
     rows = by('case0')
     if rows:
@@ -117,7 +145,7 @@ def tables(results):
 def figures(results, out):
     files = []
     for case in ('case1', 'case2'):
-        rows = [r for r in results if r.case == case]
+        rows = [r for r in results if r.case == case and _family(r) == 'linear']   # (Hertz: in the tables)
         if not rows:
             continue
         fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
@@ -197,15 +225,16 @@ def write(results, out, extra_md='', extra_figs=()):
         json.dump([json.loads(r.to_json()) for r in results], f, indent=1, default=float)
     with open(os.path.join(out, 'results.csv'), 'w', newline='') as f:
         w = csv.writer(f)
-        w.writerow(['case', 'model', 'dim', 'quantity', 'measured', 'analytic', 'relative_error', 'wall_time_s'])
+        w.writerow(['case', 'model', 'contact', 'dim', 'quantity', 'measured', 'analytic', 'relative_error', 'wall_time_s'])
         for r in results:
             for k, v in r.measured.items():
                 if isinstance(v, (int, float)) or v is None:
                     e = r.error(k)
-                    w.writerow([r.case, r.model, r.params.get('dim', '2D'), k, v, r.analytic.get(k), e, r.wall_time])
+                    w.writerow([r.case, r.model, _family(r), r.params.get('dim', '2D'), k, v, r.analytic.get(k), e, r.wall_time])
     for r in results:
         if r.case in ('case1', 'case2'):
-            with open(os.path.join(out, 'series_%s_%s_%s.csv' % (r.case, r.model, r.params['dim'])), 'w', newline='') as f:
+            suffix = '_hertz' if _family(r) == 'hertz' else ''
+            with open(os.path.join(out, 'series_%s_%s_%s%s.csv' % (r.case, r.model, r.params['dim'], suffix)), 'w', newline='') as f:
                 w = csv.writer(f)
                 keys = ['t', 'x', 'v', 'omega', 'M_r']
                 w.writerow(keys)

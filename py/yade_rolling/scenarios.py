@@ -15,7 +15,7 @@ import yade.wrapper as W
 from yade import utils
 
 from . import analytic
-from .models import Params, functors, material, stable_dt
+from .models import Params, functors, hertz_wall_overlap, material, stable_dt
 
 O = yade.Omega()
 
@@ -49,7 +49,7 @@ class Result:
 # ---------------------------------------------------------------------------------------------
 # scene helpers
 
-def _particle_mass_inertia(p):
+def particle_mass_inertia(p):
     """Mass and centroidal inertia: a solid sphere, or a disc of thickness 2r (2D)."""
     r = p.radius
     if p.dim == '3D':
@@ -64,7 +64,7 @@ def _particle_mass_inertia(p):
 def add_particle(p, center, mat):
     """A sphere, or a disc (sphere confined to the x-z plane with disc mass and inertia)."""
     b = utils.sphere(center, p.radius, material=mat)
-    m, I = _particle_mass_inertia(p)
+    m, I = particle_mass_inertia(p)
     b.state.mass = m
     b.state.inertia = yade.Vector3(I, I, I)
     if p.dim == '2D':
@@ -117,6 +117,10 @@ class _Recorder:
                     M = ph.rollingTorque[1]
                 else:
                     M = ph.torque2[1] if hasattr(ph, 'torque2') else -ph.rollingTorque[1]
+            elif I.isReal and hasattr(ph, 'momentBend'):
+                # YADE's includeMoment: -moment on body 1, +moment on body 2
+                moment = ph.momentBend + ph.momentTwist
+                M = moment[1] if I.id2 == self.pid else -moment[1]
         except IndexError:
             pass
         self.rows.append((O.time, s.pos[0], s.vel[0], s.angVel[1], M, s.pos[2], O.energy.total() if O.trackEnergy else 0.0))
@@ -133,13 +137,10 @@ def particle_on_wall(model, p, slope=0.0, lift=0.0):
     O.reset()
     mat = O.materials.append(material(p))
     wid = O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
-    m, _ = _particle_mass_inertia(p)
+    m, _ = particle_mass_inertia(p)
     weight = m * g * math.cos(slope)
     if p.family == 'hertz':
-        # f_n = k_no u^1.5, k_no = 4/3 E* sqrt(R*) (Ip2_FrictMat_FrictMat_MindlinPhys; against a wall it
-        # takes the sphere's radius for both sides, R* = r/2)
-        e_star = p.young / (2 * (1 - p.poisson ** 2))
-        overlap = (weight / (4.0 / 3.0 * e_star * math.sqrt(p.radius / 2))) ** (2.0 / 3.0)
+        overlap = hertz_wall_overlap(p, weight)
     else:
         overlap = weight / (p.young * p.radius)   # k_n = harmonic mean of E r and E r
     pid = add_particle(p, (0, 0, p.radius - overlap + lift), mat)

@@ -41,17 +41,23 @@ class Report(unittest.TestCase):
     def test_small_report_has_tables_figures_and_data(self):
         out = tempfile.mkdtemp()
         results = [scenarios.rolling_on_wall(m, Params(), slope_deg=0, t_after=0.1) for m in ('A', 'C')]
+        # the Hertz-Mindlin rows and YADE's includeMoment anchor (measured -0.144 % on the stop time: its
+        # cap mu_r r f_n is C's, and the stop time v0/(mu_r g) does not depend on the normal law)
+        results.append(scenarios.rolling_on_wall('moment', Params(family='hertz'), slope_deg=0, t_after=0.1))
         results.append(scenarios.critical_angle('C', Params(), iterations=4))
         results.append(sandpile.run('C', sandpile.SandpileSpec(n_discs=40, t_flow=0.3), progress=False))
         text = report.write(results, out)
         for f in ('report.md', 'report.html', 'results.json', 'results.csv', 'case1_x.png', 'case1_stop.png',
                   'sandpile_height.png', 'sandpile_shapes.png', 'series_case1_C_3D.csv'):
             self.assertTrue(os.path.getsize(os.path.join(out, f)) > 100, f)
-        self.assertIn('| C | 3D |', text)
+        self.assertIn('| C | linear | 3D |', text)
+        self.assertIn('| YADE includeMoment | Hertz-Mindlin | 3D |', text)
+        self.assertTrue(os.path.getsize(os.path.join(out, 'series_case1_moment_3D_hertz.csv')) > 100)
         self.assertIn('Case 0', text)
         data = json.load(open(os.path.join(out, 'results.json')))
-        c1 = [d for d in data if d['case'] == 'case1' and d['model'] == 'C'][0]
-        self.assertLess(abs(c1['measured']['t_stop'] / c1['analytic']['t_stop'] - 1), 0.005)
+        for model in ('C', 'moment'):
+            c1 = [d for d in data if d['case'] == 'case1' and d['model'] == model][0]
+            self.assertLess(abs(c1['measured']['t_stop'] / c1['analytic']['t_stop'] - 1), 0.005, model)
         html = open(os.path.join(out, 'report.html')).read()
         self.assertIn('data:image/png;base64', html)
 
