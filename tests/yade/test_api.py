@@ -150,11 +150,11 @@ def _two_sphere_pile(model, n=6):
 
 
 
-def _pyramid(model):
+def _pyramid(model, family='linear'):
     """Four spheres at rest as a tetrahedron on a wall: every sphere has three or four contacts, so
     that the order in which YADE sums per-thread forces matters (with at most two terms per body, as
-    in a column, any order gives the same bits)."""
-    p = Params(mu_r=0.3, eta_r=0.3)
+    in a column, any order gives the same bits). `family`: the contact law (Params.family)."""
+    p = Params(mu_r=0.3, eta_r=0.3, family=family)
     O.reset()
     mat = O.materials.append(material(p))
     O.bodies.append(utils.wall(0, axis=2, sense=1, material=mat))
@@ -202,33 +202,38 @@ class SaveLoadAndThreads(unittest.TestCase):
             line = [l for l in r.stdout.splitlines() if l.startswith('PROBE')]
             self.assertTrue(line, r.stdout[-2000:] + r.stderr[-2000:])
             outs.append([[float(v) for v in l.split()[1:]] for l in line])
-        # Every class agrees to round-off on the three scenes (column: at most two contacts per body, so
-        # the bits are the same; pyramid: three or four, measured differences <= 3.6e-15 rad/s on spins of
-        # ~15 rad/s; box: 300 steps from the same poured state, where a body's contacts are split between
+        # Every class agrees to round-off on the four scenes (column: at most two contacts per body, so
+        # the bits are the same; pyramid, linear and Hertz-Mindlin: three or four, measured differences
+        # <= 3.6e-15 rad/s on spins of ~15 rad/s; box: 300 steps from the same poured state, where a body's contacts are split between
         # the threads and its forces summed in another order). Each contact adds its force and its torque
         # (shear + rolling) once per body. Over a longer pour the two runs part as any perturbed granular
         # flow does (measured after 25,000 steps from the grid: positions apart by the spheres' size).
         self.assertEqual([len(x) for x in outs[0]], [len(x) for x in outs[1]])
-        self.assertEqual(len(outs[0]), 12)
-        names = ['column ' + m for m in 'ABCD'] + ['pyramid ' + m for m in 'ABCD'] + ['box ' + m for m in 'ABCD']
+        self.assertEqual(len(outs[0]), 16)
+        names = (['column ' + m for m in 'ABCD'] + ['pyramid ' + m for m in 'ABCD'] + ['pyramid Hertz ' + m for m in 'ABCD']
+                 + ['box ' + m for m in 'ABCD'])
         worst = {}
         for name, one, two in zip(names, outs[0], outs[1]):
             worst[name] = max(abs(a - b) / max(1.0, abs(a)) for a, b in zip(one, two))
             print('threads: %s, 1 vs 2 threads differ by %.3g at most' % (name, worst[name]))
+        # A and D where contacts are at rest (the box, and the Hertz pyramid, whose softer contacts at
+        # this small overlap come to rest): their torque flips at rest (chatter), and a round-off
+        # difference can decide a flip the other way, i.e. one chatter kick mu_r R_r f_n dt / I of spin
+        # (~0.2 rad/s for the heaviest contacts of the box, ~3e-3 rad/s in the pyramid; measured in the
+        # box 0.04 rad/s for D, 2e-7 for A, in the pyramid 4e-4 for A, 4e-5 for D); positions move by
+        # such kicks times r dt per step: under 1e-5 m in the box's 300 steps (measured 1e-9), under 1e-7 m
+        # (a tenth of the pyramid's overlaps) in the pyramid's 4000 (measured 2.2e-9 and 3e-10 m)
+        chatter = {'box A': (1e-5, 1.0), 'box D': (1e-5, 1.0), 'pyramid Hertz A': (1e-7, 0.01), 'pyramid Hertz D': (1e-7, 0.01)}
         for name, w in worst.items():
-            if name in ('box A', 'box D'):
+            if name not in chatter:
+                self.assertLess(w, 1e-12, name)
                 continue
-            self.assertLess(w, 1e-12, name)
-        # A and D in the box: their torque flips at rest (chatter), and a round-off difference can decide
-        # a flip the other way, i.e. one chatter kick mu_r R_r f_n dt / I of spin (~0.2 rad/s for the
-        # heaviest contacts here; measured 0.04 rad/s for D, 2e-7 for A); positions move by such a kick
-        # times r dt per step, under 1e-5 m in 300 steps
-        for k, name in ((0, 'box A'), (3, 'box D')):
-            one, two = outs[0][8 + k], outs[1][8 + k]
+            one, two = outs[0][names.index(name)], outs[1][names.index(name)]
             pos = max(abs(one[i] - two[i]) for i in range(len(one)) if i % 6 < 3)
             spin = max(abs(one[i] - two[i]) for i in range(len(one)) if i % 6 >= 3)
-            self.assertLess(pos, 1e-5, name)
-            self.assertLess(spin, 1.0, name)
+            print('threads: %s, positions differ by %.3g m, spins by %.3g rad/s' % (name, pos, spin))
+            self.assertLess(pos, chatter[name][0], name)
+            self.assertLess(spin, chatter[name][1], name)
 
 def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0, eta_r=0.3, ip2=None):
     """Spheres with random spins dropped into a box (a Box floor, Facet and Wall sides): sphere-sphere,

@@ -4,7 +4,7 @@ import os, sys
 sys.path.insert(0, sys.argv[1])
 from test_api import _two_sphere_pile, _pyramid, O
 
-for scene, steps in ((lambda m: _two_sphere_pile(m, n=8), 4000), (_pyramid, 4000)):
+for scene, steps in ((lambda m: _two_sphere_pile(m, n=8), 4000), (_pyramid, 4000), (lambda m: _pyramid(m, 'hertz'), 4000)):
     for model in ('A', 'B', 'C', 'D'):
         scene(model)
         O.run(steps, True)
