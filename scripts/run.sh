@@ -34,7 +34,7 @@ export YADE_EXE
 case "$cmd" in
   setup) ;;
   test)
-    cd "$build" && ctest --output-on-failure -j1 "$@" ;;
+    cd "$build" && ctest --output-on-failure -j"$(nproc)" "$@" ;;
   report)
     cd "$here" && "$YADE_EXE" -n -x scripts/report.py "$@" ;;
   bench)

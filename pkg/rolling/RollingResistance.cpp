@@ -937,6 +937,11 @@ struct LinearFamily {
 
 // Hertz-Mindlin: YADE's own law computes and applies the normal and shear forces; the rolling torque
 // is added with one addTorque per particle
+void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz)
+{
+	if (hertz) hertz->scene = Omega::instance().getScene().get();
+}
+
 struct MindlinFamily {
 	Law2_ScGeom_MindlinPhys_Mindlin* hertz;
 	template <bool Options, class Law, class PhysT>

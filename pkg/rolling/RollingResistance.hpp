@@ -574,13 +574,19 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ParticleTorquePhys_ParticleTorque);
 // the rolling ones as for the linear family. The linear family's attributes inherited from
 // Law2_ScGeom_FrictPhys_CundallStrack (neverErase, sphericalBodies, traceEnergy) do not apply: use
 // hertz's.
+// `hertz` is not one of the dispatcher's functors, so the dispatcher never sets its scene: it is set
+// when the law is made, loaded or given a new `hertz`, and at every contact, so that Python calls of
+// its energy methods before the first contact do not read a dangling scene
+void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz);
 #define YADE_ROLLING_HERTZ_LAW2(Name, LinearLaw, PhysName, doc) \
 	class Name : public LinearLaw { \
 	public: \
 		bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override; \
+		void postLoad(Name&) { adoptCurrentScene(hertz.get()); } \
 		FUNCTOR2D(ScGeom,PhysName); \
-		YADE_CLASS_BASE_DOC_ATTRS(Name,LinearLaw,doc, \
-			((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),,"YADE's Hertz-Mindlin law that computes and applies the normal and shear forces (set ``neverErase``, ``calcEnergy``, ``includeAdhesion`` there). Its ``includeMoment`` must stay False: the rolling resistance is this class's.")) \
+		YADE_CLASS_BASE_DOC_ATTRS_CTOR(Name,LinearLaw,doc, \
+			((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::triggerPostLoad,"YADE's Hertz-Mindlin law that computes and applies the normal and shear forces (set ``neverErase``, ``calcEnergy``, ``includeAdhesion`` there; its energy methods, e.g. ``hertz.normElastEnergy()``, read the current scene). Its ``includeMoment`` must stay False: the rolling resistance is this class's.")) \
+			, /* ctor */ adoptCurrentScene(hertz.get()); \
 		); \
 	}; \
 	REGISTER_SERIALIZABLE(Name);

@@ -15,6 +15,7 @@ from yade_rolling.models import HERTZ_MODELS, Params, ROLLING_MODELS, check_engi
 
 O = yade.Omega()
 TOL = 0.005
+ENERGY_TOL = 0.01   # as tests/yade/test_stability.py
 
 
 def column(model, damping=None, mu_r=0.0, n=6, r=0.005):
@@ -162,6 +163,146 @@ class HertzCases(unittest.TestCase):
             err = abs(r.measured['tan_beta'] - 0.2) / 0.2
             print('hertz case 0 %s: tan(beta) %.4f' % (model, r.measured['tan_beta']))
             self.assertLess(err, 0.02)
+
+
+def mindlin_law():
+    """The Law2_ScGeom_MindlinPhys_Mindlin doing the Hertz-Mindlin part of the scene's law."""
+    law = [e for e in O.engines if isinstance(e, W.InteractionLoop)][0].lawDispatcher.functors[0]
+    return law.hertz if hasattr(law, 'hertz') else law
+
+
+def hertz_energy_total():
+    """O.energy.total() (kinetic, gravity, the rolling terms) plus Mindlin's own books (calcEnergy):
+    normal elastic energy, shear elastic energy, sliding and viscous dissipation."""
+    h = mindlin_law()
+    return O.energy.total() + h.normElastEnergy() + h.shearEnergy + h.frictionDissipation + h.normDampDissip + h.shearDampDissip
+
+
+class HertzStability(unittest.TestCase):
+    """tests/yade/test_stability.py's hard cases that apply, on Hertz-Mindlin contacts: stiff contacts,
+    a fast impact with spin, a contact opening and closing, a heap at rest. The energy balance is
+    hertz_energy_total(); the baseline is Law2_ScGeom_MindlinPhys_Mindlin alone on the same scene."""
+
+    def sphere(self, model, p, omega0=0.0, v0=0.0, lift=0.0):
+        _, b = scenarios.particle_on_wall(model, p, lift=lift)
+        O.bodies[b].state.angVel = (0, omega0, 0)
+        O.bodies[b].state.vel = (v0, 0, 0)
+        mindlin_law().calcEnergy = True
+        if model != 'none':
+            # hertz's energy methods before any step and contact (crashed before our law set hertz's scene;
+            # YADE's own law alone has no scene until its first step, so it is not called there)
+            self.assertEqual(mindlin_law().normElastEnergy(), 0.0)
+        return b
+
+    def books(self, b, chunks, steps):
+        """(relative rise, relative fall, relative change at the end, contacts counted) of hertz_energy_total."""
+        O.trackEnergy = True
+        O.run(3, True)
+        e0 = hertz_energy_total()
+        peak = trough = e0
+        contacts = 0
+        for _ in range(chunks):
+            O.run(steps, True)
+            e = hertz_energy_total()
+            peak, trough = max(peak, e), min(trough, e)
+            contacts += O.interactions.countReal()
+        s = O.bodies[b].state
+        self.assertTrue(all(math.isfinite(v) for v in tuple(s.pos) + tuple(s.vel) + tuple(s.angVel)))
+        return (peak - e0) / e0, (e0 - trough) / e0, (hertz_energy_total() - e0) / e0, contacts
+
+    def test_stiff_contacts(self):
+        # Case 1 at E = 1e10 Pa for 0.01 s (slip and rolling): the books close to 1e-5 for every class
+        for model in ('none',) + ROLLING_MODELS:
+            b = self.sphere(model, Params(family='hertz', young=1e10), v0=1.0)
+            O.dt = 0.1 * utils.PWaveTimeStep()
+            rise, fall, _, _ = self.books(b, 20, int(0.0005 / O.dt))
+            print('hertz stiff %s: energy rise %.2g, fall %.2g' % (model, rise, fall))
+            self.assertLess(rise, 1e-4, model)
+            self.assertLess(fall, 1e-4, model)
+            self.assertLess(O.bodies[b].state.vel[0], 0.99, model)   # it did slip and slow down
+
+    def test_high_speed_impact_with_spin(self):
+        """20 m/s impact at 2000 rad/s, about 20 steps of contact. Without sliding friction Mindlin alone
+        closes to 7e-5, and A, B and D the same while their rolling torque dissipates 9 % of the energy.
+        C ends 0.4 % high: its k_r follows the Hertz tangent k_n, which changes by tens of times within
+        the impact, and an incremental spring whose stiffness falls while it unloads gives back more than
+        it took (the spring is not rescaled when k_r falls, as LAMMPS's mindlin_rescale does for the
+        shear spring; docs/models.md); bounded at ENERGY_TOL. With sliding friction Mindlin's own shear
+        books are off by themselves (alone: +2.1 %: its sliding dissipation misses the energy the
+        shrinking cap takes from the shear spring), and the rolling torque changes the slip history they
+        book (measured A and D -2.7 %, B -0.2 %, C +0.5 %): bounded at 3 x ENERGY_TOL."""
+        def impact(model, mu_s):
+            b = self.sphere(model, Params(family='hertz', v0=0.0, eta_r=1.0, mu_s=mu_s), omega0=2000.0, lift=0.002)
+            O.bodies[b].state.vel = (3.0, 0, -20.0)
+            O.dt = 0.2 * utils.PWaveTimeStep()
+            _, _, end, _ = self.books(b, 40, 100)
+            self.assertGreater(O.bodies[b].state.vel[2], 0, model)   # it bounced off the wall
+            return end, dict(O.energy.items()).get('rollDissip', 0.0)
+        for mu_s in (0.0, 0.8):
+            base, _ = impact('none', mu_s)
+            for model in ROLLING_MODELS:
+                end, rolled = impact(model, mu_s)
+                print('hertz impact mu_s=%g %s: books at the end %+.5f (Mindlin alone %+.5f), rolling dissipated %.3g J' % (mu_s, model, end, base, rolled))
+                if mu_s == 0:
+                    self.assertLess(abs(end - base), ENERGY_TOL if model == 'C' else 1e-4, model)
+                else:
+                    self.assertLess(abs(end), 3 * ENERGY_TOL, model)
+                if model != 'B':
+                    self.assertGreater(rolled, 0, model)
+
+    def test_contact_opening_and_closing(self):
+        # bouncing with spin: the contact opens and closes many times (C's spring reset each time);
+        # Mindlin alone books a rise of 2.1 %, the rolling terms may add at most ENERGY_TOL either way
+        def bounce(model):
+            b = self.sphere(model, Params(family='hertz', v0=0.0), omega0=30.0, lift=1e-5)
+            O.dt = 2.5e-6
+            rise, fall, _, contacts = self.books(b, 300, 80)
+            self.assertGreater(contacts, 5)
+            self.assertLess(contacts, 295)
+            return rise, fall
+        base_rise, base_fall = bounce('none')
+        for model in ROLLING_MODELS:
+            rise, fall = bounce(model)
+            print('hertz bounce %s: energy rise %.4f, fall %.4f (Mindlin alone %.4f, %.4f)' % (model, rise, fall, base_rise, base_fall))
+            self.assertLess(rise, base_rise + ENERGY_TOL, model)
+            self.assertLess(fall, base_fall + ENERGY_TOL, model)
+
+    def test_heap_at_rest_with_C(self):
+        """120 spheres settling in a box on Hertz-Mindlin with type C (local damping 0.2 as the linear
+        family's heap; Mindlin's viscous damping off, its default). Its slowest mode, a rocking of the
+        heap with a period near 0.2 s, decays slowly: measured largest kinetic energy 1.4e-7 J over
+        0.5-1.0 s, 4.5e-10 J over 2.5-3.0 s (1/15 of the bound below), 203 contacts. (Mindlin alone,
+        without rolling resistance, rolls into a denser heap of 284 contacts at rest.)"""
+        import numpy as np
+        p = Params(family='hertz', mu_r=0.3, young=2e6, damping=0.2)
+        O.reset()
+        mat = O.materials.append(material(p))
+        O.bodies.append([utils.wall(0, axis=2, sense=1, material=mat), utils.wall(-0.006, axis=0, material=mat),
+                         utils.wall(0.048, axis=0, material=mat), utils.wall(-0.006, axis=1, material=mat),
+                         utils.wall(0.048, axis=1, material=mat)])
+        rnd = np.random.RandomState(3)
+        r = 0.005
+        for i in range(120):
+            x, y, z = (i % 5) * 0.0105, (i // 5 % 5) * 0.0105, 0.006 + (i // 25) * 0.0105
+            O.bodies.append(utils.sphere((x + rnd.uniform(-5e-4, 5e-4), y + rnd.uniform(-5e-4, 5e-4), z), r * rnd.uniform(0.9, 1.0), material=mat))
+        ip2, law2 = functors('C', p)
+        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                     W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                     W.NewtonIntegrator(damping=p.damping, gravity=(0, 0, -9.81))]
+        O.dt = 0.3 * utils.PWaveTimeStep()
+        ke = []
+        for _ in range(30):
+            O.run(int(0.1 / O.dt), True)
+            ke.append(utils.kineticEnergy())
+        early, late = max(ke[4:10]), max(ke[24:30])   # 0.5-1.0 s and 2.5-3.0 s
+        finite = all(math.isfinite(c) for b in O.bodies for c in tuple(b.state.pos) + tuple(b.state.angVel))
+        self.assertTrue(finite)
+        pot = 120 * 1056 * 4 / 3 * math.pi * r ** 3 * 9.81 * 0.01   # potential energy scale of the heap [J]
+        print('hertz heap C: largest kinetic energy %.3g J over 0.5-1.0 s, %.3g J over 2.5-3.0 s (%d steps, %d contacts)'
+              % (early, late, O.iter, O.interactions.countReal()))
+        self.assertGreater(O.interactions.countReal(), 150)
+        self.assertLess(late, 1e-6 * pot, ke)
+        self.assertLess(late, 0.1 * early, ke)
 
 
 if __name__ == '__main__':
