@@ -29,3 +29,11 @@ OMP_NUM_THREADS=1 valgrind --tool=callgrind "${sim[@]}" --collect-atstart=no '--
 	--callgrind-out-file="$cg/callgrind.out.%p" \
 	"$YADE_EXE" -n -j1 -x "$here/bench_step.py" --n="$n" --positions="$positions" --instructions --cgdir="$cg" \
 	--steps=20 --out="$out" "${args[@]}" 2>&1 | grep -v '^=='
+# provenance, so that the file can be committed as a measured record (records/README.md)
+/usr/bin/python3 - "$out" "bash scripts/bench_instructions.sh $*" "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" <<'PY'
+import json, sys, time
+path, command, commit = sys.argv[1:4]
+d = json.load(open(path))
+d['_provenance'] = dict(command=command, commit=commit, date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()))
+json.dump(d, open(path, 'w'), indent=1)
+PY

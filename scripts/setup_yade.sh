@@ -45,6 +45,8 @@ APT_BUILD_DEPS=(
   python3-sphinx python3-tk python3-mpmath
   libgtest-dev libbenchmark-dev
   libcgal-dev libgmp-dev libmpfr-dev
+  # the report: Markdown to HTML by a maintained library, and the HTML checked in a headless browser
+  python3-markdown chromium
 )
 
 log() { printf '[setup %s] %s\n' "$(date +%H:%M:%S)" "$*" >&2; }

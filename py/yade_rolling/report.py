@@ -291,7 +291,7 @@ def _benchmark_tables(heading, method, bench, caption, columns, row):
     """One section of benchmark tables: a heading, how it was measured, then for each scene size a
     caption(n, d) line and a table with `columns`, one row(d, variant) list of cells per variant."""
     md = [heading + '\n', method + '\n']
-    for n, d in sorted(bench.items(), key=lambda kv: int(kv[0])):
+    for n, d in sorted(((k, v) for k, v in bench.items() if not k.startswith("_")), key=lambda kv: int(kv[0])):
         md.append(caption(n, d) + '\n')
         md.append('| ' + ' | '.join(columns) + ' |')
         md.append('|' + '---|' * len(columns))
