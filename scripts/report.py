@@ -38,7 +38,8 @@ if not (args.quick or args.no_accuracy):
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, 'accuracy_cost.json'), 'w') as f:
         json.dump(dict(dt_sweep=rows, epsd_sweep=erows), f, indent=1)
-    extra_md, extra_figs = accuracy.markdown(rows, erows), [accuracy.figure(rows, args.out)]
+    fig = accuracy.figure(rows, args.out)
+    extra_md, extra_figs = accuracy.markdown(rows, erows, fig), [fig]
 kernels = os.path.join(args.out, 'kernel_bench.json')
 if os.path.exists(kernels):        # written by build/kernel_bench (scripts/run.sh bench)
     extra_md += report.kernels_markdown(json.load(open(kernels)))
@@ -51,12 +52,18 @@ for name, title in (('bench_step.json', ', 1 thread'), ('bench_step_2threads.jso
 instructions = os.path.join(args.out, 'bench_instructions.json')
 if os.path.exists(instructions):   # written by scripts/bench_instructions.sh
     extra_md += report.instructions_markdown(json.load(open(instructions)))
+# the committed instruction-count record (the scorecard's cost column, and its table)
+record_instructions = None
+if os.path.exists(os.path.join(args.records, 'instructions.json')):
+    record_instructions = json.load(open(os.path.join(args.records, 'instructions.json')))
+    extra_md += report.instructions_markdown(record_instructions, 'records/instructions.json')
 cache = os.path.join(args.out, 'bench_cache.json')
 if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
     extra_md += report.cache_markdown(json.load(open(cache)))
 # the full-size sandpile from its committed record (never re-run here); yade -x gives no usable
 # __file__ (it is yade's own path), so the records are found from the working directory
-full_md, full_figs = report.sandpile_full_markdown(report.load_sandpile_records(os.path.join(args.records, 'sandpile_full')), args.out)
+full_records = report.load_sandpile_records(os.path.join(args.records, 'sandpile_full'))
+full_md, full_figs = report.sandpile_full_markdown(full_records, args.out)
 extra_md += full_md
 extra_figs = list(extra_figs) + full_figs
 sweep_path = os.path.join(args.records, 'sandpile_mu_r.json')
@@ -64,6 +71,7 @@ if os.path.exists(sweep_path):   # written by scripts/run.sh sweep
     sweep_md, sweep_figs = report.sweep_markdown(json.load(open(sweep_path)), args.out)
     extra_md += sweep_md
     extra_figs += sweep_figs
-report.write(results, args.out, extra_md, extra_figs)
+report.write(results, args.out, extra_md, extra_figs, full_facts=report.sandpile_full_facts(full_records) if full_records else None,
+             instructions=record_instructions)
 report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))
 os._exit(0)

@@ -70,24 +70,30 @@ def cheapest(rows, level):
     return out
 
 
-def markdown(rows, erows):
+def markdown(rows, erows, figure_name=None):
+    """The section: the settings that matter first, the whole sweep folded (<details>), C's eta_r and
+    stiffness-rule table, and the figure (its file name, from figure()) placed in it."""
+    from .report import collapsed, figure_md
     md = ['## What accuracy costs (Δt sweep)\n',
           'Δt as a fraction of the scene\'s stable step (`stable_dt()`, here limited by YADE\'s P-wave estimate, 5.1e-5 s; '
           'the normal contact limit is 2.1e-4 s). Errors against the analytic stop time and distance; residual = largest spin '
-          'after the stop; cost = wall time per simulated second on one core.\n',
-          '| case | dim | model | Δt/stable | Δt [s] | stop time error | distance error | residual spin [rad/s] | cost [s per simulated s] |',
-          '|---|---|---|---|---|---|---|---|---|']
-    for r in rows:
-        md.append('| %s | %s | %s | %g | %.3g | %s | %s | %s | %s |' % (
-            r['case'], r['dim'], r['model'], r['frac'], r['dt'],
-            _pct(r['err_t']) if r['finite'] else 'NaN (unstable)', _pct(r['err_s']) if r['finite'] else '—',
-            '—' if r['residual'] is None else '%.2g' % r['residual'],
-            '—' if r['cpu_per_sim_s'] is None else '%.2f' % r['cpu_per_sim_s']))
+          'after the stop; cost = wall time per simulated second on one core.\n']
     for level in (0.01, 0.001):
         ch = cheapest(rows, level)
         md.append('\n**Cheapest setting reaching %g %%** (stop time and distance): ' % (100 * level) + '; '.join(
             '%s %s %s: Δt = %g × stable (%.3g s), %.2f s per simulated s' % (k[0], k[1], k[2], v['frac'], v['dt'], v['cpu_per_sim_s'])
-            for k, v in sorted(ch.items())) + ('' if ch else 'none') + '. B never stops: no entry.')
+            for k, v in sorted(ch.items())) + ('' if ch else 'none') + '. B never stops: no entry.\n')
+    table = ['| case | dim | model | Δt/stable | Δt [s] | stop time error | distance error | residual spin [rad/s] | cost [s per simulated s] |',
+             '|---|---|---|---|---|---|---|---|---|']
+    for r in rows:
+        table.append('| %s | %s | %s | %g | %.3g | %s | %s | %s | %s |' % (
+            r['case'], r['dim'], r['model'], r['frac'], r['dt'],
+            _pct(r['err_t']) if r['finite'] else 'NaN (unstable)', _pct(r['err_s']) if r['finite'] else '—',
+            '—' if r['residual'] is None else '%.2g' % r['residual'],
+            '—' if r['cpu_per_sim_s'] is None else '%.2f' % r['cpu_per_sim_s']))
+    md.append(collapsed('The whole Δt sweep (%d runs)' % len(rows), '\n'.join(table)))
+    if figure_name:
+        md.append(figure_md(figure_name))
     md += ['\n### Type C: rolling damping ratio and stiffness rule (Case 1, 3D, Δt = 0.3 × stable)\n',
            '| stiffness rule | η_r | stop time error | distance error | residual spin [rad/s] | rocking [m] |', '|---|---|---|---|---|---|']
     for r in erows:

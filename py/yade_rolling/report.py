@@ -80,7 +80,13 @@ def _model_name(r):
 
 
 def tables(results):
-    """Markdown tables, one per case."""
+    """Markdown tables, one per case, as one text (see sections() for them apart)."""
+    return '\n'.join(sections(results).values())
+
+
+def sections(results):
+    """{case: Markdown of its section's tables} for case1, case2, case0, sandpile (those present)."""
+    parts = {}
     out = []
     by = lambda case: [r for r in results if r.case == case]  # noqa: E731
     for case, title in (('case1', 'Case 1: rolling on a flat wall (v0 = 1 m/s, mu_r = 0.2)'),
@@ -88,7 +94,7 @@ def tables(results):
         rows = by(case)
         if not rows:
             continue
-        out.append('### ' + title + '\n')
+        out.append('## ' + title + '\n')
         out.append('| model | contact | dim | stop time [s] | analytic | error | distance [m] | analytic | error | after the stop | wall time [s] |')
         out.append('|---|---|---|---|---|---|---|---|---|---|---|')
         for r in rows:
@@ -109,9 +115,10 @@ def tables(results):
                        'dashpot, cap `eta` (r1+r2)/2 f_n with eta = μ_r, and a constant `krot` set to C\'s k_r at rest '
                        '(`models.moment_krot`), so its residual spin after the stop is the undamped spring\'s rocking.')
         out.append('')
+        parts[case], out = '\n'.join(out), []
     rows = by('case0')
     if rows:
-        out.append('### Case 0: critical angle (tilt sweep by bisection), analytic tan β = μ_r\n')
+        out.append('## Case 0: critical angle (tilt sweep by bisection), analytic tan β = μ_r\n')
         out.append('| model | dim | measured tan β | analytic | error | β [deg] | resolution [deg] | wall time [s] |')
         out.append('|---|---|---|---|---|---|---|---|')
         for r in rows:
@@ -120,10 +127,11 @@ def tables(results):
                 r.model, r.params['dim'], _fmt(m['tan_beta']), r.analytic['tan_beta'], _err(r, 'tan_beta'),
                 _fmt(m['beta_deg']), m['resolution_deg'], r.wall_time))
         out.append('')
+        parts['case0'], out = '\n'.join(out), []
     rows = by('sandpile')
     if rows:
         n = rows[0].params['n_discs']
-        out.append('### Sandpile (%d discs, %.1f s of flow, μ_r = %.2f)\n' % (n, rows[0].params['t_flow'], rows[0].params['mu_r']))
+        out.append('## Reduced sandpile (%d discs, %.1f s of flow, μ_r = %.2f)\n' % (n, rows[0].params['t_flow'], rows[0].params['mu_r']))
         out.append('| model | final height [m] | Ai full-size height [m] | angle of repose, alpha shape [deg] | angle, column maximum [deg] | '
                    'packing fraction of the core | height change, last quarter [m] | kinetic energy [J] | wall time [s] |')
         out.append('|---|---|---|---|---|---|---|---|---|')
@@ -139,7 +147,8 @@ def tables(results):
                 order, '' if n >= 2000 else ' Reduced size: heights scale with the number of discs, and at this size the heights of C '
                 'and A are within the scatter between seeds; what separates them is the last two columns, C\'s pile at rest while A\'s '
                 'still sinks, which is how A ends below C in Ai\'s 50 s run (the full-size record below).'))
-    return '\n'.join(out)
+        parts['sandpile'] = '\n'.join(out)
+    return parts
 
 
 def figures(results, out):
@@ -219,7 +228,181 @@ def _save(fig, out, name):
     return name
 
 
-def write(results, out, extra_md='', extra_figs=()):
+# what the reference predicts of each class where it is not an analytic number (rolling-models.md):
+# shown as "as predicted" in the scorecard, not as an error
+PREDICTED = dict(
+    slope={'A': 'creeps', 'B': 'rolls back', 'C': 'holds', 'D': 'creeps'},
+    case0={'B': 'no resistance at rest: tan β ≈ 0'},
+    case1={'B': 'never stops'},
+)
+
+FIGURE_CAPTIONS = {
+    'case1_x.png': 'Case 1, position against time, 2D and 3D. What to see: A, C and D stop at the analytic star; B, '
+                   'viscous, never stops and runs off it.',
+    'case1_stop.png': 'Case 1, 3D, spin and rolling torque around the stop. What to see: C comes to rest; A and D chatter '
+                      '(torque flipping sign every step at rest); B still rolls.',
+    'case2_x.png': 'Case 2, rolling up a 10° slope, position against time. What to see: C stops and stays; A creeps back '
+                   'down; B rolls back.',
+    'case2_stop.png': 'Case 2, 3D, around the stop. What to see: C\'s torque settles at the value that holds the particle; '
+                      'A\'s and D\'s flip and the particle creeps.',
+    'sandpile_height.png': 'Reduced sandpile, height against time, beside Ai\'s full-size heights (hollow) and the experiment. '
+                           'At this size the heights scale down; what to see is C\'s pile at rest while A\'s still sinks.',
+    'sandpile_shapes.png': 'Reduced sandpile, the final piles. What to see: B\'s flat heap beside the steeper A and C.',
+    'accuracy_cost.png': 'Accuracy against cost: the error of the stop time and distance against wall time per simulated '
+                         'second, one line per class and case. What to see: the cheapest setting that reaches 1 % and 0.1 % '
+                         '(dotted lines).',
+    'sandpile_full_height.png': 'Full-size sandpile (record), height against time beside Ai\'s digitised heights and the '
+                                'experiment. What to see: C level from 10 s near Ai\'s C; A lower and still sinking; B lowest.',
+    'sandpile_full_piles.png': 'Full-size sandpile (record), each final pile. What to see: the angle of repose per class.',
+    'sandpile_mu_r.png': 'Reduced sandpile against μ_r (yade-batch sweep): height and angle of repose. What to see: both grow '
+                         'with μ_r for C and A.',
+}
+
+
+def figure_md(name):
+    """A figure placed in its section, with the caption that says what to see in it."""
+    caption = FIGURE_CAPTIONS.get(name, name)
+    return '\n![%s](%s)\n\n*Figure `%s`: %s*\n' % (name, name, name, caption)
+
+
+def _pick(results, case, model, family='linear', dim='3D'):
+    for r in results:
+        if r.case == case and r.model == model and _family(r) == family and r.params.get('dim', '2D') == dim:
+            return r
+    return None
+
+
+def _slope_state(r):
+    """'holds', 'creeps' or 'rolls back' of a Case 2 result, and its measured drift [m/s]. It creeps when
+    the drift over the window after the stop moves it farther than its rocking does (A's steady creep
+    against an undamped spring's rocking in place); it rolls back when it never stops or drifts faster
+    than 1 cm/s."""
+    m = r.measured
+    drift = m.get('creep_speed')
+    if m.get('t_stop') is None or drift is None or abs(drift) > 1e-2:
+        return 'rolls back', drift
+    t = r.series.get('t') or [0.0]
+    window = max(t[-1] - (m['t_stop'] + 0.05), 0.0)
+    if abs(drift) * window > max(m.get('rocking_x') or 0.0, 1e-9):
+        return 'creeps', drift
+    return 'holds', drift
+
+
+def _as_predicted(measured, predicted):
+    return ' (as predicted)' if predicted and measured.startswith(predicted.split(':')[0].split(' ')[0]) else ''
+
+
+def scorecard_rows(results, full_facts=None, instructions=None):
+    """One dict per class (A-D, linear contact, 3D) and the built-in anchor (YADE's includeMoment on
+    Hertz-Mindlin), each cell from the same results the sections table (the report's summary)."""
+    bench = None
+    if instructions:
+        sizes = [k for k in instructions if not k.startswith('_')]
+        bench = instructions[sizes[0]] if sizes else None
+    rows = []
+    for model, family in [(m, 'linear') for m in ROLLING_MODELS] + [('moment', 'hertz')]:
+        c1, c2, c0 = _pick(results, 'case1', model, family), _pick(results, 'case2', model, family), _pick(results, 'case0', model, family)
+        if c1 is None and c2 is None and c0 is None:
+            continue
+        row = dict(model=model, family=family, name=(label(model, family) if family == 'linear' else "YADE's includeMoment (Hertz-Mindlin, anchor)"))
+        if c1 is not None:
+            if c1.measured.get('t_stop') is None:
+                rate, expected = c1.measured.get('decay_rate'), c1.analytic.get('decay_rate')
+                row['case1'] = 'never stops (as predicted)' + (', decay rate %+.2f %%' % (100 * (rate - expected) / expected) if rate and expected else '')
+                row['residual'] = 'rolls on (as predicted)'
+            else:
+                row['case1'] = '%s / %s' % (_err(c1, 't_stop'), _err(c1, 'distance'))
+                row['residual'] = '%s rad/s' % _fmt(c1.measured.get('chatter_omega'), 2)
+        if c2 is not None:
+            state, drift = _slope_state(c2)
+            row['slope'] = state + ('' if drift is None else ', drift %s m/s' % _fmt(drift, 2)) + _as_predicted(state, PREDICTED['slope'].get(model))
+        if c0 is not None:
+            tb = c0.measured.get('tan_beta')
+            if model in PREDICTED['case0']:
+                row['case0'] = 'tan β = %s (as predicted: %s)' % (_fmt(tb, 3), PREDICTED['case0'][model].split(':')[0])
+            else:
+                row['case0'] = 'tan β = %s (%s)' % (_fmt(tb, 4), _err(c0, 'tan_beta'))
+        if full_facts and family == 'linear' and model in full_facts['models']:
+            d = full_facts['models'][model]
+            h, ai = d['heights'][-1], (d['ai'][-1] if d['ai'] else None)
+            if h is not None:
+                row['sandpile'] = '%.3f m' % h + (' vs %.3f (%+.1f %%)' % (ai, 100 * (h - ai) / ai) if ai else '') + ' at %g s' % full_facts['times'][-1]
+        if bench:
+            key, base = (model, 'none') if family == 'linear' else ('hertz-' + model, 'hertz-none')
+            if key in bench['instructions_per_step'] and base in bench['instructions_per_step']:
+                ratio = bench['instructions_per_step'][key] / bench['instructions_per_step'][base]
+                extra = (bench['instructions_per_step'][key] - bench['instructions_per_step'][base]) / bench['contacts']
+                row['cost'] = '%.3f × (%+.0f instr. per contact)' % (ratio, extra)
+        rows.append(row)
+    return rows
+
+
+SCORECARD_COLUMNS = [('name', 'class'), ('case1', 'Case 1 stop time / distance error'), ('slope', 'on a 10° slope below arctan μ_r'),
+                     ('residual', 'residual spin after the stop (Case 1)'), ('case0', 'Case 0: μ_r recovered'),
+                     ('sandpile', 'full-size sandpile height vs Ai'), ('cost', 'cost per step vs the same contact law alone (instructions)')]
+
+
+def scorecard_markdown(rows, instructions=None):
+    md = ['## Scorecard\n',
+          'One row per class on the linear contact (3D sphere on a flat wall, the parameters below), and YADE\'s own rolling '
+          'resistance (`Law2_ScGeom_MindlinPhys_Mindlin.includeMoment`, on Hertz-Mindlin) as the built-in anchor. Behaviour the '
+          'reference predicts (B never stops, A creeps) is marked "as predicted". Every cell comes from the sections below.\n',
+          '| ' + ' | '.join(h for _, h in SCORECARD_COLUMNS) + ' |', '|' + '---|' * len(SCORECARD_COLUMNS)]
+    for r in rows:
+        md.append('| ' + ' | '.join(r.get(k, '—') for k, _ in SCORECARD_COLUMNS) + ' |')
+    if instructions and '_provenance' in instructions:
+        pv = instructions['_provenance']
+        md.append('\nCost from `records/instructions.json` (`%s`, commit %s, %s): instructions per whole step of a settling packing '
+                  'against the same contact law without rolling resistance (CundallStrack, or Mindlin for the anchor).' % (pv['command'], pv['commit'], pv['date']))
+    return '\n'.join(md) + '\n'
+
+
+def findings_markdown(rows, full_facts=None):
+    """A short paragraph of what the numbers say, written from them."""
+    by = {r['model']: r for r in rows if r['family'] == 'linear'}
+    out = ['## Findings\n']
+    state = lambda m: by[m].get('slope', '').split(',')[0]   # noqa: E731
+    groups = dict((k, [m for m in by if state(m) == k]) for k in ('holds', 'creeps', 'rolls back'))
+    said = []
+    if groups['holds']:
+        said.append('%s at rest (its elastic phase holds the particle)' % ', '.join(groups['holds']))
+    if groups['creeps']:
+        said.append('%s creep%s down (a constant torque that flips at rest, as the reference predicts)'
+                    % (', '.join(groups['creeps']), '' if len(groups['creeps']) > 1 else 's'))
+    if groups['rolls back']:
+        said.append('%s roll%s back (viscous: no torque at rest)' % (', '.join(groups['rolls back']), '' if len(groups['rolls back']) > 1 else 's'))
+    if said:
+        out.append('- On a 10° slope below arctan μ_r: ' + '; '.join(said) + '.')
+    stopped = [m for m, r in by.items() if r.get('case1', '').startswith(('+', '-'))]
+    if stopped:
+        out.append('- Case 1: %s stop at the analytic time and distance (errors in the table); B, viscous, never stops.' % ', '.join(stopped))
+    if full_facts:
+        fm = full_facts['models']
+        if 'C' in fm and fm['C']['heights'][-1] is not None:
+            h = fm['C']['heights'][-1]
+            out.append('- Full-size sandpile: C\'s pile stands at %.3f m at %g s against Ai\'s 0.272 m and the experiment\'s 0.28 m.'
+                       % (h, full_facts['times'][-1]))
+        if 'ordering_C_A_B' in full_facts:
+            out.append('- The ordering of the final heights C > A > B is %s.' % ('measured, as in Ai' if full_facts['ordering_C_A_B'] else 'not measured'))
+        if 'A_settling' in full_facts:
+            out.append('- A\'s pile %s between %g s and %g s (%+.4f m), as Ai found.' % (
+                'still sinks' if full_facts['A_settling'] < 0 else 'does not sink', full_facts['times'][0], full_facts['times'][-1], full_facts['A_settling']))
+    costs = [(r['name'], r['cost']) for r in rows if 'cost' in r]
+    if costs:
+        out.append('- Cost: ' + '; '.join('%s %s' % (n.split(':')[0], c.split(' ')[0]) for n, c in costs) + ' of the same law\'s step without rolling resistance.')
+    return '\n'.join(out) + '\n'
+
+
+def collapsed(summary, body):
+    """A long table folded in the HTML (<details>), its Markdown still rendered."""
+    return '\n<details markdown="1"><summary>%s</summary>\n\n%s\n\n</details>\n' % (summary, body.strip())
+
+
+def write(results, out, extra_md='', extra_figs=(), full_facts=None, instructions=None):
+    """results.json/.csv, per-case series, figures, report.md and report.html into `out`.
+    extra_md: further sections, each with its figures placed in it (figure_md); extra_figs: their
+    files (embedded in the HTML like the others); full_facts (sandpile_full_facts) and instructions
+    (records/instructions.json) feed the scorecard."""
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, 'results.json'), 'w') as f:
         json.dump([json.loads(r.to_json()) for r in results], f, indent=1, default=float)
@@ -239,52 +422,49 @@ def write(results, out, extra_md='', extra_figs=()):
                 keys = ['t', 'x', 'v', 'omega', 'M_r']
                 w.writerow(keys)
                 w.writerows(zip(*[r.series[k] for k in keys]))
-    figs = figures(results, out) + list(extra_figs)
+    figs = figures(results, out)
+    rows = scorecard_rows(results, full_facts, instructions)
     md = ['# yade-rolling: rolling-resistance models compared\n',
           'Generated %s by `scripts/run.sh report`. Models: ' % time.strftime('%Y-%m-%d %H:%M') +
           '; '.join(label(m) for m in ROLLING_MODELS) + '. Parameters: r = 5 mm, ρ = 1056 kg/m³, μ_s = 0.8, μ_r = 0.2, η_r = 0.3, f = 0, '
           'v0 = 1 m/s, numerical damping 0, E = 10 MPa (k_n = E r), Δt = 0.1 × the stable step. Type B uses μ_rv = μ_r numerically [s/m].\n',
-          tables(results), extra_md, '## Figures\n']
-    md += ['![%s](%s)\n' % (f, f) for f in figs]
+          scorecard_markdown(rows, instructions), findings_markdown(rows, full_facts)]
+    parts = sections(results)
+    for case in ('case1', 'case2', 'case0', 'sandpile'):
+        if case in parts:
+            md.append(parts[case])
+            prefix = case + '_' if case != 'sandpile' else 'sandpile_'
+            md += [figure_md(f) for f in figs if f.startswith(prefix)]
+    md.append(extra_md)
     text = '\n'.join(md)
     with open(os.path.join(out, 'report.md'), 'w') as f:
         f.write(text)
     with open(os.path.join(out, 'report.html'), 'w') as f:
-        f.write(_html(text, out, figs))
+        f.write(_html(text, out))
     return text
 
 
-def _html(md, out, figs):
-    """Minimal Markdown-to-HTML for our own report: headings, tables, paragraphs, inline images."""
-    lines, html, in_table = md.splitlines(), [], False
-    for line in lines:
-        if line.startswith('|'):
-            cells = [c.strip() for c in line.strip('|').split('|')]
-            if set(''.join(cells)) <= set('-'):
-                continue
-            if not in_table:
-                html.append('<table border="1" cellspacing="0" cellpadding="3">')
-                in_table = True
-                html.append('<tr>' + ''.join('<th>%s</th>' % c for c in cells) + '</tr>')
-            else:
-                html.append('<tr>' + ''.join('<td>%s</td>' % c for c in cells) + '</tr>')
-            continue
-        if in_table:
-            html.append('</table>')
-            in_table = False
-        if line.startswith('!['):
-            name = line[line.index('(') + 1:line.index(')')]
-            with open(os.path.join(out, name), 'rb') as f:
-                data = base64.b64encode(f.read()).decode()
-            html.append('<p><img src="data:image/png;base64,%s" alt="%s"></p>' % (data, name))
-        elif line.startswith('#'):
-            n = len(line) - len(line.lstrip('#'))
-            html.append('<h%d>%s</h%d>' % (n, line[n:].strip(), n))
-        elif line.strip():
-            html.append('<p>%s</p>' % line)
-    if in_table:
-        html.append('</table>')
-    return '<!DOCTYPE html><html><head><meta charset="utf-8"><title>yade-rolling report</title></head><body>%s</body></html>' % '\n'.join(html)
+HTML_STYLE = ('body{font-family:sans-serif;max-width:1200px;margin:1em auto;line-height:1.4}'
+              'table{border-collapse:collapse;margin:0.5em 0;font-size:90%}td,th{border:1px solid #999;padding:2px 6px}'
+              'th{background:#eee}img{max-width:100%}summary{cursor:pointer;font-weight:bold}')
+
+
+def _html(md, out):
+    """The report's Markdown as HTML by python3-markdown (tables, Markdown inside <details>), with every
+    figure of `out` embedded (data: URI), so that the HTML is one file."""
+    import re
+    import markdown
+    body = markdown.markdown(md, extensions=['tables', 'md_in_html'])
+
+    def embed(m):
+        path = os.path.join(out, m.group(1))
+        if not os.path.exists(path):
+            return m.group(0)
+        with open(path, 'rb') as f:
+            return 'src="data:image/png;base64,%s"' % base64.b64encode(f.read()).decode()
+    body = re.sub(r'src="([^":/]+\.png)"', embed, body)
+    return ('<!DOCTYPE html><html><head><meta charset="utf-8"><title>yade-rolling report</title><style>%s</style></head>'
+            '<body>%s</body></html>' % (HTML_STYLE, body))
 
 
 def _benchmark_tables(heading, method, bench, caption, columns, row):
@@ -367,11 +547,15 @@ def kernels_markdown(data):
     return '\n'.join(md) + '\n\n'
 
 
-def instructions_markdown(bench):
-    """Table of the instruction counts (scripts/bench_instructions.sh output), if it was run."""
+def instructions_markdown(bench, source=None):
+    """Table of the instruction counts (scripts/bench_instructions.sh output; `source`: the committed
+    record it was read from, whose command, commit and date are stated)."""
+    pv = bench.get('_provenance')
+    made = (' Read from `%s` (`%s`, commit %s, %s); `hertz-*` are the Hertz-Mindlin family, whose ratios are to the linear '
+            'law: divide by `hertz-none`\'s for the cost over Mindlin alone.' % (source, pv['command'], pv['commit'], pv['date'])) if source and pv else ''
     return _benchmark_tables(
-        '## Instructions per step (callgrind; repeatable on a busy machine)',
-        'Measured by `bash scripts/bench_instructions.sh --n=3000`: the packing of the timed benchmark, 20 steps after 20 of '
+        '## Instructions per step (callgrind; repeatable on a busy machine)' + (' — record' if source else ''),
+        made + ' Measured by `bash scripts/bench_instructions.sh --n=3000`: the packing of the timed benchmark, 20 steps after 20 of '
         'warm-up, all engines counted by valgrind\'s callgrind. Instructions are not seconds (memory traffic is not in them), '
         'but they do not move with the load of the machine, so they resolve differences of a per cent: `A-bare` and `C-bare` '
         'are the laws with their optional effects compiled out, to be compared with `A` and `C-nodashpot`, which have them '
@@ -526,8 +710,7 @@ def sandpile_full_markdown(records, out):
         ax.set_xlim(-0.6, 0.6)
         ax.set_title('%s: final pile at t = %.1f s' % (name, rec['t'][-1]), fontsize=9)
     figs.append(_save(fig, out, 'sandpile_full_piles.png'))
-    lines.append('\nFigures: `sandpile_full_height.png` (height against time, beside Ai\'s and the experiment), '
-                 '`sandpile_full_piles.png` (each final pile).\n')
+    lines += [figure_md(f) for f in figs]
     return '\n'.join(lines) + '\n', figs
 
 
@@ -558,5 +741,51 @@ def sweep_markdown(record, out):
         ax.set_xlabel('μ_r')
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    md.append('\nFigure `sandpile_mu_r.png`: height and angle of repose against μ_r, one line per class.\n')
-    return '\n'.join(md) + '\n', [_save(fig, out, 'sandpile_mu_r.png')]
+    name = _save(fig, out, 'sandpile_mu_r.png')
+    md.append(figure_md(name))
+    return '\n'.join(md) + '\n', [name]
+
+
+# ---------------------------------------------------------------------------------------------
+# the HTML as a reader sees it: loaded in a headless browser (Debian's chromium)
+
+_BROWSER_CHECK = """<script>
+window.addEventListener('load', function () {
+  var imgs = document.images, loaded = 0;
+  for (var i = 0; i < imgs.length; i++) if (imgs[i].complete && imgs[i].naturalWidth > 0) loaded++;
+  var first = document.querySelector('table'), heading = null, n = first;
+  while (n && !heading) { n = n.previousElementSibling; if (n && /^H[1-6]$/.test(n.tagName)) heading = n.textContent; }
+  var text = document.body.innerText;
+  var tables = document.querySelectorAll('table'), beforeFirstLong = 0, els = document.body.querySelectorAll('img, table');
+  document.body.setAttribute('data-check', JSON.stringify({
+    images: imgs.length, loaded: loaded, tables: tables.length, first_table_heading: heading,
+    raw_markdown: ['**', '|---', '![', '](', '<details'].filter(function (m) { return text.indexOf(m) >= 0; }),
+    details: document.querySelectorAll('details').length, headings: Array.prototype.map.call(document.querySelectorAll('h2'), function (h) { return h.textContent; })}));
+});
+</script>"""
+
+
+def browser_check(html_path, browser='chromium', timeout=120):
+    """Load the report in a headless browser and return what it saw (dict): images and how many loaded,
+    the heading above the first table, any Markdown left raw in the text, the <details> and the h2
+    headings. None when the browser is not installed."""
+    import re
+    import shutil
+    import subprocess
+    import tempfile
+    exe = shutil.which(browser)
+    if exe is None:
+        return None
+    with open(html_path) as f:
+        html = f.read()
+    probe = os.path.join(tempfile.mkdtemp(), 'probe.html')
+    with open(probe, 'w') as f:
+        f.write(html.replace('</body>', _BROWSER_CHECK + '</body>'))
+    r = subprocess.run([exe, '--headless', '--no-sandbox', '--disable-gpu', '--virtual-time-budget=10000', '--dump-dom',
+                        'file://' + probe], capture_output=True, text=True, timeout=timeout)
+    m = re.search(r'data-check="([^"]*)"', r.stdout)
+    if not m:
+        raise RuntimeError('the browser did not run the check: %s' % (r.stderr[-2000:] or r.stdout[-2000:]))
+    import html as htmllib
+    return json.loads(htmllib.unescape(m.group(1)))
+

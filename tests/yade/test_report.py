@@ -40,7 +40,8 @@ class Sandpile(unittest.TestCase):
 class Report(unittest.TestCase):
     def test_small_report_has_tables_figures_and_data(self):
         out = tempfile.mkdtemp()
-        results = [scenarios.rolling_on_wall(m, Params(), slope_deg=0, t_after=0.1) for m in ('A', 'C')]
+        results = [scenarios.rolling_on_wall(m, Params(), slope_deg=0, t_after=0.1) for m in ('A', 'B', 'C')]
+        results += [scenarios.rolling_on_wall(m, Params(), slope_deg=10, t_after=0.25) for m in ('A', 'B', 'C')]
         # the Hertz-Mindlin rows and YADE's includeMoment anchor (measured -0.144 % on the stop time: its
         # cap mu_r r f_n is C's, and the stop time v0/(mu_r g) does not depend on the normal law)
         results.append(scenarios.rolling_on_wall('moment', Params(family='hertz'), slope_deg=0, t_after=0.1))
@@ -60,6 +61,48 @@ class Report(unittest.TestCase):
             self.assertLess(abs(c1['measured']['t_stop'] / c1['analytic']['t_stop'] - 1), 0.005, model)
         html = open(os.path.join(out, 'report.html')).read()
         self.assertIn('data:image/png;base64', html)
+        # the scorecard opens the report and its cells are the sections' numbers
+        self.assertLess(text.index('## Scorecard'), text.index('## Findings'))
+        self.assertLess(text.index('## Findings'), text.index('## Case 1'))
+        card = table_rows(text[text.index('## Scorecard'):text.index('## Findings')])
+        case1 = table_rows(text[text.index('## Case 1'):text.index('## Case 2')])
+        c_card = card['C: elastic-plastic spring-dashpot (EPSD)'][0]
+        c_case1 = [row for row in case1['C'] if row[1] == 'linear'][0]
+        self.assertEqual(c_card[1], '%s / %s' % (c_case1[5], c_case1[8]))   # stop time / distance errors
+        self.assertTrue(c_card[2].startswith('holds'), c_card)
+        # the reference's predictions are marked as such, not as errors: A creeps on the slope, B rolls back
+        self.assertIn('creeps', card['A: directional constant torque'][0][2])
+        self.assertIn('(as predicted)', card['A: directional constant torque'][0][2])
+        self.assertIn('never stops (as predicted)', card['B: viscous'][0][1])
+        self.assertIn('rolls back', card['B: viscous'][0][2])
+        self.assertIn("YADE's includeMoment (Hertz-Mindlin, anchor)", card)
+        # every figure sits in its section, under the section's tables
+        self.assertLess(text.index('## Case 1'), text.index('![case1_x.png]'))
+        self.assertLess(text.index('![case1_stop.png]'), text.index('## Case 2'))
+        # as a reader sees it: a real browser (Debian's chromium, installed by scripts/setup_yade.sh)
+        seen = report.browser_check(os.path.join(out, 'report.html'))
+        self.assertIsNotNone(seen, 'chromium is not installed: bash scripts/run.sh setup installs it')
+        print('browser saw', {k: v for k, v in seen.items() if k != 'headings'})
+        self.assertEqual(seen['raw_markdown'], [])
+        self.assertGreaterEqual(seen['images'], 6)
+        self.assertEqual(seen['loaded'], seen['images'])
+        self.assertEqual(seen['first_table_heading'], 'Scorecard')
+        self.assertEqual(seen['headings'][:2], ['Scorecard', 'Findings'])
+
+    def test_long_tables_fold_in_the_html(self):
+        # the Δt sweep folds into <details> with its cheapest settings shown outside; the HTML is made by
+        # python3-markdown, which renders the Markdown inside the <details>
+        from yade_rolling import accuracy
+        rows = [dict(case='case1', dim='3D', model='C', frac=f, dt=1e-5 * f, err_t=0.02 * f, err_s=0.01 * f, finite=True,
+                     residual=None, cpu_per_sim_s=1.0 / f) for f in (0.1, 0.3, 1.0)]
+        md = accuracy.markdown(rows, [])
+        self.assertIn('<details markdown="1">', md)
+        self.assertLess(md.index('Cheapest setting reaching 1 %'), md.index('<details'))
+        out = tempfile.mkdtemp()
+        html = report._html(md, out)
+        self.assertIn('<details>', html)
+        self.assertIn('<td>', html[html.index('<details>'):])   # the table inside is HTML, not raw Markdown
+        self.assertNotIn('|---', html)
 
     def test_benchmark_tables(self):
         # the shapes scripts/bench_step.py and scripts/bench_instructions.sh write; what is checked is the
