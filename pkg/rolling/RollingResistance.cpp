@@ -464,11 +464,6 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 	auto rigid = [this](const Body& b) -> const Body& { return rigidBody(*scene, b); };
 	const Real betaN     = math::min(m1.normalDamping, m2.normalDamping);
 	if (betaN > 0) {
-		// its approach speed would miss the cell's shift velocity across a periodic boundary
-		if (scene->isPeriodic)
-			return "RollingMat.normalDamping > 0 is not supported in periodic cells yet (the dashpot would miss the cell's velocity across the "
-			       "boundary); "
-			        + contact() + " has beta_n = " + std::to_string(static_cast<double>(betaN)) + ": set normalDamping = 0.";
 		auto       invMass = [&](const Body& b) -> Real { return rigid(b).isDynamic() ? 1 / rigid(b).state->mass : 0; };
 		const Real inv     = invMass(b1) + invMass(b2);
 		if (inv > 0) phys.normalDampingCoefficient = 2 * betaN * math::sqrt(phys.kn / inv);
@@ -773,9 +768,12 @@ template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolli
 		c.normalDampingForce = 0;
 		if (phys.normalDampingCoefficient > 0) {
 			// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n.
-			// The dashpot acts along n through the centres (no torque), never pulling harder than the
-			// elastic push (no tensile normal force).
-			const Real vn        = (c.s2->vel - c.s1->vel).dot(geom.normal);
+			// Across a periodic boundary particle 2's image moves with the cell's velocity too (what
+			// ScGeom::getIncidentVel adds for the shear increment). The dashpot acts along n through the
+			// centres (no torque), never pulling harder than the elastic push (no tensile normal force).
+			Vector3r relVel = c.s2->vel - c.s1->vel;
+			if (scene->isPeriodic) relVel += scene->cell->intrShiftVel(I->cellDist);
+			const Real vn        = relVel.dot(geom.normal);
 			c.normalDampingForce = math::max(-phys.normalDampingCoefficient * vn, -c.fn);
 			if (scene->trackEnergy) addEnergy(-c.normalDampingForce * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
 		}

@@ -220,22 +220,8 @@ class SpringEnergyIsNotLost(unittest.TestCase):
             self.assertAlmostEqual((after - before) / stored, 1.0, places=9, msg='twisting=%s' % twisting)
 
 
-class PeriodicCells(unittest.TestCase):
-    """6. The normal dashpot in a periodic cell is refused with a clear error (its approach speed would
-    miss the cell's shift velocity); without it the laws run."""
-
-    def test_normal_dashpot_refused(self):
-        for beta, refused in ((0.3, True), (0.0, False)):
-            mat = W.RollingMat(young=1e7, poisson=0.3, frictionAngle=0.5, density=2000, rollingFriction=0.2, normalDamping=beta)
-            _two_spheres(W.Ig2_Sphere_Sphere_ScGeom(), W.Ip2_RollingMat_RollingMat_EpsdPhys(), W.Law2_ScGeom_EpsdPhys_Epsd(), mat=mat)
-            O.periodic = True
-            O.cell.setBox(1, 1, 1)
-            O.step()
-            if refused:
-                _raises(self, ValueError, ['normalDamping', 'periodic'], O.step)
-            else:
-                O.step()
-                self.assertTrue(O.interactions[0, 1].isReal)
+# 6. The normal dashpot in a periodic cell (refused until issue 18) now adds the cell's velocity across
+# the boundary to its approach speed: tests/yade/test_periodic.py
 
 
 class OnlySphereContacts(unittest.TestCase):
