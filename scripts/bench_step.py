@@ -13,7 +13,6 @@
 import json
 import math
 import os
-import random
 import sys
 import time
 

@@ -5,6 +5,8 @@
 #   scripts/run.sh bench           set up, then run every benchmark into results/ (about 25 min; then `report` tables them)
 #   scripts/run.sh sandpile-full   set up, then the full-size sandpile jobs (yade-batch, checkpointed, hours; resumable)
 #   scripts/run.sh sweep           set up, then the reduced sandpile over mu_r for C and A (yade-batch) -> records/sandpile_mu_r.json
+#   scripts/run.sh triaxial        set up, then the periodic triaxial tests over classes and mu_r (yade-batch, checkpointed, hours;
+#                                  resumable) -> records/triaxial.json (the finished jobs so far)
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
 # Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
@@ -70,7 +72,16 @@ case "$cmd" in
     (cd "$work" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$work/@.log" "$here/scripts/sandpile_mu_r.table" "$here/scripts/sandpile.py")
     /usr/bin/python3 "$here/scripts/gather_sweep.py" "$work/results/sandpile" "$here/records/sandpile_mu_r.json" \
         "$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)" ;;
+  triaxial)
+    runs=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs/triaxial}
+    mkdir -p "$runs"
+    export YADE_ROLLING_RUNS=$runs
+    YADE_ROLLING_COMMIT=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown); export YADE_ROLLING_COMMIT
+    echo "[triaxial] jobs of scripts/triaxial.table; checkpoints and logs in $runs" >&2
+    cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/triaxial.@.log" "$@" \
+        scripts/triaxial.table scripts/triaxial.py || echo "[triaxial] some jobs did not finish (see the logs); run again to resume" >&2
+    /usr/bin/python3 "$here/scripts/gather_triaxial.py" "$runs" "$here/records/triaxial.json" "$YADE_ROLLING_COMMIT" ;;
   yade)
     cd "$here" && "$YADE_EXE" "$@" ;;
-  *) echo "usage: scripts/run.sh {report|test|bench|sandpile-full|sweep|setup|yade ARGS}" >&2; exit 2 ;;
+  *) echo "usage: scripts/run.sh {report|test|bench|sandpile-full|sweep|triaxial|setup|yade ARGS}" >&2; exit 2 ;;
 esac

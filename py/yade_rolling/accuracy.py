@@ -4,7 +4,6 @@ Each run records the error against the analytic stop time and distance, the resi
 the stop, and the wall-clock time per simulated second (one core, YADE's engine loop plus one
 Python sample every 10 steps, the same for every model).
 """
-import math
 import os
 
 import matplotlib

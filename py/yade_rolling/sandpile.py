@@ -29,8 +29,6 @@ sidecar holding the recorded series and the checkpoint's SHA-256; started again,
 the newest checkpoint whose file is complete and loads, else the one before (scripts/sandpile_full.py).
 """
 import datetime
-import glob
-import hashlib
 import json
 import math
 import os
@@ -43,6 +41,7 @@ import yade
 import yade.wrapper as W
 from yade import utils
 
+from . import checkpoint
 from .models import Params, functors, material, stable_dt
 from .scenarios import Result
 
@@ -274,61 +273,7 @@ def run(model, spec=None, progress=True):
 
 
 # ---------------------------------------------------------------------------------------------
-# checkpointed long runs
-
-def _sha256(path):
-    h = hashlib.sha256()
-    with open(path, 'rb') as f:
-        for chunk in iter(lambda: f.read(1 << 20), b''):
-            h.update(chunk)
-    return h.hexdigest()
-
-
-def _checkpoints(workdir):
-    """Sidecars of the checkpoints in workdir, newest first."""
-    def it(p):
-        try:
-            return int(os.path.basename(p)[len('ckpt-'):-len('.json')])
-        except ValueError:
-            return -1
-    return sorted(glob.glob(os.path.join(workdir, 'ckpt-*.json')), key=it, reverse=True)
-
-
-def _resume(workdir, log):
-    """Load the newest usable checkpoint; returns its sidecar dict, or None (nothing usable)."""
-    for side in _checkpoints(workdir):
-        try:
-            with open(side) as f:
-                meta = json.load(f)
-            scene = os.path.join(workdir, meta['scene_file'])
-            if _sha256(scene) != meta['scene_sha256']:
-                raise ValueError('checksum mismatch (partial or corrupted file)')
-            O.load(scene)
-            if O.iter != meta['iter']:
-                raise ValueError('scene is at step %d, sidecar says %d' % (O.iter, meta['iter']))
-            log('resumed from %s (t = %.9f s)' % (os.path.basename(scene), O.time))
-            return meta
-        except Exception as e:   # any unusable checkpoint: say so and try the one before
-            log('checkpoint %s unusable: %s; trying the previous one' % (os.path.basename(side), e))
-    return None
-
-
-def _save_checkpoint(workdir, meta, keep=2):
-    name = 'ckpt-%d' % O.iter
-    tmp = os.path.join(workdir, name + '.tmp.yade.gz')
-    O.save(tmp)
-    os.replace(tmp, os.path.join(workdir, name + '.yade.gz'))
-    meta = dict(meta, iter=O.iter, time=O.time, scene_file=name + '.yade.gz',
-                scene_sha256=_sha256(os.path.join(workdir, name + '.yade.gz')))
-    tmp = os.path.join(workdir, name + '.json.tmp')
-    with open(tmp, 'w') as f:
-        json.dump(meta, f)
-    os.replace(tmp, os.path.join(workdir, name + '.json'))   # the sidecar commits the checkpoint
-    for old in _checkpoints(workdir)[keep:]:
-        for p in (old, old[:-len('.json')] + '.yade.gz'):
-            if os.path.exists(p):
-                os.remove(p)
-
+# checkpointed long runs (the checkpoints themselves: checkpoint.py)
 
 def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=0.5, label=None, provenance=None):
     """Run the sandpile to spec.t_flow with checkpoints in `workdir`, resuming from the newest
@@ -346,7 +291,7 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
         log('finished already: %s' % record_path)
         with open(record_path) as f:
             return json.load(f)
-    meta = _resume(workdir, log)
+    meta = checkpoint.resume(workdir, log)
     if meta is None:
         ids, channel_bottom, dt = _start(model, s)
         meta = dict(model=model, spec=vars(s), ids=list(ids), channel_bottom=channel_bottom, dt=dt,
@@ -375,7 +320,7 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
                 % (O.time, s.t_flow, meta['height'][-1], meta['kinetic'][-1], meta['wall_time'], rate, eta // 3600, (eta % 3600) // 60))
             next_progress += progress_every
         if O.time >= next_ckpt:
-            _save_checkpoint(workdir, meta)
+            checkpoint.save(workdir, meta)
             next_ckpt += checkpoint_every
     res = _result(model, s, ids, channel_bottom, dt, meta['t'], meta['height'], meta['wall_time'])
     record = dict(model=model, spec=vars(s), dt=dt, steps=O.iter, wall_time=meta['wall_time'],

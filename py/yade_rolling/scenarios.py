@@ -252,7 +252,6 @@ def critical_angle(model, p=None, t_hold=0.3, v_roll=1e-3, iterations=10):
     about 0.25 % (documented). Bisection over [0, 2 arctan(mu_r)] in `iterations` steps.
     """
     p = p or Params()
-    g = analytic.G
 
     def rolls(beta):
         _, pid = particle_on_wall(model, p, beta)   # starts at rest: no velocity is set

@@ -20,7 +20,7 @@ import yade
 import yade.wrapper as W
 from yade import utils
 
-from .models import Params, material, functors, stable_dt, rolling_stable_dt
+from .models import Params, material, functors, stable_dt
 
 O = yade.Omega()
 

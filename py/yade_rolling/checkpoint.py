@@ -1,0 +1,67 @@
+"""Checkpoints of long runs (the full-size sandpile, the triaxial record): the scene saved by O.save
+beside a JSON sidecar holding the run's recorded series and the scene file's SHA-256. The sidecar is
+written last, so a checkpoint exists only once both files are complete; resuming takes the newest
+checkpoint whose file is complete and loads, else the one before."""
+import glob
+import hashlib
+import json
+import os
+
+import yade
+
+O = yade.Omega()
+
+
+def sha256(path):
+    h = hashlib.sha256()
+    with open(path, 'rb') as f:
+        for chunk in iter(lambda: f.read(1 << 20), b''):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def checkpoints(workdir):
+    """Sidecars of the checkpoints in workdir, newest first."""
+    def it(p):
+        try:
+            return int(os.path.basename(p)[len('ckpt-'):-len('.json')])
+        except ValueError:
+            return -1
+    return sorted(glob.glob(os.path.join(workdir, 'ckpt-*.json')), key=it, reverse=True)
+
+
+def resume(workdir, log):
+    """Load the newest usable checkpoint; returns its sidecar dict, or None (nothing usable)."""
+    for side in checkpoints(workdir):
+        try:
+            with open(side) as f:
+                meta = json.load(f)
+            scene = os.path.join(workdir, meta['scene_file'])
+            if sha256(scene) != meta['scene_sha256']:
+                raise ValueError('checksum mismatch (partial or corrupted file)')
+            O.load(scene)
+            if O.iter != meta['iter']:
+                raise ValueError('scene is at step %d, sidecar says %d' % (O.iter, meta['iter']))
+            log('resumed from %s (t = %.9f s)' % (os.path.basename(scene), O.time))
+            return meta
+        except Exception as e:   # any unusable checkpoint: say so and try the one before
+            log('checkpoint %s unusable: %s; trying the previous one' % (os.path.basename(side), e))
+    return None
+
+
+def save(workdir, meta, keep=2):
+    """Checkpoint the current scene with `meta` (the run's series) as its sidecar, keeping the newest `keep`."""
+    name = 'ckpt-%d' % O.iter
+    tmp = os.path.join(workdir, name + '.tmp.yade.gz')
+    O.save(tmp)
+    os.replace(tmp, os.path.join(workdir, name + '.yade.gz'))
+    meta = dict(meta, iter=O.iter, time=O.time, scene_file=name + '.yade.gz',
+                scene_sha256=sha256(os.path.join(workdir, name + '.yade.gz')))
+    tmp = os.path.join(workdir, name + '.json.tmp')
+    with open(tmp, 'w') as f:
+        json.dump(meta, f)
+    os.replace(tmp, os.path.join(workdir, name + '.json'))   # the sidecar commits the checkpoint
+    for old in checkpoints(workdir)[keep:]:
+        for p in (old, old[:-len('.json')] + '.yade.gz'):
+            if os.path.exists(p):
+                os.remove(p)

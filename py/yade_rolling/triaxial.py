@@ -1,0 +1,254 @@
+"""Drained triaxial compression of a periodic packing of spheres (issue 18): the macroscopic strength
+and dilatancy that rolling resistance gives, per class and mu_r.
+
+The test: a periodic cell of polydisperse spheres (a random cloud, radii uniform in r(1 +- fuzz)),
+compressed isotropically to the confining stress by YADE's PeriTriaxController (dynCell), then
+compressed along z at a constant strain rate while x and y keep the confining stress, to the final
+axial strain. The classes A-D are this project's laws on the linear contact; 'cohfrict' is YADE's
+Law2_ScGeom6D_CohFrictPhys_CohesionMoment (elastic-plastic rolling moment, no dashpot) as the built-in
+anchor, with its strength and stiffness set to type C's for equal spheres (etaRoll = mu_r/2, since our
+cap uses R_r = r1 r2/(r1+r2) and its r; alphaKr so that its k_s alphaKr r1 r2 is C's 2.25 k_n mu_r^2 R_r^2).
+
+Choices (documented, parameters where users may disagree): NewtonIntegrator's local damping 0.2 (the
+usual quasi-static YADE setting; it damps rotations too, for every class alike); the strain rate gives
+an inertial number I = rate d sqrt(rho/p) stated in the record (below 1e-3 by default); friction during
+the isotropic compression as during the shear (a medium-dense packing); stresses from the controller
+(compressive negative in YADE, positive here).
+
+Measured per run: stress ratio q/p and mobilised friction angle, volumetric strain (compression
+positive), coordination number, the fraction of contacts at full rolling mobilisation (classes with a
+cap), against axial strain; peak and critical-state friction angles (the mean over the last fifth of the
+strain), the largest dilatancy angle.
+"""
+import datetime
+import json
+import math
+import os
+import time
+from dataclasses import dataclass, asdict
+
+import yade
+import yade.wrapper as W
+from yade import pack, utils
+
+from . import checkpoint
+from .models import Params, functors, material
+
+O = yade.Omega()
+MODELS = ('A', 'B', 'C', 'D', 'cohfrict')
+
+
+@dataclass
+class TriaxialSpec:
+    n_spheres: int = 2000
+    radius: float = 1e-3          # mean radius [m]
+    fuzz: float = 0.3             # radii uniform in radius (1 +- fuzz) [-]
+    young: float = 1e8            # [Pa], k_n = E r
+    poisson: float = 0.3          # k_s/k_n [-]
+    density: float = 2650.0       # [kg/m^3]
+    mu_s: float = 0.5             # sliding friction coefficient [-]
+    mu_r: float = 0.1             # rolling friction coefficient [-]
+    eta_r: float = 0.3            # rolling damping ratio (type C) [-]
+    confining: float = 1e5        # confining stress [Pa]
+    strain_rate: float = 1.0      # axial strain rate [1/s]
+    axial_strain: float = 0.3     # final axial strain [-]
+    damping: float = 0.2          # NewtonIntegrator local damping [-]
+    safety: float = 0.3           # dt as a fraction of utils.PWaveTimeStep() [-]
+    sample_strain: float = 0.002  # axial strain between samples [-]
+    seed: int = 1
+
+    def inertial_number(self):
+        return self.strain_rate * 2 * self.radius * math.sqrt(self.density / self.confining)
+
+
+def _check(spec, model):
+    if model not in MODELS:
+        raise ValueError("model must be one of %s, got %r" % (', '.join(MODELS), model))
+    for name, lo in (('n_spheres', 10), ('radius', 0), ('confining', 0), ('strain_rate', 0), ('axial_strain', 0)):
+        v = getattr(spec, name)
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > lo):
+            raise ValueError('TriaxialSpec.%s must be a finite number > %g, got %r' % (name, lo, v))
+    if not 0 <= spec.mu_r <= 1000:
+        raise ValueError('TriaxialSpec.mu_r must be in [0, 1000], got %r' % (spec.mu_r,))
+
+
+def build(model, spec):
+    """The periodic cloud and the engines of the isotropic compression."""
+    _check(spec, model)
+    O.reset()
+    O.periodic = True
+    p = Params(radius=spec.radius, density=spec.density, young=spec.young, poisson=spec.poisson, mu_s=spec.mu_s, mu_r=spec.mu_r,
+               mu_rv=spec.mu_r, eta_r=spec.eta_r, damping=spec.damping)
+    if model == 'cohfrict':
+        mat = O.materials.append(W.CohFrictMat(young=spec.young, poisson=spec.poisson, frictionAngle=math.atan(spec.mu_s),
+                                               density=spec.density, isCohesive=False, momentRotationLaw=True,
+                                               etaRoll=spec.mu_r / 2, alphaKr=2.25 * spec.mu_r ** 2 / 4 / spec.poisson))
+        geom = [W.Ig2_Sphere_Sphere_ScGeom6D()]
+        ip2 = W.Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()
+        law2 = W.Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True, always_use_moment_law=True)
+    else:
+        mat = O.materials.append(material(p))
+        geom = [W.Ig2_Sphere_Sphere_ScGeom()]
+        ip2, law2 = functors(model, p)
+    # a loose cloud: the cell's side from the spheres' volume at a packing fraction of 0.25
+    volume = spec.n_spheres * 4.0 / 3.0 * math.pi * spec.radius ** 3 * (1 + spec.fuzz ** 2)
+    side = (volume / 0.25) ** (1.0 / 3.0)
+    sp = pack.SpherePack()
+    sp.makeCloud((0, 0, 0), (side, side, side), rMean=spec.radius, rRelFuzz=spec.fuzz, num=spec.n_spheres, periodic=True, seed=spec.seed)
+    O.cell.setBox(side, side, side)
+    sp.toSimulation(material=mat)
+    O.engines = [
+        W.ForceResetter(),
+        W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
+        W.InteractionLoop(geom, [ip2], [law2]),
+        W.PeriTriaxController(label='triax', goal=(-spec.confining,) * 3, stressMask=7, dynCell=True, maxStrainRate=(10, 10, 10),
+                              maxUnbalanced=0.01, relStressTol=1e-3, doneHook='import yade_rolling.triaxial as _t; _t._phase_done()'),
+        W.NewtonIntegrator(damping=spec.damping),
+    ]
+    O.dt = spec.safety * utils.PWaveTimeStep()
+    return len(sp)
+
+
+_DONE = [False]
+
+
+def _phase_done():
+    _DONE[0] = True
+
+
+def _controller():
+    return [e for e in O.engines if isinstance(e, W.PeriTriaxController)][0]
+
+
+def start_shear(spec):
+    """From the isotropic state: x and y at the confining stress, z compressed at the strain rate."""
+    c = _controller()
+    # the controller's strains are log(F) from the reference cell: the goal is the strain now, less the test's
+    c.goal = (-spec.confining, -spec.confining, c.strain[2] - spec.axial_strain * 1.0001)
+    c.stressMask = 3
+    c.maxStrainRate = (10, 10, spec.strain_rate)
+    c.maxUnbalanced = 1e9   # do not wait for balance: the strain goal ends the test
+
+
+def _rolling_mobilised():
+    """Fraction of real contacts whose rolling torque is at its cap (classes A, C, D; None otherwise)."""
+    n = full = 0
+    for I in O.interactions:
+        if not I.isReal:
+            continue
+        ph = I.phys
+        if getattr(ph, 'rollingFriction', None) == 0:
+            return None   # no cap at all (mu_r = 0)
+        if hasattr(ph, 'fullyMobilised'):
+            full += bool(ph.fullyMobilised)
+        elif hasattr(ph, 'rollingTorque') and hasattr(ph, 'rollingFriction') and not hasattr(ph, 'viscousRollingFriction'):
+            cap = ph.rollingFriction * ph.rollingRadius * ph.normalForce.norm()
+            full += bool(cap > 0 and ph.rollingTorque.norm() >= 0.999 * cap)
+        else:
+            return None
+        n += 1
+    return full / n if n else None
+
+
+def sample(n_spheres, strain0):
+    """One row of the record: axial and volumetric strain (from the start of the shear, compression
+    positive), the principal stresses [Pa], q/p, the coordination number, the rolling mobilisation."""
+    c = _controller()
+    e = [-(c.strain[i] - strain0[i]) for i in range(3)]
+    s1, s3 = -c.stress[2], -0.5 * (c.stress[0] + c.stress[1])
+    contacts = sum(1 for I in O.interactions if I.isReal)
+    return dict(axial=e[2], volumetric=e[0] + e[1] + e[2], sigma1=s1, sigma3=s3,
+                sin_phi=(s1 - s3) / (s1 + s3) if s1 + s3 > 0 else None,
+                coordination=2.0 * contacts / n_spheres, mobilised=_rolling_mobilised(), time=O.time)
+
+
+def summary(rows):
+    """Peak and critical-state friction angles [deg] (critical: the mean over the last fifth of the
+    axial strain), the largest dilatancy angle [deg] (sin psi = -de_v / (2 de_1 - de_v), compression
+    positive, over steps of at least 1 % axial strain), the final coordination number."""
+    good = [r for r in rows if r['sin_phi'] is not None]
+    if len(good) < 5:
+        return {}
+    end = good[-1]['axial']
+    last = [r['sin_phi'] for r in good if r['axial'] >= 0.8 * end]
+    peak = max(r['sin_phi'] for r in good)
+    psi = None
+    j = 0
+    for i in range(len(good)):
+        while j < i and good[i]['axial'] - good[j + 1]['axial'] >= 0.01:
+            j += 1
+        d1, dv = good[i]['axial'] - good[j]['axial'], good[i]['volumetric'] - good[j]['volumetric']
+        if d1 >= 0.01:
+            s = -dv / (2 * d1 - dv)
+            psi = s if psi is None else max(psi, s)
+    deg = lambda s: math.degrees(math.asin(max(-1.0, min(1.0, s))))   # noqa: E731
+    mob = [r['mobilised'] for r in good if r['axial'] >= 0.8 * end and r['mobilised'] is not None]
+    return dict(phi_peak_deg=deg(peak), phi_cs_deg=deg(sum(last) / len(last)), psi_max_deg=None if psi is None else deg(psi),
+                coordination_final=good[-1]['coordination'], mobilised_final=(sum(mob) / len(mob)) if mob else None,
+                volumetric_final=good[-1]['volumetric'])
+
+
+def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, provenance=None, progress=True):
+    """The whole test; returns the record (dict). With `workdir`, checkpointed every
+    `checkpoint_every` of axial strain (and once at the end of the isotropic compression), resumed
+    from its newest usable checkpoint when started again, and the record written to workdir/record.json."""
+    spec = spec or TriaxialSpec()
+    label = label or model
+    wall0 = time.time()
+
+    def log(msg):
+        if progress:
+            print('[triaxial %s %s] %s' % (label, time.strftime('%H:%M:%S'), msg), flush=True)
+
+    meta = None
+    if workdir:
+        os.makedirs(workdir, exist_ok=True)
+        path = os.path.join(workdir, 'record.json')
+        if os.path.exists(path):
+            log('finished already: %s' % path)
+            with open(path) as f:
+                return json.load(f)
+        meta = checkpoint.resume(workdir, log)
+    if meta is None:
+        n = build(model, spec)
+        meta = dict(model=model, spec=asdict(spec), n=n, phase='compress', strain0=None, rows=[], wall_time=0.0,
+                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=provenance or {})
+        log('new run: %d spheres, dt = %.3g s, mu_r = %g, inertial number %.2g' % (n, O.dt, spec.mu_r, spec.inertial_number()))
+    done_wall = meta['wall_time']
+    _DONE[0] = False
+    chunk = 200
+    if meta['phase'] == 'compress':
+        while not _DONE[0]:
+            O.run(chunk, True)
+            if O.iter % 20000 < chunk:
+                c = _controller()
+                log('isotropic compression: stress %.3g Pa (goal %.3g), unbalanced %.3g' % (-sum(c.stress) / 3, spec.confining, c.currUnbalanced))
+        start_shear(spec)
+        meta.update(phase='shear', strain0=list(_controller().strain), wall_time=done_wall + time.time() - wall0)
+        meta['rows'].append(sample(meta['n'], meta['strain0']))
+        log('isotropic state at %.3g Pa: coordination %.2f, %d steps' % (spec.confining, meta['rows'][-1]['coordination'], O.iter))
+        if workdir:
+            checkpoint.save(workdir, meta)
+    steps = max(1, int(round(spec.sample_strain / spec.strain_rate / O.dt)))
+    next_ckpt = meta['rows'][-1]['axial'] + checkpoint_every
+    while meta['rows'][-1]['axial'] < spec.axial_strain:
+        O.run(steps, True)
+        meta['rows'].append(sample(meta['n'], meta['strain0']))
+        meta['wall_time'] = done_wall + time.time() - wall0
+        r = meta['rows'][-1]
+        if workdir and r['axial'] >= next_ckpt:
+            checkpoint.save(workdir, meta)
+            next_ckpt += checkpoint_every
+            log('axial strain %.3f / %.3f: sin(phi) %.3f, volumetric %.4f, coordination %.2f, wall %.0f s'
+                % (r['axial'], spec.axial_strain, r['sin_phi'] or 0, r['volumetric'], r['coordination'], meta['wall_time']))
+    record = dict(model=model, spec=meta['spec'], n=meta['n'], dt=O.dt, steps=O.iter, inertial_number=spec.inertial_number(),
+                  wall_time=meta['wall_time'], started=meta['started'],
+                  finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=meta['provenance'],
+                  rows=meta['rows'], **summary(meta['rows']))
+    if workdir:
+        tmp = os.path.join(workdir, 'record.json.tmp')
+        with open(tmp, 'w') as f:
+            json.dump(record, f)
+        os.replace(tmp, os.path.join(workdir, 'record.json'))
+    log('finished: phi_peak %.2f deg, phi_cs %.2f deg, wall %.0f s' % (record.get('phi_peak_deg', float('nan')), record.get('phi_cs_deg', float('nan')), record['wall_time']))
+    return record

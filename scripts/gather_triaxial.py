@@ -1,0 +1,26 @@
+# Gather the finished triaxial jobs (scripts/triaxial.py under yade-batch) into one record, without the
+# per-step series of all but a thinned copy (the record stays small).
+#   python3 scripts/gather_triaxial.py RUNS_DIR records/triaxial.json COMMIT
+import datetime
+import glob
+import json
+import os
+import sys
+
+src, dst, commit = sys.argv[1:4]
+runs = []
+for path in sorted(glob.glob(os.path.join(src, '*', 'record.json'))):
+    with open(path) as f:
+        d = json.load(f)
+    rows = d.pop('rows')
+    step = max(1, len(rows) // 150)   # about 150 samples of each curve
+    d['rows'] = rows[::step] + ([rows[-1]] if (len(rows) - 1) % step else [])
+    d['job'] = os.path.basename(os.path.dirname(path))
+    runs.append(d)
+runs.sort(key=lambda r: (r['model'], r['spec']['mu_r']))
+record = dict(command='bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table scripts/triaxial.py)', commit=commit,
+              date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs)
+os.makedirs(os.path.dirname(os.path.abspath(dst)), exist_ok=True)
+with open(dst, 'w') as f:
+    json.dump(record, f)
+print('%d finished jobs gathered into %s' % (len(runs), dst))

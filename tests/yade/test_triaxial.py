@@ -1,0 +1,36 @@
+"""The periodic triaxial test at a reduced size (issue 18): 300 spheres to 10 % axial strain. What is
+asserted is the trend the literature reports and that survives this size: the critical-state friction
+angle rises with mu_r (measured for C: 16.2 deg at mu_r = 0, 19.7 deg at 0.2; the scatter of a 300-sphere
+cell is about a degree). The full-size record (2000 spheres, 30 %, every class and mu_r) is made by
+`bash scripts/run.sh triaxial` and read by the report."""
+import math
+import unittest
+
+from yade_rolling import triaxial
+
+
+class ReducedTriaxial(unittest.TestCase):
+    def test_critical_state_angle_rises_with_mu_r_for_C(self):
+        rec = {mu: triaxial.run('C', triaxial.TriaxialSpec(n_spheres=300, mu_r=mu, axial_strain=0.1), progress=False) for mu in (0.0, 0.2)}
+        for mu, r in rec.items():
+            print('triaxial C mu_r=%g: phi_peak %.2f deg, phi_cs %.2f deg, psi_max %s, coordination %.2f, mobilised %s, %d steps, %.0f s'
+                  % (mu, r['phi_peak_deg'], r['phi_cs_deg'], r['psi_max_deg'], r['coordination_final'], r['mobilised_final'], r['steps'], r['wall_time']))
+            self.assertLess(r['inertial_number'], 1e-3)   # quasi-static, as stated
+            self.assertGreater(r['rows'][-1]['axial'], 0.1)
+            self.assertTrue(all(math.isfinite(x['sigma1']) for x in r['rows']))
+            # the confining stress is held while z is compressed (the controller's tolerance, loosely)
+            self.assertLess(abs(r['rows'][-1]['sigma3'] / 1e5 - 1), 0.05, r['rows'][-1])
+            self.assertGreater(r['phi_peak_deg'], 10)
+        self.assertGreater(rec[0.2]['phi_cs_deg'] - rec[0.0]['phi_cs_deg'], 1.5)
+        self.assertIsNone(rec[0.0]['mobilised_final'])             # no cap at mu_r = 0
+        self.assertGreater(rec[0.2]['mobilised_final'], 0.05)     # some contacts roll at the cap
+
+    def test_bad_input(self):
+        with self.assertRaisesRegex(ValueError, 'mu_r'):
+            triaxial.build('C', triaxial.TriaxialSpec(mu_r=-1))
+        with self.assertRaisesRegex(ValueError, 'model'):
+            triaxial.build('E', triaxial.TriaxialSpec())
+
+
+if __name__ == '__main__':
+    unittest.main()
