@@ -35,7 +35,7 @@ from . import checkpoint
 from .models import Params, functors, material
 
 O = yade.Omega()
-MODELS = ('A', 'B', 'C', 'D', 'cohfrict')
+MODELS = ('A', 'B', 'C', 'D', 'cohfrict', 'none')   # none: YADE's linear law alone, the no-rolling baseline
 
 
 @dataclass
