@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from . import sandpile, scenarios  # noqa: E402
 from .models import ROLLING_MODELS, Params, label  # noqa: E402
 
-COLORS = dict(A='tab:red', B='tab:green', C='tab:blue', D='tab:purple')
+COLORS = dict(A='tab:red', B='tab:green', C='tab:blue', D='tab:purple', cohfrict='tab:orange', moment='tab:orange', none='k')
 
 
 def log(msg):
@@ -789,3 +789,105 @@ def browser_check(html_path, browser='chromium', timeout=120):
     import html as htmllib
     return json.loads(htmllib.unescape(m.group(1)))
 
+
+
+# ---------------------------------------------------------------------------------------------
+# the periodic triaxial tests: read from their committed record (records/triaxial.json), never re-run
+
+TRIAXIAL_NAMES = {'cohfrict': "YADE CohesionMoment (anchor)", 'none': 'no rolling resistance (CundallStrack)'}
+
+
+def triaxial_facts(record):
+    """Per class: friction angles against mu_r, the trend checks the literature suggests, C against
+    YADE's moment law, and the whole-run wall time against the no-rolling law."""
+    by = {}
+    for r in record.get('runs', []):
+        by.setdefault(r['model'], []).append(r)
+    for runs in by.values():
+        runs.sort(key=lambda r: r['spec']['mu_r'])
+    facts = dict(models={}, checks=[])
+    base = by.get('none', [None])[0]
+    for m, runs in sorted(by.items()):
+        mus = [r['spec']['mu_r'] for r in runs]
+        cs = [r.get('phi_cs_deg') for r in runs]
+        d = dict(mu_r=mus, phi_peak=[r.get('phi_peak_deg') for r in runs], phi_cs=cs, psi_max=[r.get('psi_max_deg') for r in runs],
+                 coordination=[r.get('coordination_final') for r in runs], mobilised=[r.get('mobilised_final') for r in runs],
+                 wall=[r['wall_time'] for r in runs])
+        if base and base['wall_time'] > 0:
+            d['wall_ratio'] = [w / base['wall_time'] for w in d['wall']]
+        if len(runs) >= 3 and all(c is not None for c in cs):
+            d['rises'] = cs[-1] > cs[0]
+            steps = [b - a for a, b in zip(cs, cs[1:])]
+            d['levels_off'] = len(steps) >= 2 and steps[-1] < max(steps)   # the last increase is not the largest
+        facts['models'][m] = d
+    if 'C' in facts['models'] and 'cohfrict' in facts['models']:
+        c, y = facts['models']['C'], facts['models']['cohfrict']
+        common = [mu for mu in c['mu_r'] if mu in y['mu_r']]
+        facts['C_vs_anchor'] = [(mu, c['phi_cs'][c['mu_r'].index(mu)], y['phi_cs'][y['mu_r'].index(mu)]) for mu in common]
+    return facts
+
+
+def triaxial_markdown(record, out):
+    """Section on the triaxial record, its table and its two figures."""
+    if not record or not record.get('runs'):
+        return ('\n## Periodic triaxial tests\n\nNo finished job in `records/triaxial.json` yet: `bash scripts/run.sh triaxial` runs '
+                '(and resumes) them.\n'), []
+    f = triaxial_facts(record)
+    spec = record['runs'][0]['spec']
+    md = ['\n## Periodic triaxial tests (record)\n',
+          'Read from `records/triaxial.json` (`%s`, commit %s, %s; %d finished jobs): %d spheres (radii %g mm ± %d %%) in a periodic '
+          'cell, isotropic compression to %g kPa, then drained compression along z at %g/s (inertial number %.1e) to %g %% axial strain, '
+          'μ_s = %g, local damping %g. Friction angles from sin φ = (σ1 − σ3)/(σ1 + σ3): peak, and critical state as the mean over the '
+          'last fifth of the strain; ψ_max the largest dilatancy angle (negative: the packing only contracts).\n'
+          % (record['command'], record['commit'], record['date'], len(record['runs']), record['runs'][0]['n'], 1e3 * spec['radius'],
+             100 * spec['fuzz'], spec['confining'] / 1e3, spec['strain_rate'], record['runs'][0]['inertial_number'], 100 * spec['axial_strain'],
+             spec['mu_s'], spec['damping']),
+          '| class | μ_r | φ_peak [deg] | φ_cs [deg] | ψ_max [deg] | coordination | at full rolling mobilisation | wall time [s] | wall time / no rolling |',
+          '|---|---|---|---|---|---|---|---|---|']
+    for m, d in f['models'].items():
+        for i, mu in enumerate(d['mu_r']):
+            md.append('| %s | %g | %s | %s | %s | %s | %s | %.0f | %s |' % (
+                TRIAXIAL_NAMES.get(m, m), mu, _fmt(d['phi_peak'][i], 3), _fmt(d['phi_cs'][i], 3), _fmt(d['psi_max'][i], 3),
+                _fmt(d['coordination'][i], 3), _fmt(d['mobilised'][i], 2), d['wall'][i],
+                '%.2f' % d['wall_ratio'][i] if 'wall_ratio' in d else '—'))
+    md.append('')
+    for m, d in f['models'].items():
+        if 'rises' in d:
+            md.append('- %s: φ_cs %s from μ_r = %g to %g (%.1f → %.1f deg)%s.' % (
+                TRIAXIAL_NAMES.get(m, m), 'rises' if d['rises'] else 'does not rise', d['mu_r'][0], d['mu_r'][-1], d['phi_cs'][0], d['phi_cs'][-1],
+                ', levelling off' if d.get('levels_off') else ''))
+    if f.get('C_vs_anchor'):
+        md.append('- C against YADE\'s moment law, φ_cs: ' + '; '.join('μ_r = %g: %.1f vs %.1f deg' % t for t in f['C_vs_anchor'] if None not in t) + '.')
+    figs = []
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    target = 0.1
+    for m, runs in sorted((m, [r for r in record['runs'] if r['model'] == m]) for m in f['models']):
+        sel = [r for r in runs if abs(r['spec']['mu_r'] - target) < 1e-12] or ([r for r in runs] if m == 'none' else [])
+        for r in sel[:1]:
+            rows = [x for x in r['rows'] if x['sin_phi'] is not None]
+            axes[0].plot([x['axial'] for x in rows], [x['sin_phi'] for x in rows], color=COLORS.get(m, 'k'), label=TRIAXIAL_NAMES.get(m, m))
+            axes[1].plot([x['axial'] for x in rows], [x['volumetric'] for x in rows], color=COLORS.get(m, 'k'))
+    axes[0].set_ylabel('sin φ = (σ1−σ3)/(σ1+σ3)')
+    axes[1].set_ylabel('volumetric strain (compression +)')
+    for ax in axes:
+        ax.set_xlabel('axial strain')
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7)
+    axes[0].set_title('μ_r = %g' % target)
+    name = _save(fig, out, 'triaxial_curves.png')
+    FIGURE_CAPTIONS[name] = ('Triaxial tests at μ_r = %g: stress ratio and volumetric strain against axial strain, one line per class '
+                             '(and the no-rolling law). What to see: how much strength rolling resistance adds, and A\'s and D\'s noise.' % target)
+    figs.append(name)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for m, d in f['models'].items():
+        ax.plot(d['mu_r'], d['phi_cs'], 'o-', color=COLORS.get(m, 'k'), label=TRIAXIAL_NAMES.get(m, m))
+    ax.set_xlabel('μ_r')
+    ax.set_ylabel('critical-state friction angle [deg]')
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    name = _save(fig, out, 'triaxial_phi.png')
+    FIGURE_CAPTIONS[name] = ('Critical-state friction angle against μ_r per class. What to see: the rise with μ_r and whether it levels '
+                             'off; C beside YADE\'s moment law.')
+    figs.append(name)
+    md += [figure_md(n) for n in figs]
+    return '\n'.join(md) + '\n', figs

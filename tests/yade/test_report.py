@@ -1,5 +1,6 @@
 """The sandpile at a small size and the report generator on a small run."""
 import json
+import math
 import os
 import tempfile
 import unittest
@@ -88,6 +89,27 @@ class Report(unittest.TestCase):
         self.assertEqual(seen['loaded'], seen['images'])
         self.assertEqual(seen['first_table_heading'], 'Scorecard')
         self.assertEqual(seen['headings'][:2], ['Scorecard', 'Findings'])
+
+    def test_triaxial_record_facts(self):
+        # the shape scripts/gather_triaxial.py writes; the table and the trend lines state its numbers
+        def run(model, mu, phi_cs, wall):
+            rows = [dict(axial=0.01 * i, volumetric=0.001 * i, sin_phi=math.sin(math.radians(phi_cs)) * min(1, i / 5), sigma1=1e5, sigma3=1e5,
+                         coordination=4.0, mobilised=None, time=0.0) for i in range(31)]
+            spec = dict(radius=1e-3, fuzz=0.3, confining=1e5, strain_rate=1.0, axial_strain=0.3, mu_s=0.5, damping=0.2, mu_r=mu)
+            return dict(model=model, spec=spec, n=2000, inertial_number=3.3e-4, wall_time=wall, rows=rows, phi_peak_deg=phi_cs + 1,
+                        phi_cs_deg=phi_cs, psi_max_deg=-2.0, coordination_final=4.0, mobilised_final=None)
+        record = dict(command='bash scripts/run.sh triaxial', commit='abc1234', date='2026-12-16',
+                      runs=[run('C', 0, 16.0, 600), run('C', 0.1, 19.0, 650), run('C', 0.5, 20.0, 660), run('none', 0, 15.9, 500),
+                            run('cohfrict', 0.1, 18.5, 700)])
+        md, figs = report.triaxial_markdown(record, tempfile.mkdtemp())
+        rows = table_rows(md)
+        c = [r for r in rows['C'] if r[1] == '0.1'][0]
+        self.assertEqual(numbers(c)[:4], [0.1, 20.0, 19.0, -2.0])   # mu_r, phi_peak, phi_cs, psi_max
+        self.assertEqual(c[-1], '1.30')                              # 650 s against the no-rolling law's 500 s
+        self.assertIn('C: φ_cs rises from μ_r = 0 to 0.5 (16.0 → 20.0 deg), levelling off.', md)
+        self.assertIn('μ_r = 0.1: 19.0 vs 18.5 deg', md)
+        self.assertEqual(figs, ['triaxial_curves.png', 'triaxial_phi.png'])
+        self.assertIn('![triaxial_phi.png](triaxial_phi.png)', md)
 
     def test_long_tables_fold_in_the_html(self):
         # the Δt sweep folds into <details> with its cheapest settings shown outside; the HTML is made by
