@@ -14,6 +14,7 @@ command -v valgrind >/dev/null || apt-get install -y valgrind
 n=3000; args=(); out=results/bench_instructions.json; sim=()
 for a in "$@"; do case "$a" in
 	--n=*) n="${a#--n=}";;
+	--out=*) out="${a#--out=}";;
 	# valgrind's cache model as well (about twice as slow): misses that instructions leave out. The
 	# sizes are those of one core of this machine's family (AMD EPYC: 32 KiB L1d, 16 MiB L3 slice).
 	--cache) sim=(--cache-sim=yes --I1=32768,8,64 --D1=32768,8,64 --LL=16777216,16,64); out=results/bench_cache.json
@@ -28,7 +29,7 @@ OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x "$here/bench_step.py" --n="$n" --positio
 OMP_NUM_THREADS=1 valgrind --tool=callgrind "${sim[@]}" --collect-atstart=no '--toggle-collect=*moveToNextTimeStep*' \
 	--callgrind-out-file="$cg/callgrind.out.%p" \
 	"$YADE_EXE" -n -j1 -x "$here/bench_step.py" --n="$n" --positions="$positions" --instructions --cgdir="$cg" \
-	--steps=20 --out="$out" "${args[@]}" 2>&1 | grep -v '^=='
+	--steps=20 "${args[@]}" --out="$out" 2>&1 | grep -v '^=='
 # provenance, so that the file can be committed as a measured record (records/README.md)
 /usr/bin/python3 - "$out" "bash scripts/bench_instructions.sh $*" "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" <<'PY'
 import json, sys, time
