@@ -76,6 +76,9 @@ if os.path.exists(triaxial_path):   # written by scripts/run.sh triaxial
     tri_md, tri_figs = report.triaxial_markdown(json.load(open(triaxial_path)), args.out)
     extra_md += tri_md
     extra_figs += tri_figs
+peers_path = os.path.join(args.out, 'peers.json')
+if os.path.exists(peers_path):   # written by scripts/run.sh peers
+    extra_md += report.peers_markdown(json.load(open(peers_path)))
 report.write(results, args.out, extra_md, extra_figs, full_facts=report.sandpile_full_facts(full_records) if full_records else None,
              instructions=record_instructions)
 report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))
