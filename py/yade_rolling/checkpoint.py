@@ -65,3 +65,25 @@ def save(workdir, meta, keep=2):
         for p in (old, old[:-len('.json')] + '.yade.gz'):
             if os.path.exists(p):
                 os.remove(p)
+
+
+def finished_or_resume(workdir, log):
+    """(record, None) when workdir holds the run's finished record.json, else (None, sidecar of the
+    checkpoint resumed from, or None when there is none: start anew)."""
+    os.makedirs(workdir, exist_ok=True)
+    path = os.path.join(workdir, 'record.json')
+    if os.path.exists(path):
+        log('finished already: %s' % path)
+        with open(path) as f:
+            return json.load(f), None
+    return None, resume(workdir, log)
+
+
+def write_record(workdir, record):
+    """workdir/record.json, written whole or not at all."""
+    path = os.path.join(workdir, 'record.json')
+    with open(path + '.tmp', 'w') as f:
+        json.dump(record, f)
+    os.replace(path + '.tmp', path)
+    return path
+

@@ -29,9 +29,7 @@ sidecar holding the recorded series and the checkpoint's SHA-256; started again,
 the newest checkpoint whose file is complete and loads, else the one before (scripts/sandpile_full.py).
 """
 import datetime
-import json
 import math
-import os
 import random
 import time
 from dataclasses import dataclass
@@ -280,18 +278,14 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
     usable one; writes workdir/record.json at the end and returns it as a dict. A run killed at
     any moment loses at most `checkpoint_every` simulated seconds [s]."""
     s = spec
-    os.makedirs(workdir, exist_ok=True)
     label = label or model
-    record_path = os.path.join(workdir, 'record.json')
 
     def log(msg):
         print('[sandpile-full %s %s] %s' % (label, time.strftime('%H:%M:%S'), msg), flush=True)
 
-    if os.path.exists(record_path):
-        log('finished already: %s' % record_path)
-        with open(record_path) as f:
-            return json.load(f)
-    meta = checkpoint.resume(workdir, log)
+    done, meta = checkpoint.finished_or_resume(workdir, log)
+    if done is not None:
+        return done
     if meta is None:
         ids, channel_bottom, dt = _start(model, s)
         meta = dict(model=model, spec=vars(s), ids=list(ids), channel_bottom=channel_bottom, dt=dt,
@@ -331,9 +325,6 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
                   packing_fraction_core=res.measured['packing_fraction_core'], surface_alpha=res.series['surface_alpha'],
                   surface=res.series['surface'], final=res.series['final'],
                   ai_heights=AI_HEIGHTS.get(model))
-    tmp = record_path + '.tmp'
-    with open(tmp, 'w') as f:
-        json.dump(record, f)
-    os.replace(tmp, record_path)
+    record_path = checkpoint.write_record(workdir, record)
     log('finished: height %.4f m, angle %s deg, wall %.0f s -> %s' % (record['height'][-1], record['angle_deg'], record['wall_time'], record_path))
     return record

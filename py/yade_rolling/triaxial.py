@@ -21,9 +21,7 @@ cap), against axial strain; peak and critical-state friction angles (the mean ov
 strain), the largest dilatancy angle.
 """
 import datetime
-import json
 import math
-import os
 import time
 from dataclasses import dataclass, asdict
 
@@ -202,13 +200,9 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
 
     meta = None
     if workdir:
-        os.makedirs(workdir, exist_ok=True)
-        path = os.path.join(workdir, 'record.json')
-        if os.path.exists(path):
-            log('finished already: %s' % path)
-            with open(path) as f:
-                return json.load(f)
-        meta = checkpoint.resume(workdir, log)
+        done, meta = checkpoint.finished_or_resume(workdir, log)
+        if done is not None:
+            return done
     if meta is None:
         n = build(model, spec)
         meta = dict(model=model, spec=asdict(spec), n=n, phase='compress', strain0=None, rows=[], wall_time=0.0,
@@ -246,9 +240,6 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
                   finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=meta['provenance'],
                   rows=meta['rows'], **summary(meta['rows']))
     if workdir:
-        tmp = os.path.join(workdir, 'record.json.tmp')
-        with open(tmp, 'w') as f:
-            json.dump(record, f)
-        os.replace(tmp, os.path.join(workdir, 'record.json'))
+        checkpoint.write_record(workdir, record)
     log('finished: phi_peak %.2f deg, phi_cs %.2f deg, wall %.0f s' % (record.get('phi_peak_deg', float('nan')), record.get('phi_cs_deg', float('nan')), record['wall_time']))
     return record
