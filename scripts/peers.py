@@ -28,7 +28,8 @@ def ours_hold(model, p, beta, t_hold=0.5, every=9):
     O.dt = p.dt
     rows = []
     for _ in range(int(t_hold / (every * O.dt))):
-        O.run(every, True)
+        for _ in range(every):   # O.step(): O.run(n, True) waits in 40 ms sleeps, too slow for short chunks
+            O.step()
         s = O.bodies[pid].state
         rows.append((O.time, s.pos[0], s.vel[0], s.angVel[1]))
     return np.array(rows).T
