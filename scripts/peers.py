@@ -10,7 +10,6 @@ import time
 
 import numpy as np
 import yade
-import yade.wrapper as W
 
 from yade_rolling import analytic, peers, scenarios
 from yade_rolling.models import Params
@@ -77,8 +76,28 @@ for lig in models:
                      yade_rolling=hold_metrics(*th), liggghts_result=hold_metrics(tl, xl, vl, wl)))
     print('[peers] hold %s at %.2f deg: drift ours %.3g m, LIGGGHTS %.3g m' % (lig, math.degrees(beta), rows[-1]['yade_rolling']['drift'],
                                                                               rows[-1]['liggghts_result']['drift']), flush=True)
+# LAMMPS's rolling sds against our C (rule aigner3D, eta_r = 0.3): the same k_r and C_r, divided by R_eff^2
+if peers.lammps_exe():
+    p = Params(dim='3D', ip2=dict(stiffnessRule='aigner3D'))
+    r1 = scenarios.rolling_on_wall('C', p, slope_deg=0, t_after=0.3)
+    p.dt = r1.params['dt_used']
+    kr, cr = peers.epsd_rolling(p)
+    for case, slope in (('case1', 0.0), ('case2', 10.0)):
+        r = r1 if case == 'case1' else scenarios.rolling_on_wall('C', p, slope_deg=slope, t_after=0.3)
+        mine = case_metrics(r.series['t'], r.series['x'], r.series['v'], r.series['omega'], p, slope)
+        tl, xl, vl, wl = peers.run_lammps(p, slope, r.analytic['t_stop'] + 0.3, p.dt, 9, work, kr=kr, cr=cr)
+        rows.append(dict(case=case, liggghts='LAMMPS rolling sds', ours='C', ip2=dict(stiffnessRule='aigner3D'), eta_r=0.3, dt=p.dt,
+                         slope_deg=slope, yade_rolling=mine, liggghts_result=case_metrics(tl, xl, vl, wl, p, slope)))
+        print('[peers] %s LAMMPS sds: t_stop ours %s, LAMMPS %s' % (case, mine.get('t_stop'), rows[-1]['liggghts_result'].get('t_stop')), flush=True)
+    beta = HOLD_FRACTION * math.atan(p.mu_r)
+    th = ours_hold('C', p, beta)
+    tl, xl, vl, wl = peers.run_lammps(p, math.degrees(beta), 0.5, p.dt, 9, work, rest=True, kr=kr, cr=cr)
+    rows.append(dict(case='hold', liggghts='LAMMPS rolling sds', ours='C', ip2=dict(stiffnessRule='aigner3D'), eta_r=0.3, dt=p.dt,
+                     slope_deg=math.degrees(beta), yade_rolling=hold_metrics(*th), liggghts_result=hold_metrics(tl, xl, vl, wl)))
+else:
+    print('[peers] lmp not installed: LAMMPS skipped (bash scripts/run.sh peers installs Debian\'s lammps)', flush=True)
 os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
-version = 'LIGGGHTS-PUBLIC 3.8.0 (Debian liggghts)'
+version = 'LIGGGHTS-PUBLIC 3.8.0 (Debian liggghts); LAMMPS 2022 (Debian lammps, GRANULAR)'
 with open(out, 'w') as f:
     json.dump(dict(command='bash scripts/run.sh peers', date=time.strftime('%Y-%m-%d %H:%M'), liggghts=version, rows=rows), f, indent=1)
 print('[peers] written %s' % out)

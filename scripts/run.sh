@@ -7,7 +7,7 @@
 #   scripts/run.sh sweep           set up, then the reduced sandpile over mu_r for C and A (yade-batch) -> records/sandpile_mu_r.json
 #   scripts/run.sh triaxial        set up, then the periodic triaxial tests over classes and mu_r (yade-batch, checkpointed, hours;
 #                                  resumable) -> records/triaxial.json (the finished jobs so far)
-#   scripts/run.sh peers           set up, install Debian's liggghts, then Cases 1, 2 and the hold in LIGGGHTS beside ours -> results/peers.json
+#   scripts/run.sh peers           set up, install Debian's liggghts and lammps, then Cases 1, 2 and the hold in both beside ours -> results/peers.json
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
 # Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
@@ -84,9 +84,9 @@ case "$cmd" in
     /usr/bin/python3 "$here/scripts/gather_triaxial.py" "$runs" "$here/records/triaxial.json" "$YADE_ROLLING_COMMIT" ;;
   peers)
     # optional (about 240 MB of Debian packages): the other codes, then the cross-code cases
-    if ! command -v liggghts >/dev/null; then
+    if ! command -v liggghts >/dev/null || ! command -v lmp >/dev/null; then
       sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
-      $sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends liggghts >/dev/null
+      $sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends liggghts lammps >/dev/null
     fi
     cd "$here" && mkdir -p results && "$YADE_EXE" -n -x scripts/peers.py --out=results/peers.json "$@" ;;
   yade)

@@ -90,3 +90,68 @@ def run_liggghts(model, p, slope_deg, t_end, dt, every, workdir, rest=False):
         raise RuntimeError('liggghts failed on %s: %s' % (inp, '; '.join(errors) or (r.stdout + r.stderr)[-1500:]))
     data = np.loadtxt(out, ndmin=2)
     return data[:, 0], data[:, 1], data[:, 2], data[:, 3]
+
+
+# LAMMPS (Debian's `lammps`, 2022, GRANULAR package): `pair_style granular` and `fix wall/gran granular`
+# with `hooke` (k_n, no damping), `tangential linear_history` (k_t, no damping, mu_s) and `rolling sds`,
+# our type C: its rolling spring and dashpot act on the rolling displacement R_eff theta, so they take
+# k_r / R_eff^2 and C_r / R_eff^2 (R_eff = r against a wall), its cap mu_r R_eff |F_n| is ours.
+def epsd_rolling(p):
+    """k_r [N m/rad] and C_r [N m s/rad] of our type C (rule aigner3D) for a sphere on a wall: 2.25 k_n mu_r^2 r^2
+    and eta_r 2 sqrt(I_r k_r), I_r = 1.4 m r^2, as our Ip2 computes them (and LIGGGHTS's epsd)."""
+    kn = p.young * p.radius
+    m = p.density * 4.0 / 3.0 * math.pi * p.radius ** 3
+    kr = 2.25 * kn * p.mu_r ** 2 * p.radius ** 2
+    return kr, p.eta_r * 2 * math.sqrt(1.4 * m * p.radius ** 2 * kr)
+
+
+def lammps_exe():
+    return shutil.which('lmp')
+
+
+def lammps_input(p, slope_deg, t_end, dt, every, out_file, rest=False, kr=None, cr=None):
+    """The LAMMPS input of one case (as liggghts_input); kr [N m/rad] and cr [N m s/rad] are the rolling
+    stiffness and dashpot of our type C for this contact (peers.py takes them from our Ip2's phys)."""
+    kn = p.young * p.radius
+    kt = p.poisson * kn
+    m = p.density * 4.0 / 3.0 * math.pi * p.radius ** 3
+    a = math.radians(slope_deg)
+    z = p.radius - m * 9.81 * math.cos(a) / kn
+    r2 = p.radius ** 2
+    contact = 'hooke %r 0.0 tangential linear_history %r 0.0 %r rolling sds %r %r %r' % (kn, kt, p.mu_s, kr / r2, cr / r2, p.mu_r)
+    lines = ['# yade-rolling peers: LAMMPS rolling sds, slope %g deg (written by py/yade_rolling/peers.py)' % slope_deg,
+             'units si', 'atom_style sphere', 'atom_modify map array sort 0 0.0', 'boundary f f f', 'comm_modify vel yes',
+             'region domain block -2 2 -0.5 0.5 -0.5 1 units box', 'create_box 1 domain', 'neighbor %r nsq' % (0.2 * p.radius),
+             'neigh_modify delay 0', 'pair_style granular', 'pair_coeff * * %s' % contact, 'timestep %r' % dt,
+             'fix gravi all gravity 9.81 vector %r 0.0 %r' % (-math.sin(a), -math.cos(a)),
+             'create_atoms 1 single 0 0 %r units box' % z,
+             'set atom 1 diameter %r density %r' % (2 * p.radius, p.density),
+             'velocity all set %r 0 0 units box' % (0.0 if rest else p.v0),
+             'fix integr all nve/sphere',
+             'fix floor all wall/gran granular %s zplane 0.0 NULL' % contact,
+             # (omega is not an atom vector of LAMMPS's variables: a per-atom compute)
+             'compute spin all property/atom omegay',
+             'variable t equal time', 'variable x equal x[1]', 'variable vx equal vx[1]', 'variable wy equal c_spin[1]',
+             'fix out all print %d "${t} ${x} ${vx} ${wy}" file %s screen no' % (every, out_file),   # (its title line starts with #)
+             'thermo 100000', 'run %d' % int(math.ceil(t_end / dt))]
+    return '\n'.join(lines) + '\n'
+
+
+def run_lammps(p, slope_deg, t_end, dt, every, workdir, rest=False, kr=None, cr=None):
+    """Run one case in LAMMPS; returns (t, x, v, omega_y) arrays, or raises RuntimeError."""
+    exe = lammps_exe()
+    if exe is None:
+        raise RuntimeError('lmp is not installed (bash scripts/run.sh peers installs Debian\'s lammps)')
+    os.makedirs(workdir, exist_ok=True)
+    name = 'lammps_sds_slope%g%s' % (slope_deg, '_rest' if rest else '')
+    out, inp = os.path.join(workdir, name + '.txt'), os.path.join(workdir, name + '.in')
+    with open(inp, 'w') as f:
+        f.write(lammps_input(p, slope_deg, t_end, dt, every, out, rest, kr, cr))
+    cmd = ([shutil.which('stdbuf'), '-o0', '-e0'] if shutil.which('stdbuf') else []) + [exe, '-in', inp, '-log', 'none']
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=1800, cwd=workdir)
+    if r.returncode != 0 or not os.path.exists(out):
+        errors = [line for line in (r.stdout + r.stderr).splitlines() if 'ERROR' in line]
+        raise RuntimeError('lmp failed on %s: %s' % (inp, '; '.join(errors) or (r.stdout + r.stderr)[-1500:]))
+    data = np.loadtxt(out, ndmin=2)
+    return data[:, 0], data[:, 1], data[:, 2], data[:, 3]
+

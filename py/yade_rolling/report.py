@@ -900,13 +900,14 @@ def peers_markdown(data):
     """The cross-code tables: Cases 1 and 2 and the hold, LIGGGHTS's rolling models beside ours."""
     if not data or not data.get('rows'):
         return ''
-    md = ['\n## The same benchmarks in LIGGGHTS\n',
+    md = ['\n## The same benchmarks in LIGGGHTS and LAMMPS\n',
           'From `results/peers.json` (`%s`, %s, %s): one sphere on a flat wall, the same linear contact in both codes (k_n = E r, '
           'k_t = 0.3 k_n, no normal or tangential dashpot, μ_s = 0.8, μ_r = 0.2) and the same time step (0.1 × our stable step); '
           'LIGGGHTS\'s `cdt` is our A, `epsd` our C (rule aigner3D, η_r = 0.3), `epsd2` our C with the shear rule and no dashpot, '
-          '`epsd3` our C with the factor rule (factor 3). The hold: at rest on a slope of 0.9 arctan μ_r for 0.5 s.\n'
+          '`epsd3` our C with the factor rule (factor 3); LAMMPS\'s `rolling sds` our C with the same k_r and C_r (divided by R², its '
+          'rolling displacement is R θ). The hold: at rest on a slope of 0.9 arctan μ_r for 0.5 s.\n'
           % (data['command'], data.get('liggghts', 'LIGGGHTS'), data['date']),
-          '| case | LIGGGHTS model | ours | stop time error: ours / LIGGGHTS | distance error: ours / LIGGGHTS | residual spin [rad/s]: ours / LIGGGHTS |',
+          '| case | other code\'s model | ours | stop time error: ours / theirs | distance error: ours / theirs | residual spin [rad/s]: ours / theirs |',
           '|---|---|---|---|---|---|']
     pct = lambda v: '—' if v is None else '%+.3f %%' % (100 * v)   # noqa: E731
     for r in data['rows']:
@@ -918,7 +919,7 @@ def peers_markdown(data):
             pct(b.get('distance_error')), _fmt(a.get('chatter_omega'), 2), _fmt(b.get('chatter_omega'), 2)))
     holds = [r for r in data['rows'] if r['case'] == 'hold']
     if holds:
-        md += ['', '| hold at %.2f° (0.9 arctan μ_r) | ours | drift in 0.5 s [m]: ours / LIGGGHTS | residual spin [rad/s]: ours / LIGGGHTS |' % holds[0]['slope_deg'],
+        md += ['', '| hold at %.2f° (0.9 arctan μ_r): other code\'s model | ours | drift in 0.5 s [m]: ours / theirs | residual spin [rad/s]: ours / theirs |' % holds[0]['slope_deg'],
                '|---|---|---|---|']
         for r in holds:
             a, b = r['yade_rolling'], r['liggghts_result']

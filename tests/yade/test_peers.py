@@ -23,6 +23,24 @@ class LiggghtsInput(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, 'epsd2'):
             peers.liggghts_input('sds', p, 0.0, 0.01, 5e-6, 9, 'o.txt')
 
+    def test_lammps_input_takes_rolling_stiffness_per_r2(self):
+        p = Params(dim='3D')
+        kr, cr = peers.epsd_rolling(p)
+        self.assertAlmostEqual(kr, 2.25 * 5e4 * 0.04 * 0.005 ** 2, delta=1e-15)
+        text = peers.lammps_input(p, 0.0, 0.01, 5e-6, 9, 'o.txt', kr=kr, cr=cr)
+        # LAMMPS's sds works on the rolling displacement R theta: k_r / R^2 and C_r / R^2
+        self.assertIn('rolling sds %r %r 0.2' % (kr / 0.005 ** 2, cr / 0.005 ** 2), text)
+        self.assertIn('hooke 50000.0 0.0 tangential linear_history 15000.0 0.0 0.8', text)
+
+    @unittest.skipUnless(peers.lammps_exe(), 'lmp is not installed: bash scripts/run.sh peers installs it')
+    def test_tiny_lammps_run(self):
+        p = Params(dim='3D')
+        kr, cr = peers.epsd_rolling(p)
+        t, x, v, w = peers.run_lammps(p, 0.0, 0.01, 5e-6, 9, tempfile.mkdtemp(), kr=kr, cr=cr)
+        self.assertGreater(len(t), 200)
+        self.assertAlmostEqual(x[-1] - x[0], 0.01, delta=0.001)
+        self.assertLess(v[-1], v[0])
+
     @unittest.skipUnless(peers.liggghts_exe(), 'liggghts is not installed: bash scripts/run.sh peers installs it')
     def test_tiny_run(self):
         t, x, v, w = peers.run_liggghts('cdt', Params(dim='3D'), 0.0, 0.01, 5e-6, 9, tempfile.mkdtemp())
