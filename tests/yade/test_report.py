@@ -111,6 +111,20 @@ class Report(unittest.TestCase):
         self.assertEqual(figs, ['triaxial_curves.png', 'triaxial_phi.png'])
         self.assertIn('![triaxial_phi.png](triaxial_phi.png)', md)
 
+    def test_peers_table(self):
+        # the shape scripts/peers.py writes: each row states both codes' errors
+        m = lambda e: dict(t_stop_error=e, distance_error=2 * e, chatter_omega=0.01)   # noqa: E731
+        data = dict(command='bash scripts/run.sh peers', date='2026-12-16', liggghts='LIGGGHTS 3.8.0',
+                    rows=[dict(case='case1', liggghts='epsd', ours='C', yade_rolling=m(-0.00069), liggghts_result=m(-0.00067)),
+                          dict(case='hold', liggghts='epsd', ours='C', slope_deg=10.18, yade_rolling=dict(drift=-6.68e-7, residual_spin=1e-3),
+                               liggghts_result=dict(drift=-6.7e-7, residual_spin=2e-3))])
+        md = report.peers_markdown(data)
+        row = table_rows(md)['case1'][0]
+        self.assertEqual(row[1:3], ['epsd', 'C'])
+        self.assertEqual(row[3], '-0.069 % / -0.067 %')
+        self.assertEqual(row[4], '-0.138 % / -0.134 %')
+        self.assertEqual(table_rows(md)['epsd'][0][2], '-6.68e-07 / -6.7e-07')
+
     def test_long_tables_fold_in_the_html(self):
         # the Δt sweep folds into <details> with its cheapest settings shown outside; the HTML is made by
         # python3-markdown, which renders the Markdown inside the <details>
