@@ -79,6 +79,10 @@ if os.path.exists(triaxial_path):   # written by scripts/run.sh triaxial
 peers_path = os.path.join(args.out, 'peers.json')
 if os.path.exists(peers_path):   # written by scripts/run.sh peers
     extra_md += report.peers_markdown(json.load(open(peers_path)))
+cost_path = os.path.join(args.out, 'peers_cost.json')
+if os.path.exists(cost_path):    # written by scripts/run.sh peers (scripts/peers_cost.py)
+    ours_path = os.path.join(args.out, 'peers_yade_step.json')
+    extra_md += report.peers_cost_markdown(json.load(open(cost_path)), json.load(open(ours_path)) if os.path.exists(ours_path) else None)
 report.write(results, args.out, extra_md, extra_figs, full_facts=report.sandpile_full_facts(full_records) if full_records else None,
              instructions=record_instructions)
 report.log('report written to %s/report.md and report.html in %.0f s' % (os.path.abspath(args.out), time.time() - t0))

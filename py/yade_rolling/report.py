@@ -926,3 +926,34 @@ def peers_markdown(data):
             md.append('| %s | %s | %s / %s | %s / %s |' % (r['liggghts'], r['ours'], _fmt(a['drift'], 3), _fmt(b['drift'], 3),
                                                       _fmt(a['residual_spin'], 2), _fmt(b['residual_spin'], 2)))
     return '\n'.join(md) + '\n'
+
+
+def peers_cost_markdown(cost, ours=None):
+    """The whole-step cost across codes: each code's rolling models as ratios to its own no-rolling step,
+    and the absolute time per step and per contact, ours (bench_step.py) beside theirs."""
+    if not cost or not cost.get('codes'):
+        return ''
+    ours_d = None
+    if ours:
+        sizes = [k for k in ours if not k.startswith('_')]
+        ours_d = ours[sizes[0]] if sizes else None
+    contacts = ours_d['contacts'] if ours_d else None
+    md = ['\n## Whole-step cost in LIGGGHTS, LAMMPS and here\n',
+          'From `results/peers_cost.json` (`%s`, %s): bench_step.py\'s settled packing of %d spheres exported to both codes (same '
+          'positions, box, k_n, k_t, μ_s, μ_r, Δt = %.3g s), %d steps timed per run after 20 of warm-up, %d interleaved rounds '
+          '(medians). Ours from `results/peers_yade_step.json` (bench_step.py on the same packing, 1 thread). Per contact: the step '
+          'divided by our count of contacts (%s), the same packing for every code.\n'
+          % (cost['command'], cost['date'], cost['spheres'], cost['dt'], cost['steps'], cost['rounds'], contacts if contacts else '—'),
+          '| code | ranks | rolling model | ms per step | ratio to the same code without rolling | ns per contact and step |',
+          '|---|---|---|---|---|---|']
+    if ours_d:
+        for v in ours_d['ms_per_step']:
+            md.append('| YADE + yade-rolling | 1 | %s | %.3f | %.3f | %.0f |' % (v, ours_d['ms_per_step'][v], ours_d['ratio_to_none'][v],
+                                                                           1e6 * ours_d['ms_per_step'][v] / contacts))
+    for code, by_ranks in cost['codes'].items():
+        for ranks, d in sorted(by_ranks.items()):
+            for m, ms in d['ms_per_step'].items():
+                md.append('| %s | %s | %s | %.3f | %.3f | %s |' % (code, ranks, m, ms, d['ratio_to_none'][m],
+                                                                 '%.0f' % (1e6 * ms / contacts) if contacts else '—'))
+    return '\n'.join(md) + '\n'
+

@@ -1,7 +1,9 @@
 """The cross-code benchmarks' plumbing (issue 16): the LIGGGHTS input states our parameters, and a tiny
 run goes through when LIGGGHTS is installed (`bash scripts/run.sh peers` installs it; skipped, with the
 reason, when it is not)."""
+import importlib.util
 import math
+import os
 import tempfile
 import unittest
 
@@ -48,6 +50,35 @@ class LiggghtsInput(unittest.TestCase):
         self.assertAlmostEqual(v[0], 1.0, delta=0.01)            # launched at v0 = 1 m/s along x
         self.assertAlmostEqual(x[-1] - x[0], 0.01, delta=0.001)   # and moving along x for 0.01 s
         self.assertLess(v[-1], v[0])                              # slowed by friction and rolling resistance
+
+
+def peers_cost():
+    """scripts/peers_cost.py as a module (a script of the checkout, not of the package)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'scripts', 'peers_cost.py')
+    spec = importlib.util.spec_from_file_location('peers_cost', path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+class CostInputs(unittest.TestCase):
+    def test_packing_and_inputs(self):
+        pc = peers_cost()
+        pts = [(0.0, 0.0, 0.005, 0.005), (0.00999, 0.0, 0.005, 0.005)]
+        data = os.path.join(tempfile.mkdtemp(), 'p.data')
+        lo, hi = pc.data_file(pts, data, 'test')
+        text = open(data).read()
+        self.assertIn('2 atoms', text)
+        self.assertIn('2 1 0.01 1056.0 0.00999 0.0 0.005', text)        # id type diameter density x y z
+        self.assertAlmostEqual(lo[0], -0.005 + 1e-6, delta=1e-12)         # bench_step.py's box, flush with the spheres
+        lig = pc.liggghts_input(data, lo, hi, 'epsd', 1e-5, 100)
+        self.assertEqual(lig.count('wall/gran'), 6)
+        self.assertIn('rolling_friction epsd', lig)
+        self.assertNotIn('rolling_friction', pc.liggghts_input(data, lo, hi, 'none', 1e-5, 100))
+        lmp = pc.lammps_input(data, lo, hi, 'sds', 1e-5, 100)
+        self.assertEqual(lmp.count('wall/gran granular'), 3)
+        self.assertIn('rolling sds', lmp)
+        self.assertNotIn('rolling', pc.lammps_input(data, lo, hi, 'none', 1e-5, 100))
 
 
 if __name__ == '__main__':

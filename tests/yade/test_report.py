@@ -125,6 +125,14 @@ class Report(unittest.TestCase):
         self.assertEqual(row[4], '-0.138 % / -0.134 %')
         self.assertEqual(table_rows(md)['epsd'][0][2], '-6.68e-07 / -6.7e-07')
 
+    def test_peers_cost_table(self):
+        cost = dict(command='bash scripts/run.sh peers', date='2026-12-16', spheres=3000, dt=1.5e-5, steps=500, rounds=5,
+                    codes={'LIGGGHTS': {'1': dict(ms_per_step={'none': 2.0, 'epsd': 2.5}, ratio_to_none={'none': 1.0, 'epsd': 1.25})}})
+        ours = {'3000': dict(ms_per_step={'none': 10.0, 'C': 11.0}, ratio_to_none={'none': 1.0, 'C': 1.1}, contacts=10000)}
+        rows = table_rows(report.peers_cost_markdown(cost, ours))
+        self.assertEqual(numbers(rows['LIGGGHTS'][1]), [1, 2.5, 1.25, 250])          # ranks, ms, ratio, ns per contact
+        self.assertEqual(numbers(rows['YADE + yade-rolling'][1]), [1, 11.0, 1.1, 1100])
+
     def test_long_tables_fold_in_the_html(self):
         # the Δt sweep folds into <details> with its cheapest settings shown outside; the HTML is made by
         # python3-markdown, which renders the Markdown inside the <details>
