@@ -90,9 +90,9 @@ def markdown(rows, erows, figure_name=None):
             _pct(r['err_t']) if r['finite'] else 'NaN (unstable)', _pct(r['err_s']) if r['finite'] else '—',
             '—' if r['residual'] is None else '%.2g' % r['residual'],
             '—' if r['cpu_per_sim_s'] is None else '%.2f' % r['cpu_per_sim_s']))
-    md.append(collapsed('The whole Δt sweep (%d runs)' % len(rows), '\n'.join(table)))
     if figure_name:
         md.append(figure_md(figure_name))
+    md.append(collapsed('The whole Δt sweep (%d runs)' % len(rows), '\n'.join(table)))
     md += ['\n### Type C: rolling damping ratio and stiffness rule (Case 1, 3D, Δt = 0.3 × stable)\n',
            '| stiffness rule | η_r | stop time error | distance error | residual spin [rad/s] | rocking [m] |', '|---|---|---|---|---|---|']
     for r in erows:

@@ -432,9 +432,10 @@ def write(results, out, extra_md='', extra_figs=(), full_facts=None, instruction
     parts = sections(results)
     for case in ('case1', 'case2', 'case0', 'sandpile'):
         if case in parts:
-            md.append(parts[case])
+            # the figures first, under the heading, then the tables: a reader meets the picture before the rows
+            heading, rest = parts[case].split('\n', 1)
             prefix = case + '_' if case != 'sandpile' else 'sandpile_'
-            md += [figure_md(f) for f in figs if f.startswith(prefix)]
+            md += [heading] + [figure_md(f) for f in figs if f.startswith(prefix)] + [rest]
     md.append(extra_md)
     text = '\n'.join(md)
     with open(os.path.join(out, 'report.md'), 'w') as f:
@@ -710,7 +711,7 @@ def sandpile_full_markdown(records, out):
         ax.set_xlim(-0.6, 0.6)
         ax.set_title('%s: final pile at t = %.1f s' % (name, rec['t'][-1]), fontsize=9)
     figs.append(_save(fig, out, 'sandpile_full_piles.png'))
-    lines += [figure_md(f) for f in figs]
+    lines[2:2] = [figure_md(f) for f in figs]   # under the heading and the source paragraph, before the table
     return '\n'.join(lines) + '\n', figs
 
 
@@ -742,7 +743,7 @@ def sweep_markdown(record, out):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     name = _save(fig, out, 'sandpile_mu_r.png')
-    md.append(figure_md(name))
+    md[2:2] = [figure_md(name)]   # under the heading and the source paragraph, before the table
     return '\n'.join(md) + '\n', [name]
 
 
@@ -889,7 +890,7 @@ def triaxial_markdown(record, out):
     FIGURE_CAPTIONS[name] = ('Critical-state friction angle against μ_r per class. What to see: the rise with μ_r and whether it levels '
                              'off; C beside YADE\'s moment law.')
     figs.append(name)
-    md += [figure_md(n) for n in figs]
+    md[2:2] = [figure_md(n) for n in figs]   # under the heading and the source paragraph, before the table
     return '\n'.join(md) + '\n', figs
 
 

@@ -80,6 +80,29 @@ class CostInputs(unittest.TestCase):
         self.assertIn('rolling sds', lmp)
         self.assertNotIn('rolling', pc.lammps_input(data, lo, hi, 'none', 1e-5, 100))
 
+    def test_tiny_exported_scene_runs(self):
+        # the export and the inputs go through each installed code: two touching spheres in their box, a few steps
+        pc = peers_cost()
+        pts = [(0.0, 0.0, 0.005, 0.005), (0.00999, 0.0, 0.005, 0.005)]
+        work = tempfile.mkdtemp()
+        ran = 0
+        for code, exe, make, model in (('LIGGGHTS', peers.liggghts_exe(), pc.liggghts_input, 'epsd'),
+                                       ('LAMMPS', peers.lammps_exe(), pc.lammps_input, 'sds')):
+            if exe is None:
+                print('%s is not installed: its tiny run is skipped (bash scripts/run.sh peers installs it)' % code)
+                continue
+            data = os.path.join(work, code + '.data')
+            lo, hi = pc.data_file(pts, data, code)
+            inp = os.path.join(work, code + '.in')
+            with open(inp, 'w') as f:
+                f.write(make(data, lo, hi, model, 1e-6, 10))
+            per_step = pc.loop_time(exe, inp, 1, work)
+            self.assertGreater(per_step, 0)
+            self.assertLess(per_step, 0.1)
+            ran += 1
+        if not ran:
+            self.skipTest('neither liggghts nor lmp is installed: bash scripts/run.sh peers installs them')
+
 
 if __name__ == '__main__':
     unittest.main()

@@ -77,9 +77,11 @@ class Report(unittest.TestCase):
         self.assertIn('never stops (as predicted)', card['B: viscous'][0][1])
         self.assertIn('rolls back', card['B: viscous'][0][2])
         self.assertIn("YADE's includeMoment (Hertz-Mindlin, anchor)", card)
-        # every figure sits in its section, under the section's tables
+        # every figure sits in its section, under its heading and before the section's tables
         self.assertLess(text.index('## Case 1'), text.index('![case1_x.png]'))
-        self.assertLess(text.index('![case1_stop.png]'), text.index('## Case 2'))
+        self.assertLess(text.index('![case1_stop.png]'), text.index('| model | contact | dim |'))
+        self.assertLess(text.index('![case2_x.png]'), text.index('| model | contact | dim |', text.index('## Case 2')))
+        self.assertLess(text.index('## Case 2'), text.index('![case2_x.png]'))
         # as a reader sees it: a real browser (Debian's chromium, installed by scripts/setup_yade.sh)
         seen = report.browser_check(os.path.join(out, 'report.html'))
         self.assertIsNotNone(seen, 'chromium is not installed: bash scripts/run.sh setup installs it')
