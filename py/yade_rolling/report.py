@@ -314,6 +314,7 @@ def scorecard_rows(results, full_facts=None, instructions=None):
                 row['case1'] = '%s / %s' % (_err(c1, 't_stop'), _err(c1, 'distance'))
                 row['residual'] = '%s rad/s' % _fmt(c1.measured.get('chatter_omega'), 2)
         if c2 is not None:
+            row['case2'] = ('%s / %s' % (_err(c2, 't_stop'), _err(c2, 'distance'))) if c2.measured.get('t_stop') is not None else 'never stops'
             state, drift = _slope_state(c2)
             row['slope'] = state + ('' if drift is None else ', drift %s m/s' % _fmt(drift, 2)) + _as_predicted(state, PREDICTED['slope'].get(model))
         if c0 is not None:
@@ -337,7 +338,8 @@ def scorecard_rows(results, full_facts=None, instructions=None):
     return rows
 
 
-SCORECARD_COLUMNS = [('name', 'class'), ('case1', 'Case 1 stop time / distance error'), ('slope', 'on a 10° slope below arctan μ_r'),
+SCORECARD_COLUMNS = [('name', 'class'), ('case1', 'Case 1 stop time / distance error'), ('case2', 'Case 2 stop time / distance error'),
+                     ('slope', 'after the stop on the 10° slope (below arctan μ_r)'),
                      ('residual', 'residual spin after the stop (Case 1)'), ('case0', 'Case 0: μ_r recovered'),
                      ('sandpile', 'full-size sandpile height vs Ai'), ('cost', 'cost per step vs the same contact law alone (instructions)')]
 

@@ -70,12 +70,15 @@ class Report(unittest.TestCase):
         c_card = card['C: elastic-plastic spring-dashpot (EPSD)'][0]
         c_case1 = [row for row in case1['C'] if row[1] == 'linear'][0]
         self.assertEqual(c_card[1], '%s / %s' % (c_case1[5], c_case1[8]))   # stop time / distance errors
-        self.assertTrue(c_card[2].startswith('holds'), c_card)
+        case2 = table_rows(text[text.index('## Case 2'):text.index('## Case 0')])
+        c_case2 = [row for row in case2['C'] if row[1] == 'linear'][0]
+        self.assertEqual(c_card[2], '%s / %s' % (c_case2[5], c_case2[8]))
+        self.assertTrue(c_card[3].startswith('holds'), c_card)
         # the reference's predictions are marked as such, not as errors: A creeps on the slope, B rolls back
-        self.assertIn('creeps', card['A: directional constant torque'][0][2])
-        self.assertIn('(as predicted)', card['A: directional constant torque'][0][2])
+        self.assertIn('creeps', card['A: directional constant torque'][0][3])
+        self.assertIn('(as predicted)', card['A: directional constant torque'][0][3])
         self.assertIn('never stops (as predicted)', card['B: viscous'][0][1])
-        self.assertIn('rolls back', card['B: viscous'][0][2])
+        self.assertIn('rolls back', card['B: viscous'][0][3])
         self.assertIn("YADE's includeMoment (Hertz-Mindlin, anchor)", card)
         # every figure sits in its section, under its heading and before the section's tables
         self.assertLess(text.index('## Case 1'), text.index('![case1_x.png]'))
