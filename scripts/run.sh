@@ -11,6 +11,9 @@
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
 # Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
+# The whole script is one compound command, read entirely before it runs: editing this file while a
+# long command (sandpile-full, triaxial) is running must not change what that bash executes next.
+{
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 cmd=${1:-test}; shift || true
@@ -100,3 +103,5 @@ case "$cmd" in
     cd "$here" && "$YADE_EXE" "$@" ;;
   *) echo "usage: scripts/run.sh {report|test|bench|sandpile-full|sweep|triaxial|peers|setup|yade ARGS}" >&2; exit 2 ;;
 esac
+exit
+}
