@@ -627,11 +627,14 @@ def _record_geometry(rec):
 def sandpile_full_facts(records):
     """What the full-size record says, as numbers: per class the heights at Ai's four times (seed
     means), the seed scatter, the ordering and A's trend."""
-    by_model = {}
-    for rec in records.values():
+    by_model, clogged = {}, []
+    for name, rec in sorted(records.items()):
+        if rec.get('clogged_at') is not None:   # an arch stopped the flow: another experiment, not in the means
+            clogged.append((name, rec['model'], rec['spec']['seed'], rec['clogged_at'], rec['height'][-1]))
+            continue
         by_model.setdefault(rec['model'], []).append(rec)
     times = [t for t, _ in sandpile.AI_HEIGHTS['C']]
-    facts = dict(times=times, models={})
+    facts = dict(times=times, models={}, clogged=clogged)
     for m, recs in sorted(by_model.items()):
         per_seed = [[_height_at(r, t) for t in times] for r in recs]
         means = []
@@ -686,6 +689,9 @@ def sandpile_full_markdown(records, out):
     for m, d in f['models'].items():
         if d['scatter'] is not None:
             lines.append('- Seed scatter of %s\'s final height: %.4f m over seeds %s.' % (m, d['scatter'], ', '.join(str(s) for s in d['seeds'])))
+    for name, model, seed, t, h in f['clogged']:
+        lines.append('- %s (seed %d): the hopper arched at t = %.1f s (the flow stopped with discs held above the outlet; '
+                     'pile %.3f m); the run ended there and is not in the means.' % (model, seed, t, h))
     if 'ordering_C_A_B' in f:
         lines.append('- Ordering of the final heights C > A > B (Ai\'s): %s.' % ('measured' if f['ordering_C_A_B'] else 'not measured'))
     if 'A_settling' in f:

@@ -273,6 +273,29 @@ def run(model, spec=None, progress=True):
 # ---------------------------------------------------------------------------------------------
 # checkpointed long runs (the checkpoints themselves: checkpoint.py)
 
+CLOG_KINETIC = 1e-8   # [J] below this for CLOG_TIME while discs are held above the channel's exit: an arch
+CLOG_TIME = 2.0       # [s]
+
+
+def held_above_exit(ids, channel_bottom):
+    """Discs still in the hopper or the channel (above the channel's exit)."""
+    return sum(1 for i in ids if O.bodies[i].state.pos[2] > channel_bottom)
+
+
+def clog_time(t, kinetic, held, n, still_for=CLOG_TIME, ke=CLOG_KINETIC):
+    """When the hopper arched: the start of the final stretch of samples whose kinetic energy stays
+    below `ke` [J], if it lasts `still_for` [s] while more than 5 % of the `n` discs are still held
+    above the channel's exit; None otherwise (flowing, or discharged and at rest)."""
+    if held <= 0.05 * n or not t:
+        return None
+    k = len(t)
+    while k > 0 and kinetic[k - 1] < ke:
+        k -= 1
+    if k == len(t) or t[-1] - t[k] < still_for:
+        return None
+    return t[k]
+
+
 def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=0.5, label=None, provenance=None):
     """Run the sandpile to spec.t_flow with checkpoints in `workdir`, resuming from the newest
     usable one; writes workdir/record.json at the end and returns it as a dict. A run killed at
@@ -307,6 +330,13 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
         meta['height'].append(pile_height(ids, channel_bottom, d))
         meta['kinetic'].append(kinetic_energy(ids))
         meta['wall_time'] = wall0 + time.time() - t_wall
+        clogged = clog_time(meta['t'], meta['kinetic'], held_above_exit(ids, channel_bottom), len(ids))
+        if clogged is not None:
+            # an arch over the outlet: nothing moves any more and nothing would for the rest of the run
+            meta['clogged_at'] = clogged
+            log('the hopper has arched: kinetic energy below %g J since t = %.2f s with %d discs held above the exit; '
+                'the run ends here' % (CLOG_KINETIC, clogged, held_above_exit(ids, channel_bottom)))
+            break
         if O.time >= next_progress:
             rate = (time.time() - t_wall) / max(O.time - sim0, 1e-12)
             eta = rate * (s.t_flow - O.time)
@@ -324,7 +354,7 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
                   angle_deg=res.measured['angle_deg'], angle_alpha_deg=res.measured['angle_alpha_deg'],
                   packing_fraction_core=res.measured['packing_fraction_core'], surface_alpha=res.series['surface_alpha'],
                   surface=res.series['surface'], final=res.series['final'],
-                  ai_heights=AI_HEIGHTS.get(model))
+                  ai_heights=AI_HEIGHTS.get(model), clogged_at=meta.get('clogged_at'))
     record_path = checkpoint.write_record(workdir, record)
     log('finished: height %.4f m, angle %s deg, wall %.0f s -> %s' % (record['height'][-1], record['angle_deg'], record['wall_time'], record_path))
     return record

@@ -138,6 +138,22 @@ class Report(unittest.TestCase):
         self.assertEqual(numbers(rows['LIGGGHTS'][1]), [1, 2.5, 1.25, 250])          # ranks, ms, ratio, ns per contact
         self.assertEqual(numbers(rows['YADE + yade-rolling'][1]), [1, 11.0, 1.1, 1100])
 
+    def test_clogged_hopper(self):
+        # an arch over the outlet: still for 2 s with most discs held -> clogged at the start of the stillness;
+        # a discharged pile at rest (few discs held) or a flow that only paused is not
+        t = [0.1 * i for i in range(60)]
+        ke = [1e-2] * 15 + [1e-12] * 45
+        self.assertAlmostEqual(sandpile.clog_time(t, ke, held=500, n=3000), 1.5, places=9)
+        self.assertIsNone(sandpile.clog_time(t, ke, held=10, n=3000))
+        self.assertIsNone(sandpile.clog_time(t[:30], ke[:30], held=500, n=3000))   # still for 1.4 s only
+        self.assertIsNone(sandpile.clog_time(t, [1e-2] * 60, held=500, n=3000))
+        # the report keeps a clogged record out of the means and says so
+        rec = dict(model='C', spec=dict(seed=2, n_discs=3000), clogged_at=1.3, t=[0.1, 1.0, 2.0], height=[0.02, 0.044, 0.044],
+                   kinetic=[1, 0, 0], final=[], wall_time=1.0)
+        facts = report.sandpile_full_facts({'C-seed2': rec})
+        self.assertEqual(facts['models'], {})
+        self.assertEqual(facts['clogged'], [('C-seed2', 'C', 2, 1.3, 0.044)])
+
     def test_long_tables_fold_in_the_html(self):
         # the Δt sweep folds into <details> with its cheapest settings shown outside; the HTML is made by
         # python3-markdown, which renders the Markdown inside the <details>
