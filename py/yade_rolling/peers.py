@@ -33,6 +33,15 @@ LIGGGHTS_MODELS = {
 }
 
 
+def wall_contact(p, slope_deg):
+    """(k_n, k_t, slope [rad], height of the centre [m]) of the sphere resting on the wall in both codes:
+    k_n = E r, k_t = (k_s/k_n) k_n, the centre at its equilibrium overlap under the tilted gravity."""
+    kn = p.young * p.radius
+    m = p.density * 4.0 / 3.0 * math.pi * p.radius ** 3
+    a = math.radians(slope_deg)
+    return kn, p.poisson * kn, a, p.radius - m * 9.81 * math.cos(a) / kn
+
+
 def liggghts_exe():
     return shutil.which('liggghts')
 
@@ -42,11 +51,7 @@ def liggghts_input(model, p, slope_deg, t_end, dt, every, out_file, rest=False):
     under gravity tilted by `slope_deg` towards -x, launched at p.v0 along +x (at rest if `rest`)."""
     if model not in LIGGGHTS_MODELS:
         raise ValueError('LIGGGHTS rolling model must be one of %s, got %r' % (', '.join(LIGGGHTS_MODELS), model))
-    kn = p.young * p.radius
-    kt = p.poisson * kn
-    m = p.density * 4.0 / 3.0 * math.pi * p.radius ** 3
-    a = math.radians(slope_deg)
-    z = p.radius - m * 9.81 * math.cos(a) / kn
+    kn, kt, a, z = wall_contact(p, slope_deg)
     props = ['kn peratomtypepair 1 %r' % kn, 'kt peratomtypepair 1 %r' % kt, 'gamman peratomtypepair 1 0', 'gammat peratomtypepair 1 0',
              'coefficientFriction peratomtypepair 1 %r' % p.mu_s, 'coefficientRollingFriction peratomtypepair 1 %r' % p.mu_r]
     props += [line.format(eta_r=repr(p.eta_r if model != 'epsd2' else 0.0)) for line in LIGGGHTS_MODELS[model][2]]
@@ -112,11 +117,7 @@ def lammps_exe():
 def lammps_input(p, slope_deg, t_end, dt, every, out_file, rest=False, kr=None, cr=None):
     """The LAMMPS input of one case (as liggghts_input); kr [N m/rad] and cr [N m s/rad] are the rolling
     stiffness and dashpot of our type C for this contact (peers.py takes them from our Ip2's phys)."""
-    kn = p.young * p.radius
-    kt = p.poisson * kn
-    m = p.density * 4.0 / 3.0 * math.pi * p.radius ** 3
-    a = math.radians(slope_deg)
-    z = p.radius - m * 9.81 * math.cos(a) / kn
+    kn, kt, a, z = wall_contact(p, slope_deg)
     r2 = p.radius ** 2
     contact = 'hooke %r 0.0 tangential linear_history %r 0.0 %r rolling sds %r %r %r' % (kn, kt, p.mu_s, kr / r2, cr / r2, p.mu_r)
     lines = ['# yade-rolling peers: LAMMPS rolling sds, slope %g deg (written by py/yade_rolling/peers.py)' % slope_deg,
