@@ -4,10 +4,12 @@
 # each, so that the laws compared are timed within a second of each other, not minutes apart: on a
 # shared machine the speed drifts, and a ratio is taken between times of the same round.
 #   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=60] [--steps=5 at 10k spheres] [--repeats=1] [--out=results/bench_step.json]
-#   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law and type C)
+#   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law, type C, type C fused)
 #   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-nocheck C-twist C-energy D cohfrict;
 #     hertz-none hertz-A hertz-B hertz-C hertz-D hertz-moment: the Hertz-Mindlin family and YADE's includeMoment;
-#     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off)
+#     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off;
+#     any variant + '-fused', e.g. C-fused, none-fused: the same functors in FusedInteractionLoop)
+#   --scaling --variants=none,C,C-fused  the sizes with these variants
 #   --instructions: count instructions per step instead of timing (repeatable on a noisy machine); run
 #     under callgrind, see scripts/bench_instructions.sh (--cache there: simulated cache misses too)
 import json
@@ -20,7 +22,7 @@ import yade
 import yade.wrapper as W
 from yade import utils
 
-from yade_rolling.models import Params, functors, material
+from yade_rolling.models import Params, functors, fuse_loops, material
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) if '=' in a else (a[2:], '1') for a in sys.argv[1:] if a.startswith('--'))
@@ -47,6 +49,10 @@ def positions(n, seed=1):
 
 def build(variant, pts, width):
     O.resetThisScene()
+    # '<variant>-fused': the same functors in yade-rolling's FusedInteractionLoop instead of InteractionLoop
+    fused = variant.endswith('-fused')
+    if fused:
+        variant = variant[:-len('-fused')]
     p = Params(mu_r=0.2, eta_r=0.0 if variant in ('C-nodashpot', 'C-bare') else 0.3, twisting=(variant == 'C-twist'), mu_tw=0.1,
                limiter=(variant == 'A-limiter'))
     model = variant.split('-')[0]
@@ -88,6 +94,8 @@ def build(variant, pts, width):
             O.bodies.append(utils.box(c, e, fixed=True, material=mat))
     O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb()], verletDist=0.1 * R),
                  W.InteractionLoop(ig, [ip2], [law2]), W.NewtonIntegrator(damping=0.2, gravity=(0, 0, -9.81))]
+    if fused:
+        fuse_loops()
     O.dt = 0.3 * utils.PWaveTimeStep()
     O.trackEnergy = (variant == 'C-energy')
 
@@ -171,7 +179,7 @@ def timed_steps(loop):
 def main():
     out = {}
     sizes = [1000, 3000, 10000, 30000] if 'scaling' in opt else [N]
-    variants = ['none', 'C'] if 'scaling' in opt else ['none', 'A', 'A-limiter', 'A-bare', 'B', 'C', 'C-nodashpot', 'C-bare', 'C-twist', 'C-energy', 'D',
+    variants = ['none', 'C', 'C-fused'] if 'scaling' in opt else ['none', 'A', 'A-limiter', 'A-bare', 'B', 'C', 'C-nodashpot', 'C-bare', 'C-twist', 'C-energy', 'D', 'none-fused', 'A-fused', 'C-fused',
                                                         'cohfrict']
     if 'variants' in opt:
         variants = opt['variants'].split(',')

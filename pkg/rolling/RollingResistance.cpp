@@ -723,6 +723,8 @@ bool Law2_ScGeom_RollingPhys_Rolling::go(shared_ptr<IGeom>&, shared_ptr<IPhys>&,
 	return false;
 }
 
+bool Law2_ScGeom_RollingPhys_Rolling::goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return go(ig, ip, I); }
+
 template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c)
 {
 	// Normal and shear forces: the same arithmetic, in the same order, as
@@ -792,7 +794,8 @@ template <class PhysT> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rollin
 	c.moment1          = torqueOn1; // moment2 = -moment1 is implied (finish<Options, /*Pair*/ true>)
 }
 
-template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c)
+template <bool Options, bool Pair, class PhysT, class Sink>
+ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c, const Sink& sink)
 {
 	if (Options && phys.ktw > 0) {
 		// (a ktw given from Python to a contact made without twisting finds a zero cap: no twisting torque)
@@ -834,13 +837,9 @@ template <bool Options, bool Pair, class PhysT> ROLLING_ALWAYS_INLINE bool Law2_
 	Real sum = torque1[0] + torque1[1] + torque1[2];
 	if (Options) sum += c.normalDampingForce;
 	if (nonFiniteSum(sum)) return nonFinite(I, phys, geom, c.fn);
-	// The container takes references: handing it copies keeps c itself out of memory (were its
+	// The sink takes references: handing it copies keeps c itself out of memory (were its
 	// address to escape, every member written above would be stored to the stack first).
-	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
-	scene->forces.addForce(id1, force1);
-	scene->forces.addForce(id2, force2);
-	scene->forces.addTorque(id1, torque1);
-	scene->forces.addTorque(id2, torque2);
+	sink.apply(I->getId1(), I->getId2(), force1, force2, torque1, torque2);
 	return true;
 }
 
@@ -919,16 +918,17 @@ void Law2_ScGeom_RollingPhys_Rolling::releaseOnOpening(
 
 // Linear (Law2_ScGeom_FrictPhys_CundallStrack's arithmetic, fused with the rolling torque: one
 // addForce and one addTorque per particle)
-struct LinearFamily {
+template <class Sink> struct LinearFamily {
+	Sink sink; // where the forces go: SceneForces (InteractionLoop) or AccumulatedForces (FusedInteractionLoop)
 	template <bool Options, class Law, class PhysT>
 	static ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>&, shared_ptr<IPhys>&, ScGeom& geom, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
 	{
 		return law.template linearContact<Options>(geom, phys, I, c);
 	}
 	template <bool Options, bool Pair, class Law, class PhysT>
-	static ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
+	ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
-		return law.template finish<Options, Pair>(I, phys, geom, c);
+		return law.template finish<Options, Pair>(I, phys, geom, c, sink);
 	}
 	template <class PhysT> static ROLLING_ALWAYS_INLINE Real rollingStiffness(PhysT& phys) { return phys.kr; }
 };
@@ -958,7 +958,7 @@ struct MindlinFamily {
 		return true;
 	}
 	template <bool Options, bool Pair, class Law, class PhysT>
-	static ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
+	ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
 		// the same one test per contact as the linear family's (there on torque1, here on the rolling torques)
 		Real sum = c.moment1[0] + c.moment1[1] + c.moment1[2];
@@ -997,19 +997,32 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(F
 	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
 	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
-	return Family::template finish<Options, true>(*this, I, phys, geom, c);
+	return family.template finish<Options, true>(*this, I, phys, geom, c);
 }
 
-bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Sink> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goWith(const Sink& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	using P = ConstantTorquePhys;
-	return (limitToStep || optionsOn(static_cast<const RollingPhys&>(*ip))) ? goImpl<LinearFamily, P, true>(LinearFamily {}, ig, ip, I)
-	                                                                         : goImpl<LinearFamily, P, false>(LinearFamily {}, ig, ip, I);
+	using P       = ConstantTorquePhys;
+	using F       = LinearFamily<Sink>;
+	const F f     = { sink };
+	return (limitToStep || optionsOn(static_cast<const RollingPhys&>(*ip))) ? goImpl<F, P, true>(f, ig, ip, I) : goImpl<F, P, false>(f, ig, ip, I);
+}
+
+bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goWith(SceneForces { scene->forces }, ig, ip, I); }
+bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return goWith(sink, ig, ip, I);
 }
 
 bool Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	return goImpl<LinearFamily, ConstantTorquePhys, false>(LinearFamily {}, ig, ip, I);
+	using F = LinearFamily<SceneForces>;
+	return goImpl<F, ConstantTorquePhys, false>(F { SceneForces { scene->forces } }, ig, ip, I);
+}
+bool Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	using F = LinearFamily<AccumulatedForces>;
+	return goImpl<F, ConstantTorquePhys, false>(F { sink }, ig, ip, I);
 }
 
 bool Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
@@ -1049,17 +1062,23 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(F
 	}
 	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
-	return Family::template finish<Options, true>(*this, I, phys, geom, c);
+	return family.template finish<Options, true>(*this, I, phys, geom, c);
 }
 
-bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Sink> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goWith(const Sink& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	using P              = ViscousRollingPhys;
-	const LinearFamily f = {};
+	using F              = LinearFamily<Sink>;
+	const F    f         = { sink };
 	const bool objective = speedDef == kr::RollingSpeed::Objective;
-	if (optionsOn(static_cast<const RollingPhys&>(*ip)))
-		return objective ? goImpl<LinearFamily, P, true, true>(f, ig, ip, I) : goImpl<LinearFamily, P, true, false>(f, ig, ip, I);
-	return objective ? goImpl<LinearFamily, P, false, true>(f, ig, ip, I) : goImpl<LinearFamily, P, false, false>(f, ig, ip, I);
+	if (optionsOn(static_cast<const RollingPhys&>(*ip))) return objective ? goImpl<F, P, true, true>(f, ig, ip, I) : goImpl<F, P, true, false>(f, ig, ip, I);
+	return objective ? goImpl<F, P, false, true>(f, ig, ip, I) : goImpl<F, P, false, false>(f, ig, ip, I);
+}
+
+bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goWith(SceneForces { scene->forces }, ig, ip, I); }
+bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return goWith(sink, ig, ip, I);
 }
 
 bool Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
@@ -1105,21 +1124,34 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(Family family, shared
 	if (Dashpot) addTorquePair(phys, c, phys.springTorque - step.dashpot * c.rel.omegaRolling);
 	else
 		addTorquePair(phys, c, phys.springTorque);
-	return Family::template finish<Options, true>(*this, I, phys, geom, c);
+	return family.template finish<Options, true>(*this, I, phys, geom, c);
 }
 
-bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Sink> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_EpsdPhys_Epsd::goWith(const Sink& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	using P              = EpsdPhys;
-	const LinearFamily f = {};
-	const auto&        phys = static_cast<const P&>(*ip);
-	if (optionsOn(phys)) return goImpl<LinearFamily, P, true, true>(f, ig, ip, I); // the dashpot tested per contact inside
-	return notPlusZero(phys.dampingCoefficient) ? goImpl<LinearFamily, P, false, true>(f, ig, ip, I) : goImpl<LinearFamily, P, false, false>(f, ig, ip, I);
+	using P           = EpsdPhys;
+	using F           = LinearFamily<Sink>;
+	const F     f     = { sink };
+	const auto& phys  = static_cast<const P&>(*ip);
+	if (optionsOn(phys)) return goImpl<F, P, true, true>(f, ig, ip, I); // the dashpot tested per contact inside
+	return notPlusZero(phys.dampingCoefficient) ? goImpl<F, P, false, true>(f, ig, ip, I) : goImpl<F, P, false, false>(f, ig, ip, I);
+}
+
+bool Law2_ScGeom_EpsdPhys_Epsd::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goWith(SceneForces { scene->forces }, ig, ip, I); }
+bool Law2_ScGeom_EpsdPhys_Epsd::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return goWith(sink, ig, ip, I);
 }
 
 bool Law2_ScGeom_EpsdPhys_EpsdBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	return goImpl<LinearFamily, EpsdPhys, false, false>(LinearFamily {}, ig, ip, I);
+	using F = LinearFamily<SceneForces>;
+	return goImpl<F, EpsdPhys, false, false>(F { SceneForces { scene->forces } }, ig, ip, I);
+}
+bool Law2_ScGeom_EpsdPhys_EpsdBare::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	using F = LinearFamily<AccumulatedForces>;
+	return goImpl<F, EpsdPhys, false, false>(F { sink }, ig, ip, I);
 }
 
 bool Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
@@ -1154,14 +1186,21 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goImpl(F
 	phys.torque2       = M.onParticle2;
 	c.moment1          = M.onParticle1;
 	c.moment2          = M.onParticle2;
-	return Family::template finish<Options, false>(*this, I, phys, geom, c);
+	return family.template finish<Options, false>(*this, I, phys, geom, c);
 }
 
-bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Sink> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goWith(const Sink& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	using P = ParticleTorquePhys;
-	return optionsOn(static_cast<const RollingPhys&>(*ip)) ? goImpl<LinearFamily, P, true>(LinearFamily {}, ig, ip, I)
-	                                                        : goImpl<LinearFamily, P, false>(LinearFamily {}, ig, ip, I);
+	using P   = ParticleTorquePhys;
+	using F   = LinearFamily<Sink>;
+	const F f = { sink };
+	return optionsOn(static_cast<const RollingPhys&>(*ip)) ? goImpl<F, P, true>(f, ig, ip, I) : goImpl<F, P, false>(f, ig, ip, I);
+}
+
+bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return goWith(SceneForces { scene->forces }, ig, ip, I); }
+bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return goWith(sink, ig, ip, I);
 }
 
 bool Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)

@@ -408,12 +408,37 @@ YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys,Ip2_R
 // and one addTorque per particle, as the linear law alone does.
 // The contact-family slot of the laws (RollingResistance.cpp): a family computes the normal and
 // shear part of a contact and applies the result; the rolling classes' go() is written once over it.
-struct LinearFamily;
+template <class Sink> struct LinearFamily;
 struct MindlinFamily;
+
+// The force slot of the laws: where a contact's forces and torques go. InteractionLoop's functors
+// hand them to the scene's ForceContainer (four calls per contact); FusedInteractionLoop gives the
+// laws its thread's own arrays, which it adds to the container once per body at the end of the loop.
+struct SceneForces {
+	ForceContainer& forces;
+	void            apply(Body::id_t id1, Body::id_t id2, const Vector3r& force1, const Vector3r& force2, const Vector3r& torque1, const Vector3r& torque2) const
+	{
+		forces.addForce(id1, force1);
+		forces.addForce(id2, force2);
+		forces.addTorque(id1, torque1);
+		forces.addTorque(id2, torque2);
+	}
+};
+struct AccumulatedForces {
+	Vector3r* force;  // indexed by body id, this thread's sums
+	Vector3r* torque;
+	void      apply(Body::id_t id1, Body::id_t id2, const Vector3r& force1, const Vector3r& force2, const Vector3r& torque1, const Vector3r& torque2) const
+	{
+		force[id1] += force1;
+		force[id2] += force2;
+		torque[id1] += torque1;
+		torque[id2] += torque2;
+	}
+};
 
 class Law2_ScGeom_RollingPhys_Rolling : public Law2_ScGeom_FrictPhys_CundallStrack {
 	Real acceptedOmegaThreshold = 1e-12;
-	friend struct LinearFamily;
+	template <class Sink> friend struct LinearFamily;
 	friend struct MindlinFamily;
 
 protected:
@@ -453,7 +478,7 @@ protected:
 	// Optional twisting (when phys.ktw > 0), then force and torques applied to both particles.
 	// Pair: the torque on 2 is -moment1 (types A, B, C); otherwise moment2 (D).
 	// False (nothing applied) if the force or a torque is not finite: see nonFinite.
-	template <bool Options, bool Pair, class PhysT> bool finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c);
+	template <bool Options, bool Pair, class PhysT, class Sink> bool finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c, const Sink& sink);
 	// A contact whose force or torque is not finite (an overflowing parameter, an unstable step):
 	// nothing applied, this step not integrated, the error raised from the next step naming the
 	// contact (RollingInputError::scheduleNonFinite); false, so that the loop removes the contact.
@@ -479,6 +504,10 @@ protected:
 public:
 	void postLoad(Law2_ScGeom_RollingPhys_Rolling&);
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	// go() with the forces added to the given arrays instead of the scene's ForceContainer
+	// (FusedInteractionLoop); the same arithmetic in the same order. The Hertz-Mindlin family's laws
+	// apply everything to the container (Mindlin's own law does), as go().
+	virtual bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 	FUNCTOR2D(ScGeom,RollingPhys);
 	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Normal and shear forces are those of :yref:`Law2_ScGeom_FrictPhys_CundallStrack` (same arithmetic, same attributes :yref:`neverErase<Law2_ScGeom_FrictPhys_CundallStrack.neverErase>`, :yref:`sphericalBodies<Law2_ScGeom_FrictPhys_CundallStrack.sphericalBodies>`, :yref:`traceEnergy<Law2_ScGeom_FrictPhys_CundallStrack.traceEnergy>`, same energy keys ``plastDissip`` and ``elastPotential``), computed in one pass with the rolling torque; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. Optional normal dashpot when :yref:`RollingPhys::normalDampingCoefficient` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``normDampDissip``, ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
 		((Real,omegaThreshold,1e-12,Attr::triggerPostLoad,"Zero-velocity guard [rad/s]: types A, B and D apply no torque while $|\\omega_t|$ is at most this value (their direction $\\omega_t/|\\omega_t|$ is undefined at rest). Must be >= 0."))
@@ -493,11 +522,14 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_RollingPhys_Rolling);
 
 class Law2_ScGeom_ConstantTorquePhys_ConstantTorque : public Law2_ScGeom_RollingPhys_Rolling {
 protected:
+	// go() with the force slot given (SceneForces or AccumulatedForces)
+	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 	// one pass over a contact of `family` (LinearFamily or MindlinFamily, by value: the linear one is empty) whose phys is PhysT
 	template <class Family, class PhysT, bool Options> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,ConstantTorquePhys);
 	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ConstantTorquePhys_ConstantTorque,Law2_ScGeom_RollingPhys_Rolling,"Type A of [Ai2011]_, directional constant torque: $M_r=-\\mu_rR_rf_n\\,\\omega_t/|\\omega_t|$ on particle 1, $-M_r$ on particle 2; no history. Known weaknesses: chatter at rest (amplitude about $\\mu_rR_rf_n\\Delta t/I$), creep down slopes below $\\arctan\\mu_r$, heaps keep settling.",
 		((bool,limitToStep,false,,"Optional one-step limiter (not Ai's model, off by default): $|M_r|\\le I_r|\\omega_t|/\\Delta t$, so that this torque alone never reverses the relative rolling velocity within a step."))
@@ -509,6 +541,8 @@ class Law2_ScGeom_ViscousRollingPhys_ViscousRolling : public Law2_ScGeom_Rolling
 	std::string acceptedRollingSpeed = "objective";
 
 protected:
+	// go() with the force slot given (SceneForces or AccumulatedForces)
+	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 	rolling::kernel::RollingSpeed speedDef = rolling::kernel::RollingSpeed::Objective; // rollingSpeed, parsed
 	// Objective = true: the default speed, compiled without the others (they would share its registers)
 	template <class Family, class PhysT, bool Options, bool Objective> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
@@ -516,6 +550,7 @@ protected:
 public:
 	void postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&);
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,ViscousRollingPhys);
 	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ViscousRollingPhys_ViscousRolling,Law2_ScGeom_RollingPhys_Rolling,"Type B of [Ai2011]_, viscous: $M_r=-\\mu_{rv}R_rf_n|V_\\omega|\\,\\omega_t/|\\omega_t|$, linear in $\\omega$ with the default speed. Smooth through zero, but no resistance at rest: rolling decays exponentially, never stops, and creeps down any slope.",
 		((string,rollingSpeed,"objective",Attr::triggerPostLoad,"Definition of the rolling speed $|V_\\omega|$ [m/s]: ``'objective'`` ($R_r|\\omega_t|$, default), ``'radiusWeighted'`` ($|(r_1\\omega_1-r_2\\omega_2)_t|$), ``'slidingRotational'`` ($|(r_1\\omega_1+r_2\\omega_2)\\times n|$, the rotational part of the sliding velocity). All equal $r|\\omega_t|$ against a wall."))
@@ -525,10 +560,13 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ViscousRollingPhys_ViscousRolling);
 
 class Law2_ScGeom_EpsdPhys_Epsd : public Law2_ScGeom_RollingPhys_Rolling {
 protected:
+	// go() with the force slot given (SceneForces or AccumulatedForces)
+	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 	template <class Family, class PhysT, bool Options, bool Dashpot> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,EpsdPhys);
 	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_EpsdPhys_Epsd,Law2_ScGeom_RollingPhys_Rolling,"Type C of [Ai2011]_, elastic-plastic spring-dashpot (their proposed model): $M^k\\leftarrow M^k-k_r\\omega_t\\Delta t$, capped at $\\mu_rR_rf_n$ by radial return; dashpot $-C_r\\omega_t$ below the cap and $-fC_r\\omega_t$ at full mobilisation. The stored torque is re-projected onto the current tangent plane with its magnitude kept. Degenerates into type A chatter when $|\\omega_t|\\Delta t>2\\theta^m$, $\\theta^m=\\mu_rR_rf_n/k_r$.",
 	);
@@ -540,6 +578,7 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_Epsd);
 class Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare : public Law2_ScGeom_ConstantTorquePhys_ConstantTorque {
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,ConstantTorquePhys);
 	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,"Benchmark reference only (scripts/bench_step.py), not part of the user API and not in the user docs (docs/performance.md): :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque` with the optional effects (limiter, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
 	);
@@ -549,6 +588,7 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare);
 class Law2_ScGeom_EpsdPhys_EpsdBare : public Law2_ScGeom_EpsdPhys_Epsd {
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,EpsdPhys);
 	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_EpsdPhys_EpsdBare,Law2_ScGeom_EpsdPhys_Epsd,"Benchmark reference only (scripts/bench_step.py), not part of the user API and not in the user docs (docs/performance.md): :yref:`Law2_ScGeom_EpsdPhys_Epsd` with the optional effects (rolling dashpot, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
 	);
@@ -557,10 +597,13 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_EpsdBare);
 
 class Law2_ScGeom_ParticleTorquePhys_ParticleTorque : public Law2_ScGeom_RollingPhys_Rolling {
 protected:
+	// go() with the force slot given (SceneForces or AccumulatedForces)
+	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 	template <class Family, class PhysT, bool Options> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	FUNCTOR2D(ScGeom,ParticleTorquePhys);
 	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ParticleTorquePhys_ParticleTorque,Law2_ScGeom_RollingPhys_Rolling,"Type D (contact-independent), a RECONSTRUCTION: the paper's exact form is not available. Each sphere receives $-\\mu_rr_if_n\\,\\omega_{i,t}/|\\omega_{i,t}|$ from its OWN angular velocity (tangential part), with no reaction on the partner (Sakaguchi-style particle-based torque). Expected weaknesses: angular momentum not conserved, rigid co-rotation resisted, chatter at rest like type A.",
 	);
@@ -582,6 +625,7 @@ void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz);
 	class Name : public LinearLaw { \
 	public: \
 		bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override; \
+		bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) override { return go(ig, ip, I); } \
 		void postLoad(Name&) { adoptCurrentScene(hertz.get()); } \
 		FUNCTOR2D(ScGeom,PhysName); \
 		YADE_CLASS_BASE_DOC_ATTRS_CTOR(Name,LinearLaw,doc, \

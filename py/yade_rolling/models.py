@@ -234,6 +234,24 @@ def geometry_functors():
     return list(W.Ip2_RollingMat_RollingMat_RollingPhys().geometryFunctors)
 
 
+def fuse_loops(O=None):
+    """Replace every InteractionLoop of O.engines by a FusedInteractionLoop with the same functors,
+    callbacks and thread count (the same trajectory, at a lower cost per contact; docs/performance.md).
+    Returns the new engines. A loop that is already fused is kept."""
+    import yade
+    O = O or yade.Omega()
+    engines, fused = list(O.engines), []
+    for i, e in enumerate(engines):
+        if type(e) is W.InteractionLoop:
+            f = W.FusedInteractionLoop(list(e.geomDispatcher.functors), list(e.physDispatcher.functors), list(e.lawDispatcher.functors))
+            f.callbacks, f.ompThreads, f.loopOnSortedInteractions, f.label = list(e.callbacks), e.ompThreads, e.loopOnSortedInteractions, e.label
+            f.dead = e.dead
+            engines[i] = f
+            fused.append(f)
+    O.engines = engines
+    return fused
+
+
 def check_engines(O=None):
     """Raise ValueError before the run if an InteractionLoop
     - lists one of the base classes Ip2_RollingMat_RollingMat_RollingPhys / Law2_ScGeom_RollingPhys_Rolling;

@@ -1,0 +1,238 @@
+// FusedInteractionLoop: see FusedInteractionLoop.hpp. Each step follows InteractionLoop::action's
+// sequence per interaction (the same tests, in the same order, the same functor caches), so that
+// anything it does not take a fast path for behaves exactly as there.
+#include "FusedInteractionLoop.hpp"
+
+#include <core/Cell.hpp>
+#include <core/Omega.hpp>
+#include <core/Scene.hpp>
+#include <core/State.hpp>
+#include <pkg/common/Sphere.hpp>
+#include <pkg/dem/Ig2_Sphere_Sphere_ScGeom.hpp>
+#include <pkg/dem/ScGeom.hpp>
+
+#include <typeinfo>
+
+#ifdef YADE_OPENMP
+#include <omp.h>
+#endif
+
+namespace yade {
+
+YADE_PLUGIN((FusedInteractionLoop));
+CREATE_LOGGER(FusedInteractionLoop);
+
+FusedInteractionLoop::Fast FusedInteractionLoop::findFast() const
+{
+	Fast fast;
+	for (const auto& f : geomDispatcher->functors)
+		if (f && typeid(*f) == typeid(Ig2_Sphere_Sphere_ScGeom)) fast.sphereSphere = static_cast<const Ig2_Sphere_Sphere_ScGeom*>(f.get());
+	for (const auto& f : lawDispatcher->functors)
+		if (auto* law = dynamic_cast<Law2_ScGeom_RollingPhys_Rolling*>(f.get())) fast.laws.emplace_back(f.get(), law);
+	for (const auto& f : physDispatcher->functors)
+		if (dynamic_cast<const Ip2_RollingMat_RollingMat_RollingPhys*>(f.get())) fast.ip2s.push_back(f.get());
+	return fast;
+}
+
+bool FusedInteractionLoop::sphereSphere(const Ig2_Sphere_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I) const
+{
+	// Ig2_Sphere_Sphere_ScGeom::go's arithmetic, in its order (the results are the same bits), without
+	// its virtual call through shared pointers and its copy of the geometry's shared pointer
+	const State&   s1 = *b1.state;
+	const State&   s2 = *b2.state;
+	const Real     r1 = static_cast<const Sphere&>(*b1.shape).radius;
+	const Real     r2 = static_cast<const Sphere&>(*b2.shape).radius;
+	Vector3r       normal = (s2.se3.position + shift2) - s1.se3.position;
+	if (!I->isReal()) {
+		// a potential contact: the same distance test
+		const Real d = ig2.interactionDetectionFactor * (r1 + r2);
+		if (math::pow(d, 2) - normal.squaredNorm() < 0) return false;
+	}
+	const bool isNew = !I->geom;
+	if (isNew) I->geom = shared_ptr<ScGeom>(new ScGeom());
+	ScGeom&    geom = static_cast<ScGeom&>(*I->geom);
+	const Real norm = normal.norm();
+	normal /= norm;
+	const Real penetrationDepth = r1 + r2 - norm;
+	geom.contactPoint           = s1.se3.position + (r1 - 0.5 * penetrationDepth) * normal;
+	geom.penetrationDepth       = penetrationDepth;
+	geom.radius1                = r1;
+	geom.radius2                = r2;
+	// the rotation of the tangent plane and the shear increment: YADE's own function
+	geom.precompute(s1, s2, scene, I, normal, isNew, shift2, ig2.avoidGranularRatcheting);
+	return true;
+}
+
+template <bool Periodic>
+inline void FusedInteractionLoop::contact(
+        const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[2])
+{
+	Interaction* I = Ip.get();
+	// (InteractionLoop queues these for an erasure it never carries out; only colliders that set
+	// iterColliderLastRun make any, and none of YADE 2025.2's does)
+	if (removeUnseen && !I->isReal() && I->iterLastSeen < scene->iter) return;
+	const auto& bodies = scene->bodies->body;
+	Body*       b1_    = bodies[I->getId1()].get();
+	Body*       b2_    = bodies[I->getId2()].get();
+	if (!b1_ || !b2_) {
+		scene->interactions->requestErase(I);
+		return;
+	}
+	if (b1_->isClump() || b2_->isClump()) return;
+	if (!I->functorCache.geomExists) return;
+	if (!b1_->shape || !b2_->shape) return;
+	bool swap = false;
+	if (!I->functorCache.geom) {
+		I->functorCache.geom = geomDispatcher->getFunctor2D(b1_->shape, b2_->shape, swap);
+		if (!I->functorCache.geom) {
+			I->functorCache.geomExists = false;
+			return;
+		}
+	}
+	if (swap) I->swapOrder();
+	Body&          b1      = swap ? *b2_ : *b1_;
+	Body&          b2      = swap ? *b1_ : *b2_;
+	const bool     wasReal = I->isReal();
+	const Vector3r shift2  = Periodic ? Vector3r(cellHsize * I->cellDist.cast<Real>()) : Vector3r::Zero();
+	bool           geomCreated;
+	if (I->functorCache.geom.get() == fast.sphereSphere) {
+		geomCreated = sphereSphere(*fast.sphereSphere, b1, b2, shift2, Ip);
+		++counts[0];
+	} else {
+		geomCreated = I->functorCache.geom->go(b1.shape, b2.shape, *b1.state, *b2.state, shift2, /*force*/ false, Ip);
+		++counts[1];
+	}
+	if (!geomCreated) {
+		if (wasReal) scene->interactions->requestErase(I);
+		return;
+	}
+	// phys: made once; an existing contact's yade-rolling Ip2 only tests that it exists, so it is not called
+	if (!I->functorCache.phys) I->functorCache.phys = physDispatcher->getFunctor2D(b1.material, b2.material, swap);
+	if (!I->functorCache.phys) {
+		RollingInputError::schedule(scene, "FusedInteractionLoop: no Ip2 functor for materials " + b1.material->getClassName() + " and " + b2.material->getClassName() + ".");
+		return;
+	}
+	const IPhysFunctor* ip2 = I->functorCache.phys.get();
+	if (!I->phys || std::find(fast.ip2s.begin(), fast.ip2s.end(), ip2) == fast.ip2s.end()) I->functorCache.phys->go(b1.material, b2.material, Ip);
+	if (!I->phys) return;
+	if (!wasReal) I->iterMadeReal = scene->iter;
+	if (!I->functorCache.constLaw) {
+		I->functorCache.constLaw = lawDispatcher->getFunctor2D(I->geom, I->phys, swap);
+		if (!I->functorCache.constLaw) {
+			RollingInputError::schedule(
+			        scene,
+			        "FusedInteractionLoop: none of the Law2 functors handles interaction #" + std::to_string(I->getId1()) + "+#" + std::to_string(I->getId2())
+			                + " (geom " + I->geom->getClassName() + ", phys " + I->phys->getClassName() + ").");
+			return;
+		}
+	}
+	LawFunctor*                      law     = I->functorCache.constLaw.get();
+	Law2_ScGeom_RollingPhys_Rolling* rolling = nullptr;
+	for (const auto& l : fast.laws)
+		if (l.first == law) {
+			rolling = l.second;
+			break;
+		}
+	const bool keep = rolling ? rolling->goAccumulated(sink, I->geom, I->phys, I) : law->go(I->geom, I->phys, I);
+	if (!keep) scene->interactions->requestErase(I);
+	if (!I->isReal()) return;
+	// callbacks as in InteractionLoop (their functions for this step are in callbackPtrs)
+	for (size_t j = 0; j < callbacks.size(); j++)
+		if (callbackPtrs[j]) (*callbackPtrs[j])(callbacks[j].get(), I);
+}
+
+void FusedInteractionLoop::flush(int threads)
+{
+	const long n = long(threadForce[0].size());
+#ifdef YADE_OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads)
+#endif
+	for (long id = 0; id < n; id++) {
+		Vector3r f = threadForce[0][id], t = threadTorque[0][id];
+		for (int k = 1; k < threads; k++) {
+			f += threadForce[k][id];
+			t += threadTorque[k][id];
+		}
+		// a body that no yade-rolling contact touched keeps its container entry as it is
+		if (f != Vector3r::Zero()) scene->forces.addForce(Body::id_t(id), f);
+		if (t != Vector3r::Zero()) scene->forces.addTorque(Body::id_t(id), t);
+		for (int k = 0; k < threads; k++)
+			threadForce[k][id] = threadTorque[k][id] = Vector3r::Zero();
+	}
+}
+
+void FusedInteractionLoop::action()
+{
+	// the sorted order (a debugging aid for parallel runs, slow by design) is InteractionLoop's own
+	if (loopOnSortedInteractions) {
+		InteractionLoop::action();
+		return;
+	}
+	// as InteractionLoop::action: the dispatchers' and functors' scene, then the callbacks' functions
+	lawDispatcher->scene  = scene;
+	physDispatcher->scene = scene;
+	geomDispatcher->scene = scene;
+	geomDispatcher->updateScenePtr();
+	physDispatcher->updateScenePtr();
+	lawDispatcher->updateScenePtr();
+	callbackPtrs.clear();
+	for (const auto& cb : callbacks) {
+		cb->scene = scene;
+		callbackPtrs.push_back(cb->stepInit());
+	}
+	const Matrix3r cellHsize    = scene->isPeriodic ? Matrix3r(scene->cell->hSize) : Matrix3r(Matrix3r::Zero());
+	const bool     removeUnseen = scene->interactions->iterColliderLastRun >= 0 && scene->interactions->iterColliderLastRun == scene->iter;
+	const long     size         = scene->interactions->size();
+	InteractionContainer& intrs = *scene->interactions;
+
+#ifdef YADE_OPENMP
+	const int threads = ompThreads > 0 ? std::min(ompThreads, omp_get_max_threads()) : omp_get_max_threads();
+#else
+	const int threads = 1;
+#endif
+	const size_t nBodies = scene->bodies->body.size();
+	if (int(threadForce.size()) != threads) {
+		threadForce.assign(threads, {});
+		threadTorque.assign(threads, {});
+	}
+	for (int k = 0; k < threads; k++)
+		if (threadForce[k].size() != nBodies) {
+			// (entries are zero between steps: flush zeroes what it adds)
+			threadForce[k].resize(nBodies, Vector3r::Zero());
+			threadTorque[k].resize(nBodies, Vector3r::Zero());
+		}
+	const Fast fast = findFast();
+	long       fused = 0, functor = 0;
+#ifdef YADE_OPENMP
+#pragma omp parallel num_threads(threads) reduction(+ : fused, functor)
+#endif
+	{
+#ifdef YADE_OPENMP
+		const int thread = omp_get_thread_num();
+#else
+		const int thread = 0;
+#endif
+		const AccumulatedForces sink { threadForce[thread].data(), threadTorque[thread].data() };
+		long                    counts[2] = { 0, 0 };
+		if (scene->isPeriodic) {
+#ifdef YADE_OPENMP
+#pragma omp for schedule(guided)
+#endif
+			for (long i = 0; i < size; i++)
+				contact<true>(intrs[i], fast, sink, cellHsize, removeUnseen, counts);
+		} else {
+#ifdef YADE_OPENMP
+#pragma omp for schedule(guided)
+#endif
+			for (long i = 0; i < size; i++)
+				contact<false>(intrs[i], fast, sink, cellHsize, removeUnseen, counts);
+		}
+		fused += counts[0];
+		functor += counts[1];
+	}
+	flush(threads);
+	fusedContacts   = fused;
+	functorContacts = functor;
+}
+
+} // namespace yade

@@ -1,0 +1,51 @@
+// An opt-in replacement for YADE's InteractionLoop in scenes that use the yade-rolling laws: the same
+// dispatchers, functors, callbacks and interactions, one pass per contact, but with the common cases
+// taken without YADE's per-contact machinery (docs/performance.md, "Fused contact loop").
+#pragma once
+
+#include <core/InteractionLoop.hpp>
+
+#include "RollingResistance.hpp"
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+namespace yade {
+
+class Ig2_Sphere_Sphere_ScGeom;
+
+// clang-format off
+class FusedInteractionLoop : public InteractionLoop {
+	// this step's per-thread sums of the forces and torques of the yade-rolling laws, by body id
+	// (zero between steps): added to the scene's ForceContainer once per body after the loop
+	std::vector<std::vector<Vector3r>> threadForce, threadTorque;
+	std::vector<IntrCallback::FuncPtr> callbackPtrs; // this step's functions of the callbacks (null: inactive)
+	// this step's functors of the fast paths, found once per step in the dispatchers
+	struct Fast {
+		const Ig2_Sphere_Sphere_ScGeom*                                  sphereSphere = nullptr; // exactly that class (not ScGeom6D's)
+		std::vector<std::pair<const LawFunctor*, Law2_ScGeom_RollingPhys_Rolling*>> laws;        // the loop's rolling laws
+		std::vector<const IPhysFunctor*>                                 ip2s;                  // the loop's yade-rolling Ip2s
+	};
+	Fast findFast() const;
+	// the geometry of a sphere-sphere contact, as Ig2_Sphere_Sphere_ScGeom::go computes it (false: no contact)
+	bool sphereSphere(const Ig2_Sphere_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I) const;
+	// one interaction of the loop; counts[0] and [1]: contacts on the fast path and through YADE's functors
+	template <bool Periodic>
+	void contact(const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[2]);
+	// the per-thread sums added to the ForceContainer and zeroed
+	void flush(int threads);
+
+public:
+	void action() override;
+	// clang-format off
+	YADE_CLASS_BASE_DOC_ATTRS(FusedInteractionLoop,InteractionLoop,"Opt-in replacement of :yref:`InteractionLoop` for scenes with the yade-rolling laws: constructed and configured exactly as :yref:`InteractionLoop` (three lists of Ig2, Ip2 and Law2 functors; the same dispatchers, :yref:`callbacks<InteractionLoop.callbacks>`, ``ompThreads``), and a subclass of it, so that scripts, :yref:`O.interactions<Omega.interactions>`, ``I.geom``/``I.phys``, ``O.save``/``O.load``, ``O.trackEnergy``, periodic cells and the collider work as with it. What it does differently, per contact: a sphere-sphere :yref:`Ig2_Sphere_Sphere_ScGeom` geometry is computed in the loop (the functor's arithmetic: same results), an existing contact's yade-rolling Ip2 is not called (it would only test that the phys exists), and the forces and torques of the yade-rolling laws (linear family) are summed in per-thread arrays and added to the ForceContainer once per body after the loop instead of four times per contact. Every other contact (facets, boxes, walls, other Ig2, Ip2 or Law2 functors, the Hertz-Mindlin family, which applies Mindlin's own forces) goes through YADE's functors as in :yref:`InteractionLoop`. With :yref:`loopOnSortedInteractions<InteractionLoop.loopOnSortedInteractions>` it runs :yref:`InteractionLoop`'s own loop. Trajectories: bit for bit those of :yref:`InteractionLoop` with one thread when no engine before the loop adds forces; otherwise the sums are taken in another order (round-off; docs/performance.md).",
+		((long,fusedContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry was computed in the loop at the last step (sphere-sphere)."))
+		((long,functorContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry went through an Ig2 functor at the last step (facet, box, wall, ...)."))
+	);
+	// clang-format on
+	DECLARE_LOGGER;
+};
+REGISTER_SERIALIZABLE(FusedInteractionLoop);
+
+} // namespace yade
