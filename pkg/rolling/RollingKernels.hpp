@@ -15,6 +15,15 @@
 #include <emmintrin.h>
 #endif
 
+// The per-step kernels are inlined into each law's pass over a contact whatever GCC's growth limits
+// decide (out of line, epsdUpdate cost type C 62 instructions per contact, callgrind; the laws have
+// one copy per force slot and option set, and GCC stops inlining into the larger ones).
+#if defined(__GNUC__)
+#define ROLLING_KERNEL_INLINE inline __attribute__((always_inline))
+#else
+#define ROLLING_KERNEL_INLINE inline
+#endif
+
 namespace rolling { namespace kernel {
 
 	template <class S> using Vec3 = Eigen::Matrix<S, 3, 1>;
@@ -51,7 +60,7 @@ namespace rolling { namespace kernel {
 		S       twistRate;    // omegaRel.n                             [rad/s]
 	};
 
-	template <class S> inline ContactKinematics<S> splitRelativeRotation(const Vec3<S>& omegaRel, const Vec3<S>& n)
+	template <class S> ROLLING_KERNEL_INLINE ContactKinematics<S> splitRelativeRotation(const Vec3<S>& omegaRel, const Vec3<S>& n)
 	{
 		const S twist = dot3(omegaRel, n);
 		return ContactKinematics<S> { omegaRel - twist * n, twist };
@@ -104,7 +113,7 @@ namespace rolling { namespace kernel {
 	// limitToStep: never let this torque alone reverse omega_t within one step, i.e.
 	// |M| <= I_r |omega_t| / dt (off by default: it is not Ai's model).
 	template <class S>
-	inline Vec3<S> constantTorque(const Vec3<S>& omegaT, S capTorque, S omegaThreshold, bool limitToStep = false, S Ir = 0, S dt = 0)
+	ROLLING_KERNEL_INLINE Vec3<S> constantTorque(const Vec3<S>& omegaT, S capTorque, S omegaThreshold, bool limitToStep = false, S Ir = 0, S dt = 0)
 	{
 		const S w = norm3(omegaT);
 		if (!(w > omegaThreshold)) return Vec3<S>::Zero();
@@ -119,7 +128,7 @@ namespace rolling { namespace kernel {
 	enum class RollingSpeed { Objective = 0, RadiusWeighted = 1, SlidingRotational = 2 };
 
 	template <class S>
-	inline S rollingSpeed(RollingSpeed def, const Vec3<S>& omegaT, S Rr, const Vec3<S>& omega1, S r1, const Vec3<S>& omega2, S r2, const Vec3<S>& n)
+	ROLLING_KERNEL_INLINE S rollingSpeed(RollingSpeed def, const Vec3<S>& omegaT, S Rr, const Vec3<S>& omega1, S r1, const Vec3<S>& omega2, S r2, const Vec3<S>& n)
 	{
 		switch (def) {
 			case RollingSpeed::Objective: return Rr * omegaT.norm();
@@ -129,7 +138,7 @@ namespace rolling { namespace kernel {
 		return std::numeric_limits<S>::quiet_NaN();
 	}
 
-	template <class S> inline Vec3<S> viscousTorque(const Vec3<S>& omegaT, S murv, S Rr, S fn, S speed, S omegaThreshold)
+	template <class S> ROLLING_KERNEL_INLINE Vec3<S> viscousTorque(const Vec3<S>& omegaT, S murv, S Rr, S fn, S speed, S omegaThreshold)
 	{
 		const S w = omegaT.norm();
 		if (!(w > omegaThreshold)) return Vec3<S>::Zero();
@@ -138,7 +147,7 @@ namespace rolling { namespace kernel {
 
 	// The same with the objective speed R_r|omega_t|, whose |omega_t| cancels: M = -mu_rv R_r^2 f_n omega_t,
 	// no square root. The guard compares squares (equal to |omega_t| > threshold unless |omega_t|^2 underflows).
-	template <class S> inline Vec3<S> viscousTorqueObjective(const Vec3<S>& omegaT, S murv, S Rr, S fn, S omegaThreshold)
+	template <class S> ROLLING_KERNEL_INLINE Vec3<S> viscousTorqueObjective(const Vec3<S>& omegaT, S murv, S Rr, S fn, S omegaThreshold)
 	{
 		if (!(omegaT.squaredNorm() > omegaThreshold * omegaThreshold)) return Vec3<S>::Zero();
 		return (-murv * Rr * Rr * fn) * omegaT;
@@ -164,7 +173,7 @@ namespace rolling { namespace kernel {
 		v -= v.cross(twistAxis);
 	}
 
-	template <class S> inline void backToTangentPlane(Vec3<S>& v, const Vec3<S>& n, S magnitude2Before)
+	template <class S> ROLLING_KERNEL_INLINE void backToTangentPlane(Vec3<S>& v, const Vec3<S>& n, S magnitude2Before)
 	{
 		v -= v.dot(n) * n;
 		const S newMag2 = v.squaredNorm(); // 0: v stays 0, no test needed
@@ -187,7 +196,7 @@ namespace rolling { namespace kernel {
 	// torque times the plastic rotation); with the cap falling at rest (f_n falls) it is the stored
 	// energy released, (|M_old|^2 - M^m^2)/(2 k_r).
 	template <class S, bool Dashpot = true>
-	inline EpsdStep<S> epsdUpdate(Vec3<S>& springTorque, const Vec3<S>& omegaT, S kr, S capTorque, S Cr, S f, S dt)
+	ROLLING_KERNEL_INLINE EpsdStep<S> epsdUpdate(Vec3<S>& springTorque, const Vec3<S>& omegaT, S kr, S capTorque, S Cr, S f, S dt)
 	{
 		const Vec3<S> before = springTorque;
 		springTorque -= (kr * dt) * omegaT;
@@ -214,7 +223,7 @@ namespace rolling { namespace kernel {
 	// Type D (reconstructed): particle-based torque from the particle's own angular velocity,
 	// -mu_r R_i f_n omega_i,t/|omega_i,t|, with no reaction on the partner. Only the tangential part
 	// of omega_i is used so that rolling stays separate from twisting (documented choice).
-	template <class S> inline Vec3<S> particleTorque(const Vec3<S>& omegaParticle, const Vec3<S>& n, S capTorque, S omegaThreshold)
+	template <class S> ROLLING_KERNEL_INLINE Vec3<S> particleTorque(const Vec3<S>& omegaParticle, const Vec3<S>& n, S capTorque, S omegaThreshold)
 	{
 		return constantTorque<S>(tangentialPart<S>(omegaParticle, n), capTorque, omegaThreshold);
 	}
@@ -230,14 +239,14 @@ namespace rolling { namespace kernel {
 	};
 
 	template <class S>
-	inline TorquePair<S> particleTorques(const Vec3<S>& omega1, const Vec3<S>& omega2, const Vec3<S>& n, S mu, S fn, S r1, S r2, S omegaThreshold)
+	ROLLING_KERNEL_INLINE TorquePair<S> particleTorques(const Vec3<S>& omega1, const Vec3<S>& omega2, const Vec3<S>& n, S mu, S fn, S r1, S r2, S omegaThreshold)
 	{
 		return TorquePair<S> { particleTorque<S>(omega1, n, mu * r1 * fn, omegaThreshold), particleTorque<S>(omega2, n, mu * r2 * fn, omegaThreshold) };
 	}
 
 #if defined(__SSE2__)
 	template <>
-	inline TorquePair<double> particleTorques<double>(
+	ROLLING_KERNEL_INLINE TorquePair<double> particleTorques<double>(
 	        const Vec3<double>& omega1, const Vec3<double>& omega2, const Vec3<double>& n, double mu, double fn, double r1, double r2, double omegaThreshold)
 	{
 		// lane 0: particle 1, lane 1: particle 2
@@ -269,7 +278,7 @@ namespace rolling { namespace kernel {
 		S plasticWork;
 	};
 
-	template <class S> inline TwistStep<S> twistUpdate(S& twistTorque, S twistRate, S ktw, S capTorque, S Ctw, S dt)
+	template <class S> ROLLING_KERNEL_INLINE TwistStep<S> twistUpdate(S& twistTorque, S twistRate, S ktw, S capTorque, S Ctw, S dt)
 	{
 		const S before = twistTorque;
 		twistTorque -= ktw * twistRate * dt;

@@ -40,7 +40,7 @@ import yade.wrapper as W
 from yade import utils
 
 from . import checkpoint
-from .models import Params, functors, material, stable_dt
+from .models import Params, functors, fuse_loops, material, stable_dt
 from .scenarios import Result
 
 O = yade.Omega()
@@ -78,6 +78,7 @@ class SandpileSpec:
     sample_every: float = 0.1    # pile-height sampling period [s]
     safety: float = 0.3          # fraction of the stable time step
     seed: int = 1
+    fused: bool = False          # run the contacts in FusedInteractionLoop (same trajectory, cheaper; off while records made without it run)
 
     @property
     def scale(self):
@@ -146,6 +147,8 @@ def build(model, s):
         W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Facet_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
         W.NewtonIntegrator(damping=s.damping, gravity=(0, 0, -9.81)),
     ]
+    if s.fused:
+        fuse_loops()
     return ids, channel_bottom
 
 

@@ -30,7 +30,7 @@ import yade.wrapper as W
 from yade import pack, utils
 
 from . import checkpoint
-from .models import Params, functors, material
+from .models import Params, functors, fuse_loops, material
 
 O = yade.Omega()
 MODELS = ('A', 'B', 'C', 'D', 'cohfrict', 'none')   # none: YADE's linear law alone, the no-rolling baseline
@@ -54,6 +54,7 @@ class TriaxialSpec:
     safety: float = 0.3           # dt as a fraction of utils.PWaveTimeStep() [-]
     sample_strain: float = 0.002  # axial strain between samples [-]
     seed: int = 1
+    fused: bool = False           # run the contacts in FusedInteractionLoop (same trajectory, cheaper; off while records made without it run)
 
     def inertial_number(self):
         return self.strain_rate * 2 * self.radius * math.sqrt(self.density / self.confining)
@@ -103,6 +104,8 @@ def build(model, spec):
                               maxUnbalanced=0.01, relStressTol=1e-3, doneHook='import yade_rolling.triaxial as _t; _t._phase_done()'),
         W.NewtonIntegrator(damping=spec.damping),
     ]
+    if spec.fused:
+        fuse_loops()
     O.dt = spec.safety * utils.PWaveTimeStep()
     return len(sp)
 

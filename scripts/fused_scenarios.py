@@ -1,0 +1,64 @@
+# The scenarios on FusedInteractionLoop (issue 17): the reduced sandpile and the reduced triaxial test,
+# each run with InteractionLoop and with the fused loop, one after the other, several times; the
+# results must be the same (the same bits: one thread, nothing adds forces before the loop) and the
+# whole-run wall times are recorded.
+#   yade -n -j1 -x scripts/fused_scenarios.py [--repeats=2] [--discs=300] [--t=1.0] [--spheres=300] [--strain=0.03]
+#       [--models=C,A] [--out=records/fused_scenarios.json]
+import json
+import os
+import subprocess
+import sys
+import time
+
+from yade_rolling import sandpile, triaxial
+
+opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
+REPEATS = int(opt.get('repeats', 2))
+MODELS = opt.get('models', 'C,A').split(',')
+OUT = opt.get('out', 'records/fused_scenarios.json')
+
+
+def runs(name, fn):
+    """fn(fused) -> (result to compare, wall seconds); alternated, REPEATS times each; the best wall time."""
+    walls = {False: [], True: []}
+    results = {}
+    for _ in range(REPEATS):
+        for fused in (False, True):
+            res, wall = fn(fused)
+            walls[fused].append(wall)
+            results.setdefault(fused, res)
+            print('[fused] %s fused=%s: %.1f s' % (name, fused, wall), flush=True)
+    return dict(same=results[False] == results[True], wall_s_interaction_loop=min(walls[False]), wall_s_fused=min(walls[True]),
+                speedup=min(walls[False]) / min(walls[True]), walls=dict(interaction_loop=walls[False], fused=walls[True]))
+
+
+def pile(model):
+    def fn(fused):
+        spec = sandpile.SandpileSpec(n_discs=int(opt.get('discs', 300)), t_flow=float(opt.get('t', 1.0)), fused=fused)
+        t0 = time.time()
+        r = sandpile.run(model, spec, progress=False)
+        return (r.series['t'], r.series['height'], r.series['final']), time.time() - t0
+    return fn
+
+
+def cell(model):
+    def fn(fused):
+        spec = triaxial.TriaxialSpec(n_spheres=int(opt.get('spheres', 300)), axial_strain=float(opt.get('strain', 0.03)), mu_r=0.1, fused=fused)
+        t0 = time.time()
+        r = triaxial.run(model, spec, progress=False)
+        return [(x['axial'], x['sigma1'], x['sigma3'], x['volumetric']) for x in r['rows']], time.time() - t0
+    return fn
+
+
+out = dict(_provenance=dict(command='yade -n -j1 -x scripts/fused_scenarios.py ' + ' '.join(sys.argv[1:]),
+                            commit=subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown',
+                            date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()), load_average=os.getloadavg()[0]),
+           sandpile={}, triaxial={})
+for m in MODELS:
+    out['sandpile'][m] = runs('sandpile ' + m, pile(m))
+    out['triaxial'][m] = runs('triaxial ' + m, cell(m))
+os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)
+with open(OUT, 'w') as f:
+    json.dump(out, f, indent=1)
+print(json.dumps(out, indent=1))
+os._exit(0)
