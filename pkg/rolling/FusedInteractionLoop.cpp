@@ -28,26 +28,23 @@ FusedInteractionLoop::Fast FusedInteractionLoop::findFast() const
 	for (const auto& f : geomDispatcher->functors)
 		if (f && typeid(*f) == typeid(Ig2_Sphere_Sphere_ScGeom)) fast.sphereSphere = static_cast<const Ig2_Sphere_Sphere_ScGeom*>(f.get());
 	for (const auto& f : lawDispatcher->functors)
-		if (auto* law = dynamic_cast<Law2_ScGeom_RollingPhys_Rolling*>(f.get())) fast.laws.emplace_back(f.get(), law);
+		if (auto* law = dynamic_cast<Law2_ScGeom_RollingPhys_Rolling*>(f.get())) fast.laws.push_back({ f.get(), law, law->turnsWithTheLoop() });
 	for (const auto& f : physDispatcher->functors)
 		if (dynamic_cast<const Ip2_RollingMat_RollingMat_RollingPhys*>(f.get())) fast.ip2s.push_back(f.get());
 	return fast;
 }
 
-bool FusedInteractionLoop::sphereSphere(const Ig2_Sphere_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I) const
+bool FusedInteractionLoop::sphereSphere(
+        const Ig2_Sphere_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I, Vector3r* turn) const
 {
-	// Ig2_Sphere_Sphere_ScGeom::go's arithmetic, in its order (the results are the same bits), without
-	// its virtual call through shared pointers and its copy of the geometry's shared pointer
+	// Ig2_Sphere_Sphere_ScGeom::go's arithmetic after its distance test (done by the caller), in its
+	// order (the results are the same bits), without its virtual call through shared pointers and its
+	// copy of the geometry's shared pointer
 	const State&   s1 = *b1.state;
 	const State&   s2 = *b2.state;
 	const Real     r1 = static_cast<const Sphere&>(*b1.shape).radius;
 	const Real     r2 = static_cast<const Sphere&>(*b2.shape).radius;
 	Vector3r       normal = (s2.se3.position + shift2) - s1.se3.position;
-	if (!I->isReal()) {
-		// a potential contact: the same distance test
-		const Real d = ig2.interactionDetectionFactor * (r1 + r2);
-		if (math::pow(d, 2) - normal.squaredNorm() < 0) return false;
-	}
 	const bool isNew = !I->geom;
 	if (isNew) I->geom = shared_ptr<ScGeom>(new ScGeom());
 	ScGeom&    geom = static_cast<ScGeom&>(*I->geom);
@@ -58,8 +55,25 @@ bool FusedInteractionLoop::sphereSphere(const Ig2_Sphere_Sphere_ScGeom& ig2, con
 	geom.penetrationDepth       = penetrationDepth;
 	geom.radius1                = r1;
 	geom.radius2                = r2;
-	// the rotation of the tangent plane and the shear increment: YADE's own function
-	geom.precompute(s1, s2, scene, I, normal, isNew, shift2, ig2.avoidGranularRatcheting);
+	if (isNew || !turn || !ig2.avoidGranularRatcheting) {
+		// the rotation of the tangent plane and the shear increment: YADE's own function
+		geom.precompute(s1, s2, scene, I, normal, isNew, shift2, ig2.avoidGranularRatcheting);
+		return false;
+	}
+	// ScGeom::precompute's arithmetic, in its order, for a law that turns its vectors by `turn`
+	// instead of ScGeom::rotate (whose own axes, private to ScGeom, are then not updated: no one
+	// reads them before the next precompute)
+	turn[0]          = geom.normal.cross(normal);
+	const Real angle = scene->dt * 0.5 * geom.normal.dot(s1.angVel + s2.angVel);
+	turn[1]          = angle * geom.normal;
+	geom.normal      = normal;
+	// ScGeom::getIncidentVel with avoidGranularRatcheting, then its tangential part
+	const Real     alpha    = (geom.radius1 + geom.radius2) / (geom.radius1 + geom.radius2 - geom.penetrationDepth);
+	const Vector3r shiftVel = scene->isPeriodic ? scene->cell->intrShiftVel(I->cellDist) : Vector3r::Zero();
+	Vector3r       relativeVelocity = (s2.vel - s1.vel) * alpha + s2.angVel.cross(-geom.radius2 * geom.normal) - s1.angVel.cross(geom.radius1 * geom.normal);
+	relativeVelocity += alpha * shiftVel;
+	relativeVelocity = relativeVelocity - geom.normal.dot(relativeVelocity) * geom.normal;
+	geom.shearInc    = relativeVelocity * scene->dt;
 	return true;
 }
 
@@ -90,13 +104,30 @@ inline void FusedInteractionLoop::contact(
 		}
 	}
 	if (swap) I->swapOrder();
+	// the contact's law, if it is known already (after its first step) and one of ours
+	LawFunctor*            law     = I->functorCache.constLaw.get();
+	const Fast::RollingLaw* rolling = nullptr;
+	if (law)
+		for (const auto& l : fast.laws)
+			if (l.functor == law) {
+				rolling = &l;
+				break;
+			}
 	Body&          b1      = swap ? *b2_ : *b1_;
 	Body&          b2      = swap ? *b1_ : *b2_;
 	const bool     wasReal = I->isReal();
 	const Vector3r shift2  = Periodic ? Vector3r(cellHsize * I->cellDist.cast<Real>()) : Vector3r::Zero();
-	bool           geomCreated;
+	bool           geomCreated = true, turned = false;
+	Vector3r       turn[2];
 	if (I->functorCache.geom.get() == fast.sphereSphere) {
-		geomCreated = sphereSphere(*fast.sphereSphere, b1, b2, shift2, Ip);
+		const bool potential = !I->isReal();
+		// (a potential contact: the distance test first, and no turn from a previous step)
+		if (potential) {
+			const Real d = fast.sphereSphere->interactionDetectionFactor
+			        * (static_cast<const Sphere&>(*b1.shape).radius + static_cast<const Sphere&>(*b2.shape).radius);
+			geomCreated = !(math::pow(d, 2) - ((b2.state->se3.position + shift2) - b1.state->se3.position).squaredNorm() < 0);
+		}
+		if (geomCreated) turned = sphereSphere(*fast.sphereSphere, b1, b2, shift2, Ip, rolling && rolling->turns && !potential ? turn : nullptr);
 		++counts[0];
 	} else {
 		geomCreated = I->functorCache.geom->go(b1.shape, b2.shape, *b1.state, *b2.state, shift2, /*force*/ false, Ip);
@@ -126,19 +157,49 @@ inline void FusedInteractionLoop::contact(
 			return;
 		}
 	}
-	LawFunctor*                      law     = I->functorCache.constLaw.get();
-	Law2_ScGeom_RollingPhys_Rolling* rolling = nullptr;
-	for (const auto& l : fast.laws)
-		if (l.first == law) {
-			rolling = l.second;
-			break;
-		}
-	const bool keep = rolling ? rolling->goAccumulated(sink, I->geom, I->phys, I) : law->go(I->geom, I->phys, I);
+	if (!law) {
+		law = I->functorCache.constLaw.get();
+		for (const auto& l : fast.laws)
+			if (l.functor == law) {
+				rolling = &l;
+				break;
+			}
+	}
+	bool keep;
+	if (rolling) {
+		const AccumulatedForces slot { sink.force, sink.torque, turned ? turn : nullptr };
+		keep = rolling->law->goAccumulated(slot, I->geom, I->phys, I);
+	} else
+		keep = law->go(I->geom, I->phys, I);
 	if (!keep) scene->interactions->requestErase(I);
 	if (!I->isReal()) return;
 	// callbacks as in InteractionLoop (their functions for this step are in callbackPtrs)
 	for (size_t j = 0; j < callbacks.size(); j++)
 		if (callbackPtrs[j]) (*callbackPtrs[j])(callbacks[j].get(), I);
+}
+
+// Every interaction is a chain of heap objects (the interaction, its geometry and phys, two bodies
+// and their states) that a large scene has out of cache: the loop asks for them a few interactions
+// ahead, each level once the one before it has arrived (a hint: nothing is read through a pointer
+// that is not in cache yet, except one level per distance)
+inline void FusedInteractionLoop::prefetch(InteractionContainer& intrs, long i, long size) const
+{
+	if (i + 8 < size) __builtin_prefetch(intrs[i + 8].get());
+	if (i + 4 < size) {
+		const Interaction* J = intrs[i + 4].get();
+		__builtin_prefetch(J->geom.get());
+		__builtin_prefetch(J->phys.get());
+		__builtin_prefetch(reinterpret_cast<const char*>(J->phys.get()) + 64);
+		__builtin_prefetch(scene->bodies->body[J->getId1()].get());
+		__builtin_prefetch(scene->bodies->body[J->getId2()].get());
+	}
+	if (i + 2 < size) {
+		const Interaction* J  = intrs[i + 2].get();
+		const Body*        b1 = scene->bodies->body[J->getId1()].get();
+		const Body*        b2 = scene->bodies->body[J->getId2()].get();
+		if (b1) __builtin_prefetch(b1->state.get());
+		if (b2) __builtin_prefetch(b2->state.get());
+	}
 }
 
 void FusedInteractionLoop::flush(int threads)
@@ -218,14 +279,18 @@ void FusedInteractionLoop::action()
 #ifdef YADE_OPENMP
 #pragma omp for schedule(guided)
 #endif
-			for (long i = 0; i < size; i++)
+			for (long i = 0; i < size; i++) {
+				prefetch(intrs, i, size);
 				contact<true>(intrs[i], fast, sink, cellHsize, removeUnseen, counts);
+			}
 		} else {
 #ifdef YADE_OPENMP
 #pragma omp for schedule(guided)
 #endif
-			for (long i = 0; i < size; i++)
+			for (long i = 0; i < size; i++) {
+				prefetch(intrs, i, size);
 				contact<false>(intrs[i], fast, sink, cellHsize, removeUnseen, counts);
+			}
 		}
 		fused += counts[0];
 		functor += counts[1];

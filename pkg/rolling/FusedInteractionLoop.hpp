@@ -24,15 +24,24 @@ class FusedInteractionLoop : public InteractionLoop {
 	// this step's functors of the fast paths, found once per step in the dispatchers
 	struct Fast {
 		const Ig2_Sphere_Sphere_ScGeom*                                  sphereSphere = nullptr; // exactly that class (not ScGeom6D's)
-		std::vector<std::pair<const LawFunctor*, Law2_ScGeom_RollingPhys_Rolling*>> laws;        // the loop's rolling laws
+		struct RollingLaw {
+			const LawFunctor*                functor;
+			Law2_ScGeom_RollingPhys_Rolling* law;
+			bool                             turns; // it turns its vectors by the loop's turn (law->turnsWithTheLoop())
+		};
+		std::vector<RollingLaw>                                          laws;                  // the loop's rolling laws
 		std::vector<const IPhysFunctor*>                                 ip2s;                  // the loop's yade-rolling Ip2s
 	};
 	Fast findFast() const;
-	// the geometry of a sphere-sphere contact, as Ig2_Sphere_Sphere_ScGeom::go computes it (false: no contact)
-	bool sphereSphere(const Ig2_Sphere_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I) const;
+	// the geometry of a sphere-sphere contact within reach (the distance test done), as
+	// Ig2_Sphere_Sphere_ScGeom::go computes it; with `turn` (an existing contact whose law turns with
+	// the loop) the turn of ScGeom::precompute into turn[0], turn[1] instead of the geometry: true if so
+	bool sphereSphere(const Ig2_Sphere_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I, Vector3r* turn) const;
 	// one interaction of the loop; counts[0] and [1]: contacts on the fast path and through YADE's functors
 	template <bool Periodic>
 	void contact(const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[2]);
+	// the objects of the interactions a few steps ahead of i asked for from memory
+	void prefetch(InteractionContainer& intrs, long i, long size) const;
 	// the per-thread sums added to the ForceContainer and zeroed
 	void flush(int threads);
 

@@ -725,7 +725,8 @@ bool Law2_ScGeom_RollingPhys_Rolling::go(shared_ptr<IGeom>&, shared_ptr<IPhys>&,
 
 bool Law2_ScGeom_RollingPhys_Rolling::goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return go(ig, ip, I); }
 
-template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c)
+template <bool Options, class Sink>
+ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c, const Sink& sink)
 {
 	// Normal and shear forces: the same arithmetic, in the same order, as
 	// Law2_ScGeom_FrictPhys_CundallStrack::go, so that with no rolling resistance the trajectory is
@@ -740,7 +741,7 @@ template <bool Options> ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolli
 	c.fn             = phys.kn * un; // = |F_n|
 	phys.normalForce = c.fn * geom.normal;
 
-	Vector3r& shearForce = geom.rotate(phys.shearForce);
+	Vector3r& shearForce = sink.rotate(geom, phys.shearForce);
 	shearForce -= phys.ks * geom.shearIncrement();
 	const Real maxFs = phys.normalForce.squaredNorm() * math::pow(phys.tangensOfFrictionAngle, 2);
 	if (shearForce.squaredNorm() > maxFs) {
@@ -921,10 +922,11 @@ void Law2_ScGeom_RollingPhys_Rolling::releaseOnOpening(
 template <class Sink> struct LinearFamily {
 	Sink sink; // where the forces go: SceneForces (InteractionLoop) or AccumulatedForces (FusedInteractionLoop)
 	template <bool Options, class Law, class PhysT>
-	static ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>&, shared_ptr<IPhys>&, ScGeom& geom, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
+	ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>&, shared_ptr<IPhys>&, ScGeom& geom, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
-		return law.template linearContact<Options>(geom, phys, I, c);
+		return law.template linearContact<Options>(geom, phys, I, c, sink);
 	}
+	ROLLING_ALWAYS_INLINE Vector3r& rotate(const ScGeom& geom, Vector3r& v) const { return sink.rotate(geom, v); }
 	template <bool Options, bool Pair, class Law, class PhysT>
 	ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
@@ -969,6 +971,7 @@ struct MindlinFamily {
 		law.scene->forces.addTorque(I->getId2(), torque2);
 		return true;
 	}
+	static ROLLING_ALWAYS_INLINE Vector3r& rotate(const ScGeom& geom, Vector3r& v) { return geom.rotate(v); }
 	// the rule's k_r with this step's tangent stiffnesses (Law2_ScGeom_MindlinPhys_Mindlin stores
 	// them in kn and ks), and the dashpot with it; 'given' keeps its constant k_r
 	template <class PhysT> static ROLLING_ALWAYS_INLINE Real rollingStiffness(PhysT& phys)
@@ -1112,7 +1115,7 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(Family family, shared
 	// M^k turned with the contact (YADE's rotation of this step, as for the shear force) and back in
 	// the tangent plane with its magnitude, then incremented
 	const Real magnitude2 = phys.springTorque.squaredNorm();
-	geom.rotate(phys.springTorque);
+	family.rotate(geom, phys.springTorque);
 	kr::backToTangentPlane<Real>(phys.springTorque, geom.normal, magnitude2);
 	const Real kr_  = Family::rollingStiffness(phys);
 	const auto step = kr::epsdUpdate<Real, Dashpot>(phys.springTorque, c.rel.omegaRolling, kr_, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);

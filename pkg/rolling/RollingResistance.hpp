@@ -411,11 +411,14 @@ YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys,Ip2_R
 template <class Sink> struct LinearFamily;
 struct MindlinFamily;
 
-// The force slot of the laws: where a contact's forces and torques go. InteractionLoop's functors
-// hand them to the scene's ForceContainer (four calls per contact); FusedInteractionLoop gives the
-// laws its thread's own arrays, which it adds to the container once per body at the end of the loop.
+// The loop slot of the laws: where a contact's forces and torques go, and how its tangent vectors
+// (shear force, C's spring torque) turn with it. InteractionLoop's functors hand the forces to the
+// scene's ForceContainer (four calls per contact) and turn vectors by the geometry's ScGeom::rotate;
+// FusedInteractionLoop gives the laws its thread's own arrays, which it adds to the container once per
+// body at the end of the loop, and the rotation of the contact it computed itself in the loop.
 struct SceneForces {
 	ForceContainer& forces;
+	Vector3r&       rotate(const ScGeom& geom, Vector3r& v) const { return geom.rotate(v); }
 	void            apply(Body::id_t id1, Body::id_t id2, const Vector3r& force1, const Vector3r& force2, const Vector3r& torque1, const Vector3r& torque2) const
 	{
 		forces.addForce(id1, force1);
@@ -425,8 +428,17 @@ struct SceneForces {
 	}
 };
 struct AccumulatedForces {
-	Vector3r* force;  // indexed by body id, this thread's sums
-	Vector3r* torque;
+	Vector3r*       force;  // indexed by body id, this thread's sums
+	Vector3r*       torque;
+	const Vector3r* turn;   // this step's turn of the contact: the axes of ScGeom::rotate, computed by the loop (null: the geometry's own)
+	Vector3r&       rotate(const ScGeom& geom, Vector3r& v) const
+	{
+		if (!turn) return geom.rotate(v);
+		// ScGeom::rotate's arithmetic, in its order
+		v -= v.cross(turn[0]);
+		v -= v.cross(turn[1]);
+		return v;
+	}
 	void      apply(Body::id_t id1, Body::id_t id2, const Vector3r& force1, const Vector3r& force2, const Vector3r& torque1, const Vector3r& torque2) const
 	{
 		force[id1] += force1;
@@ -454,7 +466,7 @@ protected:
 	};
 	// Normal and shear forces of the linear law, optional normal dashpot, bodies' states; false: the contact is gone.
 	// Options = false compiles every optional effect out: run when none is on (optionsOn), and by the *Bare references.
-	template <bool Options> bool linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c);
+	template <bool Options, class Sink> bool linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c, const Sink& sink);
 	// Whether an optional effect of the base may be on for this contact (energy tracing, normal dashpot, twisting).
 	// Each law has a copy compiled without them (goImpl<false>) that runs when none is: an effect
 	// switched off then costs this one test per contact, not a test at every place it acts. The test
@@ -508,6 +520,9 @@ public:
 	// (FusedInteractionLoop); the same arithmetic in the same order. The Hertz-Mindlin family's laws
 	// apply everything to the container (Mindlin's own law does), as go().
 	virtual bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	// whether goAccumulated turns the contact's vectors by AccumulatedForces::turn (the Hertz-Mindlin
+	// family does not: Mindlin's law uses the geometry's own ScGeom::rotate)
+	virtual bool turnsWithTheLoop() const { return true; }
 	FUNCTOR2D(ScGeom,RollingPhys);
 	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Normal and shear forces are those of :yref:`Law2_ScGeom_FrictPhys_CundallStrack` (same arithmetic, same attributes :yref:`neverErase<Law2_ScGeom_FrictPhys_CundallStrack.neverErase>`, :yref:`sphericalBodies<Law2_ScGeom_FrictPhys_CundallStrack.sphericalBodies>`, :yref:`traceEnergy<Law2_ScGeom_FrictPhys_CundallStrack.traceEnergy>`, same energy keys ``plastDissip`` and ``elastPotential``), computed in one pass with the rolling torque; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. Optional normal dashpot when :yref:`RollingPhys::normalDampingCoefficient` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``normDampDissip``, ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
 		((Real,omegaThreshold,1e-12,Attr::triggerPostLoad,"Zero-velocity guard [rad/s]: types A, B and D apply no torque while $|\\omega_t|$ is at most this value (their direction $\\omega_t/|\\omega_t|$ is undefined at rest). Must be >= 0."))
@@ -626,6 +641,7 @@ void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz);
 	public: \
 		bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override; \
 		bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) override { return go(ig, ip, I); } \
+		bool turnsWithTheLoop() const override { return false; } \
 		void postLoad(Name&) { adoptCurrentScene(hertz.get()); } \
 		FUNCTOR2D(ScGeom,PhysName); \
 		YADE_CLASS_BASE_DOC_ATTRS_CTOR(Name,LinearLaw,doc, \
