@@ -269,6 +269,12 @@ def main():
                           engine_ms_per_step=engine_ms,
                           contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds, steps=STEPS, repeats=REPEATS)
         print(json.dumps(out[n], indent=1), flush=True)
+    # provenance, so that the file can be committed as a measured record (records/README.md); the load
+    # average says how busy the machine was (the ratios are taken within rounds, the times are not)
+    import subprocess
+    commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
+    out['_provenance'] = dict(command='yade -n -j%d -x scripts/bench_step.py %s' % (O.numThreads, ' '.join(sys.argv[1:])), commit=commit,
+                              date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()), load_average=os.getloadavg()[0])
     os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)
     with open(OUT, 'w') as f:
         json.dump(out, f, indent=1)

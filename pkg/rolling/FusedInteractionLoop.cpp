@@ -79,7 +79,7 @@ bool FusedInteractionLoop::sphereSphere(
 
 template <bool Periodic>
 inline void FusedInteractionLoop::contact(
-        const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[2])
+        const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3])
 {
 	Interaction* I = Ip.get();
 	// (InteractionLoop queues these for an erasure it never carries out; only colliders that set
@@ -129,6 +129,7 @@ inline void FusedInteractionLoop::contact(
 		}
 		if (geomCreated) turned = sphereSphere(*fast.sphereSphere, b1, b2, shift2, Ip, rolling && rolling->turns && !potential ? turn : nullptr);
 		++counts[0];
+		counts[2] += turned;
 	} else {
 		geomCreated = I->functorCache.geom->go(b1.shape, b2.shape, *b1.state, *b2.state, shift2, /*force*/ false, Ip);
 		++counts[1];
@@ -263,9 +264,9 @@ void FusedInteractionLoop::action()
 			threadTorque[k].resize(nBodies, Vector3r::Zero());
 		}
 	const Fast fast = findFast();
-	long       fused = 0, functor = 0;
+	long       fused = 0, functor = 0, turnedHere = 0;
 #ifdef YADE_OPENMP
-#pragma omp parallel num_threads(threads) reduction(+ : fused, functor)
+#pragma omp parallel num_threads(threads) reduction(+ : fused, functor, turnedHere)
 #endif
 	{
 #ifdef YADE_OPENMP
@@ -274,7 +275,7 @@ void FusedInteractionLoop::action()
 		const int thread = 0;
 #endif
 		const AccumulatedForces sink { threadForce[thread].data(), threadTorque[thread].data() };
-		long                    counts[2] = { 0, 0 };
+		long                    counts[3] = { 0, 0, 0 };
 		if (scene->isPeriodic) {
 #ifdef YADE_OPENMP
 #pragma omp for schedule(guided)
@@ -294,10 +295,12 @@ void FusedInteractionLoop::action()
 		}
 		fused += counts[0];
 		functor += counts[1];
+		turnedHere += counts[2];
 	}
 	flush(threads);
 	fusedContacts   = fused;
 	functorContacts = functor;
+	turnedContacts  = turnedHere;
 }
 
 } // namespace yade

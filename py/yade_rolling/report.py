@@ -518,6 +518,41 @@ def bench_markdown(bench, title='', explained=False):
         row)
 
 
+def fused_markdown(steps, scenarios=None):
+    """The fused contact loop (issue 17) from its committed records: `steps` {threads: bench_step.py
+    --scaling output with variants none, C and C-fused} and `scenarios` (scripts/fused_scenarios.py)."""
+    md = ['## Fused contact loop (FusedInteractionLoop) — record\n',
+          'Whole YADE steps of bench_step.py\'s settling packing at each size: YADE\'s linear law under `InteractionLoop` (no rolling), '
+          'type C under `InteractionLoop`, and type C with the same functors under `FusedInteractionLoop` (the same trajectory, bit for '
+          'bit with one thread, tested). Ratios are medians over rounds of the ratio within a round, as in the cost tables. The target '
+          'of issue 17 is C fused at most 0.5 x the no-rolling step at 10,000 spheres.\n']
+    for threads, rec in sorted(steps.items()):
+        pv = rec.get('_provenance', {})
+        md.append('**%s thread(s)** (`%s`, commit %s, %s, load average %.1f while measured)\n'
+                  % (threads, pv.get('command', '?'), pv.get('commit', '?'), pv.get('date', '?'), pv.get('load_average', float('nan'))))
+        md += ['| spheres | contacts | no rolling ms/step | C ms/step | C fused ms/step | C fused / C | C fused / no rolling | C fused ns per contact |',
+               '|---|---|---|---|---|---|---|---|']
+        for n, d in sorted(((k, v) for k, v in rec.items() if not k.startswith('_')), key=lambda kv: int(kv[0])):
+            ms, r = d['ms_per_step'], d['ratio_to_none']
+            if 'C-fused' not in ms:
+                continue
+            md.append('| %s | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.0f |' % (n, d['contacts'], ms['none'], ms['C'], ms['C-fused'],
+                      r['C-fused'] / r['C'], r['C-fused'], 1e6 * ms['C-fused'] / d['contacts']))
+        md.append('')
+    if scenarios:
+        pv = scenarios.get('_provenance', {})
+        md.append('**The scenarios on it** (`%s`, commit %s, %s, load average %.1f): the reduced sandpile and the reduced triaxial '
+                  'test, each run under both loops in turn; "same" means the recorded results (heights and final positions; stress '
+                  'path) are equal bit for bit.\n' % (pv.get('command', '?'), pv.get('commit', '?'), pv.get('date', '?'), pv.get('load_average', float('nan'))))
+        md += ['| scenario | class | same results | InteractionLoop wall [s] | fused wall [s] | speed-up |', '|---|---|---|---|---|---|']
+        for case in ('sandpile', 'triaxial'):
+            for m, d in sorted(scenarios.get(case, {}).items()):
+                md.append('| %s | %s | %s | %.1f | %.1f | %.2f x |' % (case, m, 'yes' if d['same'] else '**no**', d['wall_s_interaction_loop'],
+                                                                  d['wall_s_fused'], d['speedup']))
+        md.append('')
+    return '\n'.join(md) + '\n'
+
+
 # what each Google Benchmark of bench/kernel_bench.cpp times (the kernel alone, no YADE)
 KERNEL_BENCHMARKS = {
     'A/plain': 'type A, directional constant torque',

@@ -44,7 +44,7 @@ class SameTrajectory(unittest.TestCase):
         O.run(steps, True)
         out = dict(state=state(), contacts=contacts(), real=O.interactions.countReal(), energy=dict(O.energy.items()) if energy else {})
         if fused:
-            out['fused'], out['functor'] = fused_loop().fusedContacts, fused_loop().functorContacts
+            out['fused'], out['functor'], out['turned'] = fused_loop().fusedContacts, fused_loop().functorContacts, fused_loop().turnedContacts
         return out
 
     def assertSame(self, model, **kw):
@@ -56,6 +56,12 @@ class SameTrajectory(unittest.TestCase):
         self.assertGreater(ref['real'], 50, msg)
         self.assertGreater(got['fused'], 100, msg)
         self.assertGreater(got['functor'], 20, msg)
+        # and the loop's own turn of the tangent plane for the existing sphere-sphere contacts of the
+        # linear family's laws (none for YADE's own law, which uses ScGeom::rotate)
+        if model == 'none':
+            self.assertEqual(got['turned'], 0, msg)
+        else:
+            self.assertGreater(got['turned'], 30, msg)
         self.assertEqual(got['real'], ref['real'], msg)
         self.assertEqual(got['state'], ref['state'], msg)
         self.assertEqual(got['contacts'], ref['contacts'], msg)
@@ -112,9 +118,26 @@ class SameTrajectory(unittest.TestCase):
                 if fused:
                     fuse_loops()
                 O.run(20000, True)
+                if fused:   # geometry in the loop, Mindlin's own turn of the tangent plane
+                    self.assertGreater(fused_loop().fusedContacts, 100, model)
+                    self.assertEqual(fused_loop().turnedContacts, 0, model)
                 runs.append((state(), O.interactions.countReal()))
             self.assertGreater(runs[0][1], 50, model)
             self.assertEqual(runs[1], runs[0], model)
+
+
+class Scenarios(unittest.TestCase):
+    def test_sandpile_on_the_fused_loop(self):
+        # SandpileSpec.fused: the same pile (facets, walls, the normal dashpot), bit for bit
+        from yade_rolling import sandpile
+        runs = []
+        for fused in (False, True):
+            r = sandpile.run('C', sandpile.SandpileSpec(n_discs=60, t_flow=0.4, fused=fused), progress=False)
+            runs.append((r.series['height'], r.series['final']))
+            if fused:
+                self.assertGreater(fused_loop().turnedContacts, 5)   # measured 10 contacts between discs at 0.4 s
+        self.assertGreater(max(runs[0][0]), 0)
+        self.assertEqual(runs[1], runs[0])
 
 
 class Periodic(unittest.TestCase):
@@ -140,6 +163,8 @@ class Periodic(unittest.TestCase):
         O.trackEnergy = True
         O.run(steps, True)
         across = sum(1 for I in O.interactions if I.isReal and tuple(I.cellDist) != (0, 0, 0))
+        if fused:
+            self.assertGreater(fused_loop().turnedContacts, 50, model)
         return state(), contacts(), dict(O.energy.items()), across
 
     def test_deforming_cell_bit_for_bit(self):
