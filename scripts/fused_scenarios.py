@@ -2,7 +2,7 @@
 # each run with InteractionLoop and with the fused loop, one after the other, several times; the
 # results must be the same (the same bits: one thread, nothing adds forces before the loop) and the
 # whole-run wall times are recorded.
-#   yade -n -j1 -x scripts/fused_scenarios.py [--repeats=2] [--discs=300] [--t=1.0] [--spheres=300] [--strain=0.03]
+#   yade -n -j1 -x scripts/fused_scenarios.py [--repeats=2] [--discs=300] [--flow=1.0 (simulated s)] [--spheres=300] [--strain=0.03]
 #       [--models=C,A] [--out=records/fused_scenarios.json]
 import json
 import os
@@ -34,7 +34,7 @@ def runs(name, fn):
 
 def pile(model):
     def fn(fused):
-        spec = sandpile.SandpileSpec(n_discs=int(opt.get('discs', 300)), t_flow=float(opt.get('t', 1.0)), fused=fused)
+        spec = sandpile.SandpileSpec(n_discs=int(opt.get('discs', 300)), t_flow=float(opt.get('flow', 1.0)), fused=fused)
         t0 = time.time()
         r = sandpile.run(model, spec, progress=False)
         return (r.series['t'], r.series['height'], r.series['final']), time.time() - t0
