@@ -203,6 +203,20 @@ inline void FusedInteractionLoop::prefetch(InteractionContainer& intrs, long i, 
 	}
 }
 
+template <bool Periodic>
+void FusedInteractionLoop::share(
+        InteractionContainer& intrs, long size, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3])
+{
+	// (called inside the parallel region: the threads share the interactions as InteractionLoop's do)
+#ifdef YADE_OPENMP
+#pragma omp for schedule(guided)
+#endif
+	for (long i = 0; i < size; i++) {
+		prefetch(intrs, i, size);
+		contact<Periodic>(intrs[i], fast, sink, cellHsize, removeUnseen, counts);
+	}
+}
+
 void FusedInteractionLoop::flush(int threads)
 {
 	const long n = long(threadForce[0].size());
@@ -276,23 +290,9 @@ void FusedInteractionLoop::action()
 #endif
 		const AccumulatedForces sink { threadForce[thread].data(), threadTorque[thread].data() };
 		long                    counts[3] = { 0, 0, 0 };
-		if (scene->isPeriodic) {
-#ifdef YADE_OPENMP
-#pragma omp for schedule(guided)
-#endif
-			for (long i = 0; i < size; i++) {
-				prefetch(intrs, i, size);
-				contact<true>(intrs[i], fast, sink, cellHsize, removeUnseen, counts);
-			}
-		} else {
-#ifdef YADE_OPENMP
-#pragma omp for schedule(guided)
-#endif
-			for (long i = 0; i < size; i++) {
-				prefetch(intrs, i, size);
-				contact<false>(intrs[i], fast, sink, cellHsize, removeUnseen, counts);
-			}
-		}
+		if (scene->isPeriodic) share<true>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
+		else
+			share<false>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
 		fused += counts[0];
 		functor += counts[1];
 		turnedHere += counts[2];

@@ -41,6 +41,9 @@ class FusedInteractionLoop : public InteractionLoop {
 	// functors, counts[2]: those of [0] whose turn the loop computed
 	template <bool Periodic>
 	void contact(const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3]);
+	// this thread's share of the interactions (an OpenMP worksharing loop, inside the parallel region)
+	template <bool Periodic>
+	void share(InteractionContainer& intrs, long size, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3]);
 	// the objects of the interactions a few steps ahead of i asked for from memory
 	void prefetch(InteractionContainer& intrs, long i, long size) const;
 	// the per-thread sums added to the ForceContainer and zeroed
