@@ -530,7 +530,7 @@ def fused_markdown(steps, scenarios=None):
         pv = rec.get('_provenance', {})
         md.append('**%s thread(s)** (`%s`, commit %s, %s, load average %.1f while measured)\n'
                   % (threads, pv.get('command', '?'), pv.get('commit', '?'), pv.get('date', '?'), pv.get('load_average', float('nan'))))
-        md += ['| spheres | contacts | no rolling ms/step | C ms/step | C fused ms/step | C fused / C | C fused / no rolling | C fused ns per contact |',
+        md += ['| spheres | contacts (no rolling) | no rolling ms/step | C ms/step | C fused ms/step | C fused / C | C fused / no rolling | C fused: whole step per contact [ns] |',
                '|---|---|---|---|---|---|---|---|']
         for n, d in sorted(((k, v) for k, v in rec.items() if not k.startswith('_')), key=lambda kv: int(kv[0])):
             ms, r = d['ms_per_step'], d['ratio_to_none']
@@ -541,8 +541,8 @@ def fused_markdown(steps, scenarios=None):
         md.append('')
     if scenarios:
         pv = scenarios.get('_provenance', {})
-        md.append('**The scenarios on it** (`%s`, commit %s, %s, load average %.1f): the reduced sandpile and the reduced triaxial '
-                  'test, each run under both loops in turn; "same" means the recorded results (heights and final positions; stress '
+        md.append('**The scenarios on it** (`%s`, commit %s, %s, load average %.1f): the sandpile and the triaxial test (sizes and '
+                  'simulated spans in the command: the whole run of each, with its Python sampling and checks), each run under both loops in turn; "same" means the recorded results (heights and final positions; stress '
                   'path) are equal bit for bit.\n' % (pv.get('command', '?'), pv.get('commit', '?'), pv.get('date', '?'), pv.get('load_average', float('nan'))))
         md += ['| scenario | class | same results | InteractionLoop wall [s] | fused wall [s] | speed-up |', '|---|---|---|---|---|---|']
         for case in ('sandpile', 'triaxial'):
