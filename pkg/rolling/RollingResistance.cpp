@@ -918,7 +918,7 @@ void Law2_ScGeom_RollingPhys_Rolling::releaseOnOpening(
 // applied; false (nothing applied) for a non-finite result. rollingStiffness(): type C's k_r now.
 
 // Linear (Law2_ScGeom_FrictPhys_CundallStrack's arithmetic, fused with the rolling torque: one
-// addForce and one addTorque per particle)
+// force and one torque per particle, handed to the loop slot, which also turns the contact's vectors)
 template <class Sink> struct LinearFamily {
 	Sink sink; // where the forces go: SceneForces (InteractionLoop) or AccumulatedForces (FusedInteractionLoop)
 	template <bool Options, class Law, class PhysT>

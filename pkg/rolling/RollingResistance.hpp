@@ -539,7 +539,7 @@ class Law2_ScGeom_ConstantTorquePhys_ConstantTorque : public Law2_ScGeom_Rolling
 protected:
 	// go() with the force slot given (SceneForces or AccumulatedForces)
 	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-	// one pass over a contact of `family` (LinearFamily or MindlinFamily, by value: the linear one is empty) whose phys is PhysT
+	// one pass over a contact of `family` (LinearFamily<slot> or MindlinFamily, by value: a pointer or two) whose phys is PhysT
 	template <class Family, class PhysT, bool Options> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
