@@ -209,9 +209,12 @@ class SaveLoadAndThreads(unittest.TestCase):
         # (shear + rolling) once per body. Over a longer pour the two runs part as any perturbed granular
         # flow does (measured after 25,000 steps from the grid: positions apart by the spheres' size).
         self.assertEqual([len(x) for x in outs[0]], [len(x) for x in outs[1]])
-        self.assertEqual(len(outs[0]), 16)
+        self.assertEqual(len(outs[0]), 20)
         names = (['column ' + m for m in 'ABCD'] + ['pyramid ' + m for m in 'ABCD'] + ['pyramid Hertz ' + m for m in 'ABCD']
-                 + ['box ' + m for m in 'ABCD'])
+                 + ['box ' + m for m in 'ABCD'] + ['box fused ' + m for m in 'ABCD'])
+        # FusedInteractionLoop continues the same saved boxes: with one thread bit for bit InteractionLoop's
+        for m in 'ABCD':
+            self.assertEqual(outs[0][names.index('box fused ' + m)], outs[0][names.index('box ' + m)], m)
         worst = {}
         for name, one, two in zip(names, outs[0], outs[1]):
             worst[name] = max(abs(a - b) / max(1.0, abs(a)) for a, b in zip(one, two))
@@ -223,7 +226,8 @@ class SaveLoadAndThreads(unittest.TestCase):
         # box 0.04 rad/s for D, 2e-7 for A, in the pyramid 4e-4 for A, 4e-5 for D); positions move by
         # such kicks times r dt per step: under 1e-5 m in the box's 300 steps (measured 1e-9), under 1e-7 m
         # (a tenth of the pyramid's overlaps) in the pyramid's 4000 (measured 2.2e-9 and 3e-10 m)
-        chatter = {'box A': (1e-5, 1.0), 'box D': (1e-5, 1.0), 'pyramid Hertz A': (1e-7, 0.01), 'pyramid Hertz D': (1e-7, 0.01)}
+        chatter = {'box A': (1e-5, 1.0), 'box D': (1e-5, 1.0), 'pyramid Hertz A': (1e-7, 0.01), 'pyramid Hertz D': (1e-7, 0.01),
+                   'box fused A': (1e-5, 1.0), 'box fused D': (1e-5, 1.0)}
         for name, w in worst.items():
             if name not in chatter:
                 self.assertLess(w, 1e-12, name)

@@ -18,4 +18,12 @@ if len(sys.argv) > 2:
         vals = [c for b in O.bodies for c in tuple(b.state.pos) + tuple(b.state.angVel)]
         print('PROBE ' + ' '.join('%.17g' % v for v in vals), flush=True)
         print('CONTACTS %s %d' % (model, O.interactions.countReal()), flush=True)
+    # the same from the same saved states under FusedInteractionLoop
+    from yade_rolling.models import fuse_loops
+    for model in ('A', 'B', 'C', 'D'):
+        O.load(sys.argv[2] + model + '.yade.gz')
+        fuse_loops()
+        O.run(300, True)
+        vals = [c for b in O.bodies for c in tuple(b.state.pos) + tuple(b.state.angVel)]
+        print('PROBE ' + ' '.join('%.17g' % v for v in vals), flush=True)
 os._exit(0)
