@@ -104,15 +104,9 @@ inline void FusedInteractionLoop::contact(
 		}
 	}
 	if (swap) I->swapOrder();
-	// the contact's law, if it is known already (after its first step) and one of ours
-	LawFunctor*            law     = I->functorCache.constLaw.get();
-	const Fast::RollingLaw* rolling = nullptr;
-	if (law)
-		for (const auto& l : fast.laws)
-			if (l.functor == law) {
-				rolling = &l;
-				break;
-			}
+	// the contact's law, if it is known already (after its first step), and whether it is one of ours
+	LawFunctor*             law     = I->functorCache.constLaw.get();
+	const Fast::RollingLaw* rolling = fast.rollingLaw(law);
 	Body&          b1      = swap ? *b2_ : *b1_;
 	Body&          b2      = swap ? *b1_ : *b2_;
 	const bool     wasReal = I->isReal();
@@ -120,14 +114,13 @@ inline void FusedInteractionLoop::contact(
 	bool           geomCreated = true, turned = false;
 	Vector3r       turn[2];
 	if (I->functorCache.geom.get() == fast.sphereSphere) {
-		const bool potential = !I->isReal();
 		// (a potential contact: the distance test first, and no turn from a previous step)
-		if (potential) {
+		if (!wasReal) {
 			const Real d = fast.sphereSphere->interactionDetectionFactor
 			        * (static_cast<const Sphere&>(*b1.shape).radius + static_cast<const Sphere&>(*b2.shape).radius);
 			geomCreated = !(math::pow(d, 2) - ((b2.state->se3.position + shift2) - b1.state->se3.position).squaredNorm() < 0);
 		}
-		if (geomCreated) turned = sphereSphere(*fast.sphereSphere, b1, b2, shift2, Ip, rolling && rolling->turns && !potential ? turn : nullptr);
+		if (geomCreated) turned = sphereSphere(*fast.sphereSphere, b1, b2, shift2, Ip, rolling && rolling->turns && wasReal ? turn : nullptr);
 		++counts[0];
 		counts[2] += turned;
 	} else {
@@ -159,12 +152,8 @@ inline void FusedInteractionLoop::contact(
 		}
 	}
 	if (!law) {
-		law = I->functorCache.constLaw.get();
-		for (const auto& l : fast.laws)
-			if (l.functor == law) {
-				rolling = &l;
-				break;
-			}
+		law     = I->functorCache.constLaw.get();
+		rolling = fast.rollingLaw(law);
 	}
 	bool keep;
 	if (rolling) {

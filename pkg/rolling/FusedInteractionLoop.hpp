@@ -31,6 +31,13 @@ class FusedInteractionLoop : public InteractionLoop {
 		};
 		std::vector<RollingLaw>                                          laws;                  // the loop's rolling laws
 		std::vector<const IPhysFunctor*>                                 ip2s;                  // the loop's yade-rolling Ip2s
+		// the entry of laws for a contact's law functor, null if it is not one of ours
+		const RollingLaw* rollingLaw(const LawFunctor* f) const
+		{
+			for (const auto& l : laws)
+				if (l.functor == f) return &l;
+			return nullptr;
+		}
 	};
 	Fast findFast() const;
 	// the geometry of a sphere-sphere contact within reach (the distance test done), as

@@ -333,12 +333,13 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
         meta['height'].append(pile_height(ids, channel_bottom, d))
         meta['kinetic'].append(kinetic_energy(ids))
         meta['wall_time'] = wall0 + time.time() - t_wall
-        clogged = clog_time(meta['t'], meta['kinetic'], held_above_exit(ids, channel_bottom), len(ids))
+        held = held_above_exit(ids, channel_bottom)
+        clogged = clog_time(meta['t'], meta['kinetic'], held, len(ids))
         if clogged is not None:
             # an arch over the outlet: nothing moves any more and nothing would for the rest of the run
             meta['clogged_at'] = clogged
             log('the hopper has arched: kinetic energy below %g J since t = %.2f s with %d discs held above the exit; '
-                'the run ends here' % (CLOG_KINETIC, clogged, held_above_exit(ids, channel_bottom)))
+                'the run ends here' % (CLOG_KINETIC, clogged, held))
             break
         if O.time >= next_progress:
             rate = (time.time() - t_wall) / max(O.time - sim0, 1e-12)
