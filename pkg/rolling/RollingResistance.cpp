@@ -935,8 +935,14 @@ template <class Sink> struct LinearFamily {
 	template <class PhysT> static ROLLING_ALWAYS_INLINE Real rollingStiffness(PhysT& phys) { return phys.kr; }
 };
 
-// Hertz-Mindlin: YADE's own law computes and applies the normal and shear forces; the rolling torque
-// is added with one addTorque per particle
+// Hertz-Mindlin. In its plain case (no adhesion, energy, moment or viscous damping, the spheres
+// overlapping) the family computes Law2_ScGeom_MindlinPhys_Mindlin's normal and shear forces itself,
+// in its order (bit for bit with mu_r = 0, tested), and applies them with the rolling torque: one
+// addForce and one addTorque per particle. Each ForceContainer call costs about 100 instructions, so
+// Mindlin's own go() followed by two more addTorque calls made the rolling classes 12-20 % dearer
+// than Mindlin alone (docs/performance.md). Any of Mindlin's options hands the contact to
+// Mindlin's own go() (the one implementation of those options), and only the rolling torques are
+// added after it.
 void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz)
 {
 	if (hertz) hertz->scene = Omega::instance().getScene().get();
@@ -945,30 +951,84 @@ void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz)
 struct MindlinFamily {
 	Law2_ScGeom_MindlinPhys_Mindlin* hertz;
 	template <bool Options, class Law, class PhysT>
-	ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, ScGeom&, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
+	ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, ScGeom& geom, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
 		if (!hertz) {
 			RollingInputError::schedule(law.scene, law.getClassName() + ".hertz is None: give it a Law2_ScGeom_MindlinPhys_Mindlin.");
 			return false;
 		}
-		hertz->scene = law.scene;
-		if (!hertz->go(ig, ip, I)) return false;
-		const auto& bodies = law.scene->bodies->body;
-		c.s1               = bodies[I->getId1()]->state.get();
-		c.s2               = bodies[I->getId2()]->state.get();
-		c.fn               = phys.normalForce.norm(); // the Hertz force (elastic; with DMT adhesion when on)
+		hertz->scene           = law.scene;
+		const auto& bodies     = law.scene->bodies->body;
+		const bool  ownForces  = geom.penetrationDepth >= 0 && !hertz->includeAdhesion && !hertz->calcEnergy && !hertz->includeMoment
+		        && phys.betan == 0 && phys.betas == 0 && phys.beta == 0; // Mindlin's useDamping, false
+		c.forceApplied         = !ownForces;
+		if (!ownForces && !hertz->go(ig, ip, I)) return false;
+		c.s1 = bodies[I->getId1()]->state.get();
+		c.s2 = bodies[I->getId2()]->state.get();
+		if (ownForces) plainHertzMindlin(law.scene->dt, geom, phys, c);
+		else
+			c.fn = phys.normalForce.norm(); // the Hertz force (elastic; with DMT adhesion when on)
 		return true;
+	}
+	// Law2_ScGeom_MindlinPhys_Mindlin::go's arithmetic for an overlapping contact with none of its
+	// options, in its order; c.force is the force on particle 1
+	static ROLLING_ALWAYS_INLINE void plainHertzMindlin(Real dt, ScGeom& geom, MindlinPhys& phys, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
+	{
+		const Real uN     = geom.penetrationDepth;
+		const Real rootUn = math::pow(uN, 0.5); // Mindlin takes this power twice (kn, ks): the same value
+		phys.normalForce  = (phys.kno * math::pow(uN, 1.5)) * geom.normal;
+		phys.kn           = 3. / 2. * phys.kno * rootUn; // tangent stiffnesses, for the time stepper and type C
+		phys.ks           = phys.kso * rootUn;
+		// Mindlin's shear displacement increment is (shearIncrement/dt)*dt, rounded as it rounds it
+		const Vector3r du           = (geom.shearIncrement() / dt) * dt;
+		Vector3r&      shearElastic = geom.rotate(phys.shearElastic);
+		shearElastic                = shearElastic - phys.ks * du;
+		Vector3r& usElastic         = geom.rotate(phys.usElastic);
+		usElastic -= du;
+		geom.rotate(phys.usTotal) -= du; // elastic and plastic, kept as Mindlin keeps it
+		phys.isSliding    = false;
+		phys.shearViscous = Vector3r::Zero();
+		c.fn              = phys.normalForce.norm();
+		const Real maxFs  = c.fn * phys.tangensOfFrictionAngle;
+		if (shearElastic.squaredNorm() > maxFs * maxFs) {
+			phys.isSliding   = true;
+			const Real ratio = maxFs / shearElastic.norm();
+			shearElastic *= ratio;
+			usElastic *= ratio;
+		}
+		phys.shearForce = shearElastic;
+		c.force         = -phys.normalForce - phys.shearForce;
 	}
 	template <bool Options, bool Pair, class Law, class PhysT>
 	ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
-		// the same one test per contact as the linear family's (there on torque1, here on the rolling torques)
-		Real sum = c.moment1[0] + c.moment1[1] + c.moment1[2];
+		// the same one test per contact as the linear family's: a non-finite force or rolling torque
+		// leaves the sum non-finite
+		const Vector3r torque2Rolling = Pair ? Vector3r(-c.moment1) : c.moment2;
+		if (c.forceApplied) {
+			Real sum = c.moment1[0] + c.moment1[1] + c.moment1[2];
+			if (!Pair) sum += c.moment2[0] + c.moment2[1] + c.moment2[2];
+			if (nonFiniteSum(sum)) return law.nonFinite(I, phys, geom, c.fn);
+			law.scene->forces.addTorque(I->getId1(), c.moment1);
+			law.scene->forces.addTorque(I->getId2(), torque2Rolling);
+			return true;
+		}
+		// the moments of the contact force as Mindlin takes them: about the centres from the contact
+		// point, or in a periodic cell (positions not wrapped) from the radii
+		Vector3r torque1, torque2;
+		if (!law.scene->isPeriodic) {
+			torque1 = (geom.contactPoint - c.s1->se3.position).cross(c.force);
+			torque2 = -(geom.contactPoint - c.s2->se3.position).cross(c.force);
+		} else {
+			torque1 = (geom.radius1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
+			torque2 = (geom.radius2 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
+		}
+		torque1 += c.moment1;
+		torque2 += torque2Rolling;
+		Real sum = torque1[0] + torque1[1] + torque1[2];
 		if (!Pair) sum += c.moment2[0] + c.moment2[1] + c.moment2[2];
 		if (nonFiniteSum(sum)) return law.nonFinite(I, phys, geom, c.fn);
-		const Vector3r torque2 = Pair ? Vector3r(-c.moment1) : c.moment2;
-		law.scene->forces.addTorque(I->getId1(), c.moment1);
-		law.scene->forces.addTorque(I->getId2(), torque2);
+		SceneForces { law.scene->forces }.apply(I->getId1(), I->getId2(), c.force, Vector3r(-c.force), torque1, torque2);
 		return true;
 	}
 	static ROLLING_ALWAYS_INLINE Vector3r& rotate(const ScGeom& geom, Vector3r& v) { return geom.rotate(v); }

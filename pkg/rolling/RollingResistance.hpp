@@ -463,6 +463,7 @@ protected:
 		Real                                     normalDampingForce; // normal dashpot on 2 along n [N] (set only with Options)
 		Vector3r                                 moment1;            // rolling and twisting torques on particles 1 and 2 [N m]
 		Vector3r                                 moment2;            // (types A, B, C: -moment1, not stored)
+		bool                                     forceApplied;       // Hertz-Mindlin only: Mindlin's own go() applied the force (set by its family)
 	};
 	// Normal and shear forces of the linear law, optional normal dashpot, bodies' states; false: the contact is gone.
 	// Options = false compiles every optional effect out: run when none is on (optionsOn), and by the *Bare references.

@@ -195,7 +195,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
     from its newest usable checkpoint when started again, and the record written to workdir/record.json."""
     spec = spec or TriaxialSpec()
     label = label or model
-    wall0 = time.time()
+    wall0, cpu0 = time.time(), time.process_time()
 
     def log(msg):
         if progress:
@@ -208,10 +208,17 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
             return done
     if meta is None:
         n = build(model, spec)
-        meta = dict(model=model, spec=asdict(spec), n=n, phase='compress', strain0=None, rows=[], wall_time=0.0,
+        meta = dict(model=model, spec=asdict(spec), n=n, phase='compress', strain0=None, rows=[], wall_time=0.0, cpu_time=0.0,
                     started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=provenance or {})
         log('new run: %d spheres, dt = %.3g s, mu_r = %g, inertial number %.2g' % (n, O.dt, spec.mu_r, spec.inertial_number()))
     done_wall = meta['wall_time']
+    # CPU time of this process, summed over resumptions: unlike wall time it hardly depends on what
+    # else the machine runs, so runs made at different loads compare (None: the run began before
+    # it was recorded)
+    done_cpu = meta.get('cpu_time')
+
+    def times():
+        return dict(wall_time=done_wall + time.time() - wall0, cpu_time=None if done_cpu is None else done_cpu + time.process_time() - cpu0)
     _DONE[0] = False
     chunk = 200
     if meta['phase'] == 'compress':
@@ -221,7 +228,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
                 c = _controller()
                 log('isotropic compression: stress %.3g Pa (goal %.3g), unbalanced %.3g' % (-sum(c.stress) / 3, spec.confining, c.currUnbalanced))
         start_shear(spec)
-        meta.update(phase='shear', strain0=list(_controller().strain), wall_time=done_wall + time.time() - wall0)
+        meta.update(phase='shear', strain0=list(_controller().strain), **times())
         meta['rows'].append(sample(meta['n'], meta['strain0']))
         log('isotropic state at %.3g Pa: coordination %.2f, %d steps' % (spec.confining, meta['rows'][-1]['coordination'], O.iter))
         if workdir:
@@ -231,7 +238,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
     while meta['rows'][-1]['axial'] < spec.axial_strain:
         O.run(steps, True)
         meta['rows'].append(sample(meta['n'], meta['strain0']))
-        meta['wall_time'] = done_wall + time.time() - wall0
+        meta.update(times())
         r = meta['rows'][-1]
         if workdir and r['axial'] >= next_ckpt:
             checkpoint.save(workdir, meta)
@@ -239,7 +246,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
             log('axial strain %.3f / %.3f: sin(phi) %.3f, volumetric %.4f, coordination %.2f, wall %.0f s'
                 % (r['axial'], spec.axial_strain, r['sin_phi'] or 0, r['volumetric'], r['coordination'], meta['wall_time']))
     record = dict(model=model, spec=meta['spec'], n=meta['n'], dt=O.dt, steps=O.iter, inertial_number=spec.inertial_number(),
-                  wall_time=meta['wall_time'], started=meta['started'],
+                  wall_time=meta['wall_time'], cpu_time=meta.get('cpu_time'), started=meta['started'],
                   finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=meta['provenance'],
                   rows=meta['rows'], **summary(meta['rows']))
     if workdir:

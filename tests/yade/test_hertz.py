@@ -45,6 +45,40 @@ def column(model, damping=None, mu_r=0.0, n=6, r=0.005):
     return p
 
 
+def periodic_cloud(model, calc_energy=False, L=0.02):
+    """A 4 x 4 x 4 lattice of spheres pressed together (overlap about 1 % of r) in a periodic cube
+    that its velocity gradient compresses and shears, positions jittered, with velocities and spins
+    of their own, no gravity: contacts inside the cell and across each face, rolling and sliding.
+    Hertz-Mindlin functors of `model` with mu_r = 0 (and mu_rv = 0)."""
+    import random
+    O.reset()
+    O.periodic = True
+    O.cell.setBox(L, L, L)
+    O.cell.velGrad = ((-2.0, 0, 0.5), (0, -1.0, 0), (0, 0, -1.0))
+    p = Params(family='hertz', young=1e7, poisson=0.3, mu_r=0.0, eta_r=0.3)
+    mat = O.materials.append(material(p))
+    O.materials[0].viscousRollingFriction = 0
+    rnd = random.Random(3)
+    s = L / 4
+    for i in range(64):
+        c = [s * (0.5 + (i // 4 ** k) % 4) + rnd.uniform(-0.002, 0.002) * s for k in range(3)]
+        b = utils.sphere(c, 0.505 * s * rnd.uniform(0.99, 1.01), material=mat)
+        b.state.vel = tuple(rnd.uniform(-0.05, 0.05) for _ in range(3))
+        b.state.angVel = tuple(rnd.uniform(-20, 20) for _ in range(3))
+        O.bodies.append(b)
+    ip2, law2 = functors(model, p)
+    mindlin = law2 if model == 'none' else law2.hertz
+    mindlin.calcEnergy = calc_energy
+    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
+                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [ip2], [law2]),
+                 W.NewtonIntegrator(damping=0, gravity=(0, 0, 0))]
+    O.dt = 2e-6
+
+
+def mindlin_energies(law):
+    return (law.frictionDissipation, law.shearEnergy, law.normDampDissip, law.shearDampDissip)
+
+
 def trajectory(steps=3000):
     O.run(steps, True)
     return [tuple(b.state.pos) + tuple(b.state.vel) + tuple(b.state.angVel) for b in O.bodies]
@@ -66,6 +100,25 @@ class HertzFamily(unittest.TestCase):
         # (and the comparison can fail: with mu_r = 0.2, type C's torque changes the trajectory)
         column('C', None, mu_r=0.2)
         self.assertNotEqual(trajectory(), ref)
+
+    def test_periodic_cell_and_mindlin_options_bit_for_bit(self):
+        # The family computes Mindlin's forces itself in its plain case and hands the contact to
+        # Mindlin's own go() for any of its options: both paths against Mindlin alone, mu_r = 0, in a
+        # deforming periodic cell (the moments from the radii, pairs across the boundary) and with
+        # Mindlin's energy terms on (its calcEnergy: the options path), energies compared too
+        for calc_energy in (False, True):
+            periodic_cloud('none', calc_energy)
+            ref = trajectory(2000)
+            ref_energy = mindlin_energies(O.engines[2].lawDispatcher.functors[0])
+            crossing = [i for i in O.interactions if i.isReal and i.cellDist != (0, 0, 0)]
+            self.assertGreater(len(crossing), 0)
+            for model in ROLLING_MODELS:
+                periodic_cloud(model, calc_energy)
+                got = trajectory(2000)
+                self.assertEqual(got, ref, '%s, calcEnergy %s' % (model, calc_energy))
+                self.assertEqual(mindlin_energies(O.engines[2].lawDispatcher.functors[0].hertz), ref_energy, model)
+            if calc_energy:
+                self.assertGreater(ref_energy[1], 0)   # the energy terms were computed (shear energy)
 
     def test_engines_pair_and_families_do_not_mix(self):
         column('C', mu_r=0.2)
