@@ -1,7 +1,9 @@
 """Checkpoints of long runs (the full-size sandpile, the triaxial record): the scene saved by O.save
 beside a JSON sidecar holding the run's recorded series and the scene file's SHA-256. The sidecar is
 written last, so a checkpoint exists only once both files are complete; resuming takes the newest
-checkpoint whose file is complete and loads, else the one before."""
+checkpoint whose file is complete and loads, else the one before. A job's directory is locked while
+a process runs it, so that a second batch over the same table cannot run the same job beside it."""
+import fcntl
 import glob
 import hashlib
 import json
@@ -67,10 +69,30 @@ def save(workdir, meta, keep=2):
                 os.remove(p)
 
 
+_HELD = {}   # job directories this process holds: real path -> open lock file
+
+
+def hold(workdir):
+    """Lock workdir for this process (released when it ends, however it ends); RuntimeError when
+    another running process holds it: two processes on one job would overwrite each other's
+    checkpoints."""
+    key = os.path.realpath(workdir)
+    if key in _HELD:
+        return
+    fd = os.open(os.path.join(workdir, 'lock'), os.O_CREAT | os.O_RDWR, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise RuntimeError('%s is in use by another running job (two batches over one table?): not started' % workdir)
+    _HELD[key] = fd
+
+
 def finished_or_resume(workdir, log):
     """(record, None) when workdir holds the run's finished record.json, else (None, sidecar of the
-    checkpoint resumed from, or None when there is none: start anew)."""
+    checkpoint resumed from, or None when there is none: start anew). Holds workdir (hold())."""
     os.makedirs(workdir, exist_ok=True)
+    hold(workdir)
     path = os.path.join(workdir, 'record.json')
     if os.path.exists(path):
         log('finished already: %s' % path)

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The checkpointed sandpile job killed mid-run resumes from its newest usable checkpoint (a corrupted
 # newest one is detected and the one before used) and ends with a complete record that is the
-# uninterrupted run's up to the checkpoint and the same trajectory to round-off just after it.
+# uninterrupted run's up to the checkpoint and the same trajectory to round-off just after it; the same
+# job started beside a running one is refused.
 # Usage: test_resume.sh YADE_EXE
 set -euo pipefail
 yade=$1
@@ -19,6 +20,11 @@ for _ in $(seq 600); do
   [ "$(ls "$work/killed/$job"/ckpt-*.json 2>/dev/null | wc -l)" -ge 2 ] && break
   sleep 0.1
 done
+# the same job started beside the running one is refused (its directory is locked), touching nothing
+if YADE_ROLLING_RUNS="$work/killed" "$yade" -n -x "$here/scripts/sandpile_full.py" "${args[@]}" >"$work/twin.log" 2>&1; then
+  echo "a second process ran the same job beside the first"; exit 1
+fi
+grep -q "in use by another running job" "$work/twin.log" || { echo "the second process did not say why it stopped"; cat "$work/twin.log"; exit 1; }
 pkill -9 -P $pid 2>/dev/null || true; kill -9 $pid 2>/dev/null || true; wait $pid 2>/dev/null || true
 [ ! -f "$work/killed/$job/record.json" ] || { echo "the job ended before it could be killed"; exit 1; }
 # corrupt the newest checkpoint as a kill during O.save would leave it: the newest by step number, as
