@@ -7,6 +7,7 @@
 #   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law, type C, type C fused)
 #   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-nocheck C-twist C-energy D cohfrict;
 #     hertz-none hertz-A hertz-B hertz-C hertz-D hertz-moment: the Hertz-Mindlin family and YADE's includeMoment;
+#     hertz-* + '-viscous', e.g. hertz-C-viscous: with Mindlin's viscous damping on (betan = betas = 0.3);
 #     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off;
 #     any variant + '-fused', e.g. C-fused, none-fused: the same functors in FusedInteractionLoop)
 #   --scaling --variants=none,C,C-fused  the sizes with these variants
@@ -56,6 +57,9 @@ def build(variant, pts, width):
     p = Params(mu_r=0.2, eta_r=0.0 if variant in ('C-nodashpot', 'C-bare') else 0.3, twisting=(variant == 'C-twist'), mu_tw=0.1,
                limiter=(variant == 'A-limiter'))
     model = variant.split('-')[0]
+    viscous = variant.startswith('hertz-') and variant.endswith('-viscous')   # Mindlin's viscous damping on
+    if viscous:
+        variant = variant[:-len('-viscous')]
     if model == 'hertz':   # the Hertz-Mindlin family: hertz-none (YADE's law alone), hertz-A ... hertz-D, hertz-moment (its includeMoment)
         p.family, model = 'hertz', variant.split('-', 1)[1]
     if model == 'moment':
@@ -79,6 +83,9 @@ def build(variant, pts, width):
             law2 = {'A': W.Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare, 'C': W.Law2_ScGeom_EpsdPhys_EpsdBare}[model]()
         if variant == 'C-nocheck':      # the time-step check off: what it costs (new contacts, a pass when dt changes)
             ip2.timeStepCheck = 'off'
+    if viscous:   # Mindlin's Ip2 (ours hold it as .hertz)
+        mindlin = getattr(ip2, 'hertz', ip2)
+        mindlin.betan = mindlin.betas = 0.3
     for x, y, z, r in pts:
         O.bodies.append(utils.sphere((x, y, z), r, material=mat))
     # rigid box flush with the lattice (same overlap as between spheres) so that the uniformly

@@ -935,14 +935,14 @@ template <class Sink> struct LinearFamily {
 	template <class PhysT> static ROLLING_ALWAYS_INLINE Real rollingStiffness(PhysT& phys) { return phys.kr; }
 };
 
-// Hertz-Mindlin. In its plain case (no adhesion, energy, moment or viscous damping, the spheres
-// overlapping) the family computes Law2_ScGeom_MindlinPhys_Mindlin's normal and shear forces itself,
-// in its order (bit for bit with mu_r = 0, tested), and applies them with the rolling torque: one
-// addForce and one addTorque per particle. Each ForceContainer call costs about 100 instructions, so
-// Mindlin's own go() followed by two more addTorque calls made the rolling classes 12-20 % dearer
-// than Mindlin alone (docs/performance.md). Any of Mindlin's options hands the contact to
-// Mindlin's own go() (the one implementation of those options), and only the rolling torques are
-// added after it.
+// Hertz-Mindlin. For an overlapping contact without adhesion, energy terms or Mindlin's own moment,
+// the family computes Law2_ScGeom_MindlinPhys_Mindlin's normal and shear forces itself, viscous
+// damping included, in its order (bit for bit with mu_r = 0, tested), and applies them with the
+// rolling torque: one addForce and one addTorque per particle. Each ForceContainer call costs about
+// 100 instructions, so Mindlin's own go() followed by two more addTorque calls made the rolling
+// classes 12-20 % dearer than Mindlin alone (docs/performance.md). The other cases (adhesion,
+// calcEnergy, includeMoment, a contact apart with neverErase) go to Mindlin's own go(), the one
+// implementation of those options, and only the rolling torques are added after it.
 void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz)
 {
 	if (hertz) hertz->scene = Omega::instance().getScene().get();
@@ -957,33 +957,72 @@ struct MindlinFamily {
 			RollingInputError::schedule(law.scene, law.getClassName() + ".hertz is None: give it a Law2_ScGeom_MindlinPhys_Mindlin.");
 			return false;
 		}
-		hertz->scene           = law.scene;
-		const auto& bodies     = law.scene->bodies->body;
-		const bool  ownForces  = geom.penetrationDepth >= 0 && !hertz->includeAdhesion && !hertz->calcEnergy && !hertz->includeMoment
-		        && phys.betan == 0 && phys.betas == 0 && phys.beta == 0; // Mindlin's useDamping, false
-		c.forceApplied         = !ownForces;
+		hertz->scene          = law.scene;
+		const auto& bodies    = law.scene->bodies->body;
+		const bool  ownForces = geom.penetrationDepth >= 0 && !hertz->includeAdhesion && !hertz->calcEnergy && !hertz->includeMoment;
+		c.forceApplied        = !ownForces;
 		if (!ownForces && !hertz->go(ig, ip, I)) return false;
-		c.s1 = bodies[I->getId1()]->state.get();
-		c.s2 = bodies[I->getId2()]->state.get();
-		if (ownForces) plainHertzMindlin(law.scene->dt, geom, phys, c);
+		const Body& b1 = *bodies[I->getId1()];
+		const Body& b2 = *bodies[I->getId2()];
+		c.s1           = b1.state.get();
+		c.s2           = b2.state.get();
+		if (!ownForces) c.fn = phys.normalForce.norm(); // the Hertz force (with DMT adhesion when on)
+		else if (phys.betan != 0. || phys.betas != 0. || phys.beta != 0.) // Mindlin's useDamping
+			plainHertzMindlin<true>(law.scene, geom, phys, I, b1, b2, c);
 		else
-			c.fn = phys.normalForce.norm(); // the Hertz force (elastic; with DMT adhesion when on)
+			plainHertzMindlin<false>(law.scene, geom, phys, I, b1, b2, c);
 		return true;
 	}
-	// Law2_ScGeom_MindlinPhys_Mindlin::go's arithmetic for an overlapping contact with none of its
-	// options, in its order; c.force is the force on particle 1
-	static ROLLING_ALWAYS_INLINE void plainHertzMindlin(Real dt, ScGeom& geom, MindlinPhys& phys, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
+	// Law2_ScGeom_MindlinPhys_Mindlin::go's arithmetic for an overlapping contact without adhesion,
+	// energy or moment, in its order; Damped: its viscous damping (betan/betas or beta) on. c.force
+	// is the force on particle 1, c.fn the magnitude of the normal force (with its viscous part, as
+	// Mindlin leaves normalForce)
+	template <bool Damped>
+	static ROLLING_ALWAYS_INLINE void plainHertzMindlin(const Scene* scene, ScGeom& geom, MindlinPhys& phys, const Interaction* I, const Body& b1, const Body& b2, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
 	{
+		const Real dt     = scene->dt;
 		const Real uN     = geom.penetrationDepth;
 		const Real rootUn = math::pow(uN, 0.5); // Mindlin takes this power twice (kn, ks): the same value
 		phys.normalForce  = (phys.kno * math::pow(uN, 1.5)) * geom.normal;
 		phys.kn           = 3. / 2. * phys.kno * rootUn; // tangent stiffnesses, for the time stepper and type C
 		phys.ks           = phys.kso * rootUn;
+		Real cn = 0, cs = 0;
+		if (Damped) {
+			const State& s1 = *c.s1;
+			const State& s2 = *c.s2;
+			// the equivalent mass: the dynamic body's alone against a body that does not move
+			const Real mbar = (!b1.isDynamic() && b2.isDynamic()) ? s2.mass
+			                                                      : ((!b2.isDynamic() && b1.isDynamic()) ? s1.mass : (s1.mass * s2.mass / (s1.mass + s2.mass)));
+			if (phys.betan != 0. || phys.betas != 0.) { // constant restitution (fractions of the critical damping)
+				cn = 2. * math::sqrt(mbar * phys.kn) * phys.betan;
+				cs = 2. * math::sqrt(mbar * phys.ks) * phys.betas;
+			} else { // beta: restitution depending on the impact velocity
+				const Real A = 2.0 * phys.beta * math::pow(phys.kno / mbar, -0.4) / 3;
+				cn           = A * phys.kn;
+				cs           = A * phys.kn;
+			}
+		}
 		// Mindlin's shear displacement increment is (shearIncrement/dt)*dt, rounded as it rounds it
-		const Vector3r du           = (geom.shearIncrement() / dt) * dt;
+		const Vector3r incidentVs   = geom.shearIncrement() / dt;
+		const Vector3r du           = incidentVs * dt;
 		Vector3r&      shearElastic = geom.rotate(phys.shearElastic);
 		shearElastic                = shearElastic - phys.ks * du;
-		Vector3r& usElastic         = geom.rotate(phys.usElastic);
+		if (Damped) {
+			// normal dashpot on the approach velocity (across a periodic boundary with the image's shift),
+			// never pulling: at most cancelling the elastic force
+			const Vector3r shift2     = scene->isPeriodic ? scene->cell->intrShiftPos(I->cellDist) : Vector3r::Zero();
+			const Vector3r shiftVel   = scene->isPeriodic ? scene->cell->intrShiftVel(I->cellDist) : Vector3r::Zero();
+			const Vector3r incidentV  = geom.getIncidentVel(c.s1, c.s2, dt, shift2, shiftVel, false);
+			const Vector3r incidentVn = geom.normal.dot(incidentV) * geom.normal;
+			phys.normalViscous        = cn * incidentVn;
+			const Vector3r normTemp   = phys.normalForce - phys.normalViscous;
+			if (normTemp.dot(geom.normal) < 0.0) {
+				phys.normalForce   = Vector3r::Zero();
+				phys.normalViscous = phys.normalViscous + normTemp;
+			} else
+				phys.normalForce -= phys.normalViscous;
+		}
+		Vector3r& usElastic = geom.rotate(phys.usElastic);
 		usElastic -= du;
 		geom.rotate(phys.usTotal) -= du; // elastic and plastic, kept as Mindlin keeps it
 		phys.isSliding    = false;
@@ -995,9 +1034,13 @@ struct MindlinFamily {
 			const Real ratio = maxFs / shearElastic.norm();
 			shearElastic *= ratio;
 			usElastic *= ratio;
-		}
-		phys.shearForce = shearElastic;
-		c.force         = -phys.normalForce - phys.shearForce;
+			phys.shearForce = shearElastic;
+		} else if (Damped) { // the shear dashpot, below the Coulomb cap only
+			phys.shearViscous = cs * incidentVs;
+			phys.shearForce   = shearElastic - phys.shearViscous;
+		} else
+			phys.shearForce = shearElastic;
+		c.force = -phys.normalForce - phys.shearForce;
 	}
 	template <bool Options, bool Pair, class Law, class PhysT>
 	ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const

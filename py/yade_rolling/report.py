@@ -359,7 +359,28 @@ def scorecard_markdown(rows, instructions=None):
     return '\n'.join(md) + '\n'
 
 
-def findings_markdown(rows, full_facts=None):
+# the cost targets of a rolling class over the same contact law alone (instructions per step)
+COST_TARGETS = {'A': 1.05, 'B': 1.05, 'C': 1.10, 'D': 1.05}
+
+
+def hertz_costs(instructions):
+    """{class: ratio of its Hertz-Mindlin step to Law2_ScGeom_MindlinPhys_Mindlin's alone} from the
+    instruction counts (records/instructions.json), with YADE's includeMoment as 'moment'."""
+    if not instructions:
+        return {}
+    d = next((v for k, v in instructions.items() if not k.startswith('_')), {})
+    per = d.get('instructions_per_step', {})
+    if 'hertz-none' not in per:
+        return {}
+    out = {}
+    for k, v in per.items():
+        base = 'hertz-none-viscous' if k.endswith('-viscous') else 'hertz-none'   # with Mindlin's damping: against it with damping
+        if k.startswith('hertz-') and k != base and base in per:
+            out[k[len('hertz-'):]] = v / per[base]
+    return out
+
+
+def findings_markdown(rows, full_facts=None, instructions=None):
     """A short paragraph of what the numbers say, written from them."""
     by = {r['model']: r for r in rows if r['family'] == 'linear'}
     out = ['## Findings\n']
@@ -392,6 +413,19 @@ def findings_markdown(rows, full_facts=None):
     costs = [(r['name'], r['cost']) for r in rows if 'cost' in r]
     if costs:
         out.append('- Cost: ' + '; '.join('%s %s' % (n.split(':')[0], c.split(' ')[0]) for n, c in costs) + ' of the same law\'s step without rolling resistance.')
+    hc = hertz_costs(instructions)
+    classes = [m for m in ROLLING_MODELS if m in hc]
+    if classes:
+        met = [m for m in classes if hc[m] <= COST_TARGETS[m]]
+        out.append('- Cost on Hertz-Mindlin, instructions per step against `Law2_ScGeom_MindlinPhys_Mindlin` alone: %s%s; the targets '
+                   '(A, B, D ≤ 1.05 ×, C ≤ 1.10 ×) are %s.' % (
+                       ', '.join('%s %.3f ×' % (m, hc[m]) for m in classes),
+                       (', YADE\'s includeMoment %.3f ×' % hc['moment']) if 'moment' in hc else '',
+                       'met by every class' if len(met) == len(classes) else 'met by %s only' % (', '.join(met) or 'none')))
+        damped = [m for m in ROLLING_MODELS if m + '-viscous' in hc]
+        if damped:
+            out.append('  With Mindlin\'s viscous damping on (betan = betas = 0.3), against Mindlin with it: %s.'
+                       % ', '.join('%s %.3f ×' % (m, hc[m + '-viscous']) for m in damped))
     return '\n'.join(out) + '\n'
 
 
@@ -430,7 +464,7 @@ def write(results, out, extra_md='', extra_figs=(), full_facts=None, instruction
           'Generated %s by `scripts/run.sh report`. Models: ' % time.strftime('%Y-%m-%d %H:%M') +
           '; '.join(label(m) for m in ROLLING_MODELS) + '. Parameters: r = 5 mm, ρ = 1056 kg/m³, μ_s = 0.8, μ_r = 0.2, η_r = 0.3, f = 0, '
           'v0 = 1 m/s, numerical damping 0, E = 10 MPa (k_n = E r), Δt = 0.1 × the stable step. Type B uses μ_rv = μ_r numerically [s/m].\n',
-          scorecard_markdown(rows, instructions), findings_markdown(rows, full_facts)]
+          scorecard_markdown(rows, instructions), findings_markdown(rows, full_facts, instructions)]
     parts = sections(results)
     for case in ('case1', 'case2', 'case0', 'sandpile'):
         if case in parts:
@@ -856,9 +890,13 @@ def triaxial_facts(record):
         cs = [r.get('phi_cs_deg') for r in runs]
         d = dict(mu_r=mus, phi_peak=[r.get('phi_peak_deg') for r in runs], phi_cs=cs, psi_max=[r.get('psi_max_deg') for r in runs],
                  coordination=[r.get('coordination_final') for r in runs], mobilised=[r.get('mobilised_final') for r in runs],
-                 wall=[r['wall_time'] for r in runs])
+                 wall=[r['wall_time'] for r in runs], cpu=[r.get('cpu_time') for r in runs])
         if base and base['wall_time'] > 0:
             d['wall_ratio'] = [w / base['wall_time'] for w in d['wall']]
+        # CPU time (recorded from commit df3ec5a on): hardly affected by the other jobs beside a run,
+        # unlike the wall time, so it is the ratio that compares runs made at different loads
+        if base and base.get('cpu_time'):
+            d['cpu_ratio'] = [None if c is None else c / base['cpu_time'] for c in d['cpu']]
         if len(runs) >= 3 and all(c is not None for c in cs):
             d['rises'] = cs[-1] > cs[0]
             steps = [b - a for a, b in zip(cs, cs[1:])]
@@ -886,14 +924,18 @@ def triaxial_markdown(record, out):
           % (record['command'], record['commit'], record['date'], len(record['runs']), record['runs'][0]['n'], 1e3 * spec['radius'],
              100 * spec['fuzz'], spec['confining'] / 1e3, spec['strain_rate'], record['runs'][0]['inertial_number'], 100 * spec['axial_strain'],
              spec['mu_s'], spec['damping']),
-          '| class | μ_r | φ_peak [deg] | φ_cs [deg] | ψ_max [deg] | coordination | at full rolling mobilisation | wall time [s] | wall time / no rolling |',
-          '|---|---|---|---|---|---|---|---|---|']
+          'Cost: the whole run\'s wall time, and its CPU time where recorded (jobs started from commit df3ec5a on), each against '
+          'the no-rolling law\'s run. The jobs ran beside other long jobs at varying load, so the wall-time ratio is not a cost '
+          'ratio; the CPU time is the one to compare (shared caches still move it by a few per cent).\n',
+          '| class | μ_r | φ_peak [deg] | φ_cs [deg] | ψ_max [deg] | coordination | at full rolling mobilisation | wall time [s] | wall / no rolling | CPU time [s] | CPU / no rolling |',
+          '|---|---|---|---|---|---|---|---|---|---|---|']
     for m, d in f['models'].items():
         for i, mu in enumerate(d['mu_r']):
-            md.append('| %s | %g | %s | %s | %s | %s | %s | %.0f | %s |' % (
+            cpu_ratio = d.get('cpu_ratio', [None] * len(d['mu_r']))[i]
+            md.append('| %s | %g | %s | %s | %s | %s | %s | %.0f | %s | %s | %s |' % (
                 TRIAXIAL_NAMES.get(m, m), mu, _fmt(d['phi_peak'][i], 3), _fmt(d['phi_cs'][i], 3), _fmt(d['psi_max'][i], 3),
                 _fmt(d['coordination'][i], 3), _fmt(d['mobilised'][i], 2), d['wall'][i],
-                '%.2f' % d['wall_ratio'][i] if 'wall_ratio' in d else '—'))
+                '%.2f' % d['wall_ratio'][i] if 'wall_ratio' in d else '—', '—' if d['cpu'][i] is None else '%.0f' % d['cpu'][i], '—' if cpu_ratio is None else '%.2f' % cpu_ratio))
     md.append('')
     for m, d in f['models'].items():
         if 'rises' in d:

@@ -18,6 +18,11 @@ TOL = 0.005
 ENERGY_TOL = 0.01   # as tests/yade/test_stability.py
 
 
+def viscous(damping):
+    """Mindlin's viscous damping: None (off), a number (betan = betas = it) or a dict of its attributes"""
+    return {} if damping is None else (damping if isinstance(damping, dict) else dict(betan=damping, betas=damping))
+
+
 def column(model, damping=None, mu_r=0.0, n=6, r=0.005):
     """n spheres dropped in a column on a box floor, alternately offset so that they roll off each
     other: normal and shear forces, rolling and collisions. Hertz-Mindlin functors of `model`."""
@@ -36,8 +41,8 @@ def column(model, damping=None, mu_r=0.0, n=6, r=0.005):
         O.bodies.append(utils.sphere(prev, r, material=mat))
     ip2, law2 = functors(model, p)
     hertz_ip2 = ip2 if model == 'none' else ip2.hertz
-    if damping:
-        hertz_ip2.betan, hertz_ip2.betas = damping, damping
+    for k, v in viscous(damping).items():
+        setattr(hertz_ip2, k, v)
     O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb()]),
                  W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom()], [ip2], [law2]),
                  W.NewtonIntegrator(damping=0, gravity=(0, 0, -9.81))]
@@ -45,7 +50,7 @@ def column(model, damping=None, mu_r=0.0, n=6, r=0.005):
     return p
 
 
-def periodic_cloud(model, calc_energy=False, L=0.02):
+def periodic_cloud(model, calc_energy=False, damping=None, L=0.02):
     """A 4 x 4 x 4 lattice of spheres pressed together (overlap about 1 % of r) in a periodic cube
     that its velocity gradient compresses and shears, positions jittered, with velocities and spins
     of their own, no gravity: contacts inside the cell and across each face, rolling and sliding.
@@ -69,6 +74,8 @@ def periodic_cloud(model, calc_energy=False, L=0.02):
     ip2, law2 = functors(model, p)
     mindlin = law2 if model == 'none' else law2.hertz
     mindlin.calcEnergy = calc_energy
+    for k, v in viscous(damping).items():
+        setattr(ip2 if model == 'none' else ip2.hertz, k, v)
     O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
                  W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [ip2], [law2]),
                  W.NewtonIntegrator(damping=0, gravity=(0, 0, 0))]
@@ -87,8 +94,8 @@ def trajectory(steps=3000):
 class HertzFamily(unittest.TestCase):
     def test_no_rolling_resistance_is_mindlin_bit_for_bit(self):
         # mu_r = 0 (and mu_rv = 0): each class adds a zero torque to Law2_ScGeom_MindlinPhys_Mindlin's
-        # forces, applied by Mindlin's own code: the same trajectory, bit for bit, with and without its damping
-        for damping in (None, 0.2):
+        # forces: the same trajectory, bit for bit, without Mindlin's damping and with each of its two
+        for damping in (None, 0.2, dict(betan=0.3), dict(beta=0.5)):
             column('none', damping)
             ref = trajectory()
             self.assertGreater(len([i for i in O.interactions if i.isReal]), 3)
@@ -96,29 +103,31 @@ class HertzFamily(unittest.TestCase):
                 column(model, damping)
                 O.materials[0].viscousRollingFriction = 0
                 got = trajectory()
-                self.assertEqual(got, ref, '%s, betan %s' % (model, damping))
+                self.assertEqual(got, ref, '%s, damping %s' % (model, damping))
         # (and the comparison can fail: with mu_r = 0.2, type C's torque changes the trajectory)
         column('C', None, mu_r=0.2)
         self.assertNotEqual(trajectory(), ref)
 
     def test_periodic_cell_and_mindlin_options_bit_for_bit(self):
-        # The family computes Mindlin's forces itself in its plain case and hands the contact to
-        # Mindlin's own go() for any of its options: both paths against Mindlin alone, mu_r = 0, in a
-        # deforming periodic cell (the moments from the radii, pairs across the boundary) and with
-        # Mindlin's energy terms on (its calcEnergy: the options path), energies compared too
-        for calc_energy in (False, True):
-            periodic_cloud('none', calc_energy)
+        # The family computes Mindlin's forces itself (its viscous damping too) and hands the contact
+        # to Mindlin's own go() for adhesion, energy terms and moment: both paths against Mindlin
+        # alone, mu_r = 0, in a deforming periodic cell (the moments from the radii, the dashpot's
+        # velocity with the image's shift, pairs across the boundary), and with Mindlin's calcEnergy
+        # (Mindlin's path), energies compared too
+        for calc_energy, damping in ((False, None), (False, 0.2), (True, 0.2)):
+            periodic_cloud('none', calc_energy, damping)
             ref = trajectory(2000)
             ref_energy = mindlin_energies(O.engines[2].lawDispatcher.functors[0])
             crossing = [i for i in O.interactions if i.isReal and i.cellDist != (0, 0, 0)]
             self.assertGreater(len(crossing), 0)
             for model in ROLLING_MODELS:
-                periodic_cloud(model, calc_energy)
+                periodic_cloud(model, calc_energy, damping)
                 got = trajectory(2000)
-                self.assertEqual(got, ref, '%s, calcEnergy %s' % (model, calc_energy))
+                self.assertEqual(got, ref, '%s, calcEnergy %s, damping %s' % (model, calc_energy, damping))
                 self.assertEqual(mindlin_energies(O.engines[2].lawDispatcher.functors[0].hertz), ref_energy, model)
             if calc_energy:
-                self.assertGreater(ref_energy[1], 0)   # the energy terms were computed (shear energy)
+                self.assertGreater(ref_energy[1], 0)   # the energy terms were computed (shear energy, normal dashpot)
+                self.assertGreater(ref_energy[2], 0)
 
     def test_engines_pair_and_families_do_not_mix(self):
         column('C', mu_r=0.2)

@@ -95,22 +95,37 @@ class Report(unittest.TestCase):
         self.assertEqual(seen['first_table_heading'], 'Scorecard')
         self.assertEqual(seen['headings'][:2], ['Scorecard', 'Findings'])
 
+    def test_hertz_cost_finding(self):
+        # ratios to Mindlin alone, and whether each class meets its target, stated from the counts
+        per = {'none': 10.0, 'hertz-none': 20.0, 'hertz-A': 20.8, 'hertz-B': 21.2, 'hertz-C': 21.9, 'hertz-D': 20.0, 'hertz-moment': 24.0}
+        bench = {'3000': dict(instructions_per_step=per, contacts=100), '_provenance': {}}
+        md = report.findings_markdown([], None, bench)
+        self.assertIn('A 1.040 ×, B 1.060 ×, C 1.095 ×, D 1.000 ×, YADE\'s includeMoment 1.200 ×', md)
+        self.assertIn('are met by A, C, D only', md)
+        per['hertz-B'] = 21.0
+        self.assertIn('are met by every class', report.findings_markdown([], None, bench))
+        self.assertNotIn('Hertz', report.findings_markdown([], None, None))
+        per.update({'hertz-none-viscous': 25.0, 'hertz-C-viscous': 26.0})
+        self.assertIn('against Mindlin with it: C 1.040 ×.', report.findings_markdown([], None, bench))
+
     def test_triaxial_record_facts(self):
         # the shape scripts/gather_triaxial.py writes; the table and the trend lines state its numbers
-        def run(model, mu, phi_cs, wall):
+        def run(model, mu, phi_cs, wall, cpu=None):
             rows = [dict(axial=0.01 * i, volumetric=0.001 * i, sin_phi=math.sin(math.radians(phi_cs)) * min(1, i / 5), sigma1=1e5, sigma3=1e5,
                          coordination=4.0, mobilised=None, time=0.0) for i in range(31)]
             spec = dict(radius=1e-3, fuzz=0.3, confining=1e5, strain_rate=1.0, axial_strain=0.3, mu_s=0.5, damping=0.2, mu_r=mu)
-            return dict(model=model, spec=spec, n=2000, inertial_number=3.3e-4, wall_time=wall, rows=rows, phi_peak_deg=phi_cs + 1,
+            return dict(model=model, spec=spec, n=2000, inertial_number=3.3e-4, wall_time=wall, cpu_time=cpu, rows=rows, phi_peak_deg=phi_cs + 1,
                         phi_cs_deg=phi_cs, psi_max_deg=-2.0, coordination_final=4.0, mobilised_final=None)
         record = dict(command='bash scripts/run.sh triaxial', commit='abc1234', date='2026-12-16',
-                      runs=[run('C', 0, 16.0, 600), run('C', 0.1, 19.0, 650), run('C', 0.5, 20.0, 660), run('none', 0, 15.9, 500),
+                      runs=[run('C', 0, 16.0, 600), run('C', 0.1, 19.0, 650, 440), run('C', 0.5, 20.0, 660), run('none', 0, 15.9, 500, 400),
                             run('cohfrict', 0.1, 18.5, 700)])
         md, figs = report.triaxial_markdown(record, tempfile.mkdtemp())
         rows = table_rows(md)
         c = [r for r in rows['C'] if r[1] == '0.1'][0]
         self.assertEqual(numbers(c)[:4], [0.1, 20.0, 19.0, -2.0])   # mu_r, phi_peak, phi_cs, psi_max
-        self.assertEqual(c[-1], '1.30')                              # 650 s against the no-rolling law's 500 s
+        self.assertEqual(c[-3:], ['1.30', '440', '1.10'])            # wall 650 s against 500 s; CPU 440 s against 400 s
+        c0 = [r for r in rows['C'] if r[1] == '0'][0]
+        self.assertEqual(c0[-2:], ['—', '—'])                        # no CPU time recorded: no CPU ratio
         self.assertIn('C: φ_cs rises from μ_r = 0 to 0.5 (16.0 → 20.0 deg), levelling off.', md)
         self.assertIn('μ_r = 0.1: 19.0 vs 18.5 deg', md)
         self.assertEqual(figs, ['triaxial_curves.png', 'triaxial_phi.png'])
