@@ -938,18 +938,20 @@ template <class Sink> struct LinearFamily {
 // Hertz-Mindlin. For an overlapping contact without adhesion, energy terms or Mindlin's own moment,
 // the family computes Law2_ScGeom_MindlinPhys_Mindlin's normal and shear forces itself, viscous
 // damping included, in its order (bit for bit with mu_r = 0, tested), and applies them with the
-// rolling torque: one addForce and one addTorque per particle. Each ForceContainer call costs about
-// 100 instructions, so Mindlin's own go() followed by two more addTorque calls made the rolling
-// classes 12-20 % dearer than Mindlin alone (docs/performance.md). The other cases (adhesion,
-// calcEnergy, includeMoment, a contact apart with neverErase) go to Mindlin's own go(), the one
-// implementation of those options, and only the rolling torques are added after it.
+// rolling torque: one addForce and one addTorque per particle. Mindlin's own go() followed by two more
+// addTorque calls (about 60 instructions each) made the rolling classes 12-20 % dearer than Mindlin
+// alone; fused, with one pow() less than Mindlin takes and no incident velocity when undamped, they
+// are cheaper than it (docs/performance.md). The other cases (adhesion, calcEnergy, includeMoment, a
+// contact apart) go to Mindlin's own go(), the one implementation of those options, and only the
+// rolling torques are added after it.
 void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz)
 {
 	if (hertz) hertz->scene = Omega::instance().getScene().get();
 }
 
-struct MindlinFamily {
+template <class Sink> struct MindlinFamily {
 	Law2_ScGeom_MindlinPhys_Mindlin* hertz;
+	Sink                             sink; // where the family's own forces go (Mindlin's go() applies its own to the container)
 	template <bool Options, class Law, class PhysT>
 	ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, ScGeom& geom, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
@@ -968,7 +970,7 @@ struct MindlinFamily {
 		c.s2           = b2.state.get();
 		if (!ownForces) c.fn = phys.normalForce.norm(); // the Hertz force (with DMT adhesion when on)
 		else if (phys.betan != 0. || phys.betas != 0. || phys.beta != 0.) // Mindlin's useDamping
-			plainHertzMindlin<true>(law.scene, geom, phys, I, b1, b2, c);
+			dampedHertzMindlin(law.scene, geom, phys, I, b1, b2, c);
 		else
 			plainHertzMindlin<false>(law.scene, geom, phys, I, b1, b2, c);
 		return true;
@@ -977,6 +979,12 @@ struct MindlinFamily {
 	// energy or moment, in its order; Damped: its viscous damping (betan/betas or beta) on. c.force
 	// is the force on particle 1, c.fn the magnitude of the normal force (with its viscous part, as
 	// Mindlin leaves normalForce)
+	// the damped case out of line: inlined beside the undamped one, it cost the undamped contact about
+	// 110 instructions (callgrind; register pressure in the one pass), the call costs the damped one 20
+	static __attribute__((noinline)) void dampedHertzMindlin(const Scene* scene, ScGeom& geom, MindlinPhys& phys, const Interaction* I, const Body& b1, const Body& b2, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
+	{
+		plainHertzMindlin<true>(scene, geom, phys, I, b1, b2, c);
+	}
 	template <bool Damped>
 	static ROLLING_ALWAYS_INLINE void plainHertzMindlin(const Scene* scene, ScGeom& geom, MindlinPhys& phys, const Interaction* I, const Body& b1, const Body& b2, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
 	{
@@ -1071,7 +1079,7 @@ struct MindlinFamily {
 		Real sum = torque1[0] + torque1[1] + torque1[2];
 		if (!Pair) sum += c.moment2[0] + c.moment2[1] + c.moment2[2];
 		if (nonFiniteSum(sum)) return law.nonFinite(I, phys, geom, c.fn);
-		SceneForces { law.scene->forces }.apply(I->getId1(), I->getId2(), c.force, Vector3r(-c.force), torque1, torque2);
+		sink.apply(I->getId1(), I->getId2(), c.force, Vector3r(-c.force), torque1, torque2);
 		return true;
 	}
 	static ROLLING_ALWAYS_INLINE Vector3r& rotate(const ScGeom& geom, Vector3r& v) { return geom.rotate(v); }
@@ -1086,6 +1094,11 @@ struct MindlinFamily {
 		return phys.kr;
 	}
 };
+
+// A Hertz-Mindlin law's two entry points, InteractionLoop's and FusedInteractionLoop's: one pass each
+#define YADE_ROLLING_HERTZ_LAW2_ENTRIES(Name) \
+	bool Name::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return hertzGo(SceneForces { scene->forces }, ig, ip, I); } \
+	bool Name::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return hertzGo(sink, ig, ip, I); }
 
 // Type A ------------------------------------------------------------------------------------------
 template <class Family, class PhysT, bool Options>
@@ -1131,12 +1144,14 @@ bool Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare::goAccumulated(const Accu
 	return goImpl<F, ConstantTorquePhys, false>(F { sink }, ig, ip, I);
 }
 
-bool Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Sink> bool Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin::hertzGo(const Sink& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	using P = ConstantTorqueMindlinPhys;
-	const MindlinFamily family { hertz.get() };
-	return (limitToStep || scene->trackEnergy) ? goImpl<MindlinFamily, P, true>(family, ig, ip, I) : goImpl<MindlinFamily, P, false>(family, ig, ip, I);
+	using F = MindlinFamily<Sink>;
+	const F family { hertz.get(), sink };
+	return (limitToStep || scene->trackEnergy) ? goImpl<F, P, true>(family, ig, ip, I) : goImpl<F, P, false>(family, ig, ip, I);
 }
+YADE_ROLLING_HERTZ_LAW2_ENTRIES(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin)
 
 // Type B ------------------------------------------------------------------------------------------
 void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&)
@@ -1187,15 +1202,16 @@ bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goAccumulated(const Accumula
 	return goWith(sink, ig, ip, I);
 }
 
-bool Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Sink> bool Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin::hertzGo(const Sink& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	using P               = ViscousRollingMindlinPhys;
-	const MindlinFamily f = { hertz.get() };
-	const bool objective  = speedDef == kr::RollingSpeed::Objective;
-	if (scene->trackEnergy)
-		return objective ? goImpl<MindlinFamily, P, true, true>(f, ig, ip, I) : goImpl<MindlinFamily, P, true, false>(f, ig, ip, I);
-	return objective ? goImpl<MindlinFamily, P, false, true>(f, ig, ip, I) : goImpl<MindlinFamily, P, false, false>(f, ig, ip, I);
+	using P              = ViscousRollingMindlinPhys;
+	using F              = MindlinFamily<Sink>;
+	const F    f         = { hertz.get(), sink };
+	const bool objective = speedDef == kr::RollingSpeed::Objective;
+	if (scene->trackEnergy) return objective ? goImpl<F, P, true, true>(f, ig, ip, I) : goImpl<F, P, true, false>(f, ig, ip, I);
+	return objective ? goImpl<F, P, false, true>(f, ig, ip, I) : goImpl<F, P, false, false>(f, ig, ip, I);
 }
+YADE_ROLLING_HERTZ_LAW2_ENTRIES(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin)
 
 // Type C ------------------------------------------------------------------------------------------
 template <class Family, class PhysT, bool Options, bool Dashpot>
@@ -1260,13 +1276,15 @@ bool Law2_ScGeom_EpsdPhys_EpsdBare::goAccumulated(const AccumulatedForces& sink,
 	return goImpl<F, EpsdPhys, false, false>(F { sink }, ig, ip, I);
 }
 
-bool Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Sink> bool Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin::hertzGo(const Sink& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	using P               = EpsdMindlinPhys;
-	const MindlinFamily f = { hertz.get() };
+	using P   = EpsdMindlinPhys;
+	using F   = MindlinFamily<Sink>;
+	const F f = { hertz.get(), sink };
 	// (the dashpot coefficient changes with k_r at every step: tested inside)
-	return scene->trackEnergy ? goImpl<MindlinFamily, P, true, true>(f, ig, ip, I) : goImpl<MindlinFamily, P, false, true>(f, ig, ip, I);
+	return scene->trackEnergy ? goImpl<F, P, true, true>(f, ig, ip, I) : goImpl<F, P, false, true>(f, ig, ip, I);
 }
+YADE_ROLLING_HERTZ_LAW2_ENTRIES(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin)
 
 // Type D ------------------------------------------------------------------------------------------
 template <class Family, class PhysT, bool Options>
@@ -1309,11 +1327,13 @@ bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goAccumulated(const Accumula
 	return goWith(sink, ig, ip, I);
 }
 
-bool Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+template <class Sink> bool Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin::hertzGo(const Sink& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	using P               = ParticleTorqueMindlinPhys;
-	const MindlinFamily f = { hertz.get() };
-	return scene->trackEnergy ? goImpl<MindlinFamily, P, true>(f, ig, ip, I) : goImpl<MindlinFamily, P, false>(f, ig, ip, I);
+	using P   = ParticleTorqueMindlinPhys;
+	using F   = MindlinFamily<Sink>;
+	const F f = { hertz.get(), sink };
+	return scene->trackEnergy ? goImpl<F, P, true>(f, ig, ip, I) : goImpl<F, P, false>(f, ig, ip, I);
 }
+YADE_ROLLING_HERTZ_LAW2_ENTRIES(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin)
 
 } // namespace yade

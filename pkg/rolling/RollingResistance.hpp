@@ -409,7 +409,7 @@ YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys,Ip2_R
 // The contact-family slot of the laws (RollingResistance.cpp): a family computes the normal and
 // shear part of a contact and applies the result; the rolling classes' go() is written once over it.
 template <class Sink> struct LinearFamily;
-struct MindlinFamily;
+template <class Sink> struct MindlinFamily;
 
 // The loop slot of the laws: where a contact's forces and torques go, and how its tangent vectors
 // (shear force, C's spring torque) turn with it. InteractionLoop's functors hand the forces to the
@@ -451,7 +451,7 @@ struct AccumulatedForces {
 class Law2_ScGeom_RollingPhys_Rolling : public Law2_ScGeom_FrictPhys_CundallStrack {
 	Real acceptedOmegaThreshold = 1e-12;
 	template <class Sink> friend struct LinearFamily;
-	friend struct MindlinFamily;
+	template <class Sink> friend struct MindlinFamily;
 
 protected:
 	struct Contact {
@@ -518,11 +518,11 @@ public:
 	void postLoad(Law2_ScGeom_RollingPhys_Rolling&);
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	// go() with the forces added to the given arrays instead of the scene's ForceContainer
-	// (FusedInteractionLoop); the same arithmetic in the same order. The Hertz-Mindlin family's laws
-	// apply everything to the container (Mindlin's own law does), as go().
+	// (FusedInteractionLoop); the same arithmetic in the same order (the Hertz-Mindlin family's too; a
+	// contact it hands to Mindlin's own go() applies its forces to the container, as under go()).
 	virtual bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 	// whether goAccumulated turns the contact's vectors by AccumulatedForces::turn (the Hertz-Mindlin
-	// family does not: Mindlin's law uses the geometry's own ScGeom::rotate)
+	// family does not: it turns them as Mindlin's law does, by the geometry's own ScGeom::rotate)
 	virtual bool turnsWithTheLoop() const { return true; }
 	FUNCTOR2D(ScGeom,RollingPhys);
 	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Normal and shear forces are those of :yref:`Law2_ScGeom_FrictPhys_CundallStrack` (same arithmetic, same attributes :yref:`neverErase<Law2_ScGeom_FrictPhys_CundallStrack.neverErase>`, :yref:`sphericalBodies<Law2_ScGeom_FrictPhys_CundallStrack.sphericalBodies>`, :yref:`traceEnergy<Law2_ScGeom_FrictPhys_CundallStrack.traceEnergy>`, same energy keys ``plastDissip`` and ``elastPotential``), computed in one pass with the rolling torque; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. Optional normal dashpot when :yref:`RollingPhys::normalDampingCoefficient` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``normDampDissip``, ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
@@ -627,9 +627,10 @@ public:
 REGISTER_SERIALIZABLE(Law2_ScGeom_ParticleTorquePhys_ParticleTorque);
 
 // The Hertz-Mindlin family's laws: each is its class's law (same rolling arithmetic, one go() written
-// once over the family) on top of YADE's own Law2_ScGeom_MindlinPhys_Mindlin, held in `hertz`, which
-// computes and applies the normal and shear forces exactly as it does alone; the rolling torque is
-// then added with one addTorque per particle. Mindlin's energy keys are its own (its calcEnergy);
+// once over the family) with the normal and shear forces of YADE's own Law2_ScGeom_MindlinPhys_Mindlin,
+// held in `hertz` (its options are read there): computed by the family in Mindlin's order and applied
+// with the rolling torque, or, for Mindlin's adhesion, calcEnergy and includeMoment, by Mindlin's own
+// go(), the rolling torque added after it (RollingResistance.cpp, MindlinFamily). Mindlin's energy keys are its own (its calcEnergy);
 // the rolling ones as for the linear family. The linear family's attributes inherited from
 // Law2_ScGeom_FrictPhys_CundallStrack (neverErase, sphericalBodies, traceEnergy) do not apply: use
 // hertz's.
@@ -641,7 +642,9 @@ void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz);
 	class Name : public LinearLaw { \
 	public: \
 		bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override; \
-		bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) override { return go(ig, ip, I); } \
+		bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override; \
+		/* one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces) */ \
+		template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*); \
 		bool turnsWithTheLoop() const override { return false; } \
 		void postLoad(Name&) { adoptCurrentScene(hertz.get()); } \
 		FUNCTOR2D(ScGeom,PhysName); \

@@ -108,12 +108,14 @@ class SameTrajectory(unittest.TestCase):
             self.assertEqual(runs[1], runs[0], model)
 
     def test_hertz_family_bit_for_bit(self):
-        # Mindlin's law applies its own forces; the rolling torque goes to the container as under InteractionLoop
-        for model in ('A', 'C'):
+        # the family's own forces and the rolling torque go to the loop's arrays, as the linear family's;
+        # with Mindlin's calcEnergy, Mindlin's own go() applies them to the container, as under InteractionLoop
+        for model, calc_energy in (('A', False), ('C', False), ('C', True)):
             runs = []
             for fused in (False, True):
                 p = Params(mu_r=0.3, family='hertz', poisson=0.3)
                 ip2, law2 = functors(model, p)
+                law2.hertz.calcEnergy = calc_energy
                 _spheres_in_box(model, law2, n=60, mu_r=0.3, ip2=ip2)
                 if fused:
                     fuse_loops()
@@ -121,9 +123,10 @@ class SameTrajectory(unittest.TestCase):
                 if fused:   # geometry in the loop, Mindlin's own turn of the tangent plane
                     self.assertGreater(fused_loop().fusedContacts, 100, model)
                     self.assertEqual(fused_loop().turnedContacts, 0, model)
-                runs.append((state(), O.interactions.countReal()))
+                runs.append((state(), O.interactions.countReal(), law2.hertz.shearEnergy))
             self.assertGreater(runs[0][1], 50, model)
             self.assertEqual(runs[1], runs[0], model)
+            self.assertEqual(runs[0][2] > 0, calc_energy)
 
 
 class Scenarios(unittest.TestCase):
