@@ -979,8 +979,9 @@ template <class Sink> struct MindlinFamily {
 	// energy or moment, in its order; Damped: its viscous damping (betan/betas or beta) on. c.force
 	// is the force on particle 1, c.fn the magnitude of the normal force (with its viscous part, as
 	// Mindlin leaves normalForce)
-	// the damped case out of line: inlined beside the undamped one, it cost the undamped contact about
-	// 110 instructions (callgrind; register pressure in the one pass), the call costs the damped one 20
+	// the damped case out of line: inlined beside the undamped one, it cost the undamped contact 85
+	// instructions (callgrind, 1000 spheres, type A: register pressure in the one pass); the call costs
+	// the damped one a few
 	static __attribute__((noinline)) void dampedHertzMindlin(const Scene* scene, ScGeom& geom, MindlinPhys& phys, const Interaction* I, const Body& b1, const Body& b2, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
 	{
 		plainHertzMindlin<true>(scene, geom, phys, I, b1, b2, c);
