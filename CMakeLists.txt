@@ -82,6 +82,10 @@ endif()
 add_test(NAME python.test_analytic COMMAND /usr/bin/python3 -m unittest -v test_analytic
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
 set_tests_properties(python.test_analytic PROPERTIES LABELS python)
+# the triaxial record's derived angles: plain Debian python, no YADE
+add_test(NAME python.test_strength COMMAND /usr/bin/python3 -m unittest -v test_strength
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
+set_tests_properties(python.test_strength PROPERTIES LABELS python)
 
 if(benchmark_FOUND)
   add_executable(kernel_bench bench/kernel_bench.cpp)

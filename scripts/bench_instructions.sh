@@ -12,6 +12,8 @@ cd "$here/.."
 source "$(bash "$here/setup_yade.sh" | tail -1)"
 command -v valgrind >/dev/null || apt-get install -y valgrind
 n=3000; args=(); out=results/bench_instructions.json; sim=()
+# the commit measured, named now: a commit made while the bench runs is not what it measured
+commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 for a in "$@"; do case "$a" in
 	--n=*) n="${a#--n=}";;
 	--out=*) out="${a#--out=}";;
@@ -31,7 +33,7 @@ OMP_NUM_THREADS=1 valgrind --tool=callgrind "${sim[@]}" --collect-atstart=no '--
 	"$YADE_EXE" -n -j1 -x "$here/bench_step.py" --n="$n" --positions="$positions" --instructions --cgdir="$cg" \
 	--steps=20 "${args[@]}" --out="$out" 2>&1 | grep -v '^=='
 # provenance, so that the file can be committed as a measured record (records/README.md)
-/usr/bin/python3 - "$out" "bash scripts/bench_instructions.sh $*" "$(git rev-parse --short HEAD 2>/dev/null || echo unknown)" <<'PY'
+/usr/bin/python3 - "$out" "bash scripts/bench_instructions.sh $*" "$commit" <<'PY'
 import json, sys, time
 path, command, commit = sys.argv[1:4]
 d = json.load(open(path))

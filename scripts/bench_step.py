@@ -16,6 +16,7 @@
 import json
 import math
 import os
+import subprocess
 import sys
 import time
 
@@ -35,6 +36,9 @@ def steps_for(n):
     return int(opt['steps']) if 'steps' in opt else max(2, round(5 * 10000 / n))
 REPEATS = int(opt.get('repeats', 1))     # a variant's time in a round: the best of this many
 OUT = opt.get('out', 'results/bench_step.json')
+# the commit measured, named when the bench starts: a commit made while it runs is not what it measured
+COMMIT = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True,
+                        cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip() or 'unknown'
 CACHE_MODEL = opt.get('cache-model', '')   # the cache callgrind simulated (bench_instructions.sh --cache)
 R = 0.005
 
@@ -278,9 +282,7 @@ def main():
         print(json.dumps(out[n], indent=1), flush=True)
     # provenance, so that the file can be committed as a measured record (records/README.md); the load
     # average says how busy the machine was (the ratios are taken within rounds, the times are not)
-    import subprocess
-    commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
-    out['_provenance'] = dict(command='yade -n -j%d -x scripts/bench_step.py %s' % (O.numThreads, ' '.join(sys.argv[1:])), commit=commit,
+    out['_provenance'] = dict(command='yade -n -j%d -x scripts/bench_step.py %s' % (O.numThreads, ' '.join(sys.argv[1:])), commit=COMMIT,
                               date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()), load_average=os.getloadavg()[0])
     os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)
     with open(OUT, 'w') as f:

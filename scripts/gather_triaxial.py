@@ -1,5 +1,6 @@
 # Gather the finished triaxial jobs (scripts/triaxial.py under yade-batch) into one record, without the
-# per-step series of all but a thinned copy (the record stays small).
+# per-step series of all but a thinned copy (the record stays small). The derived angles are
+# recomputed from each job's full series by this commit's yade_rolling.strength.summary.
 #   python3 scripts/gather_triaxial.py RUNS_DIR records/triaxial.json COMMIT
 import datetime
 import glob
@@ -7,12 +8,16 @@ import json
 import os
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
+from yade_rolling.strength import summary  # noqa: E402
+
 src, dst, commit = sys.argv[1:4]
 runs = []
 for path in sorted(glob.glob(os.path.join(src, '*', 'record.json'))):
     with open(path) as f:
         d = json.load(f)
     rows = d.pop('rows')
+    d.update(summary(rows))
     step = max(1, len(rows) // 150)   # about 150 samples of each curve
     d['rows'] = rows[::step] + ([rows[-1]] if (len(rows) - 1) % step else [])
     d['job'] = os.path.basename(os.path.dirname(path))

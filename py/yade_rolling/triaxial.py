@@ -29,6 +29,8 @@ import yade
 import yade.wrapper as W
 from yade import pack, utils
 
+from .strength import summary  # noqa: F401 (part of this module's API)
+
 from . import checkpoint
 from .models import Params, functors, fuse_loops, material
 
@@ -161,32 +163,6 @@ def sample(n_spheres, strain0):
     return dict(axial=e[2], volumetric=e[0] + e[1] + e[2], sigma1=s1, sigma3=s3,
                 sin_phi=(s1 - s3) / (s1 + s3) if s1 + s3 > 0 else None,
                 coordination=2.0 * contacts / n_spheres, mobilised=_rolling_mobilised(), time=O.time)
-
-
-def summary(rows):
-    """Peak and critical-state friction angles [deg] (critical: the mean over the last fifth of the
-    axial strain), the largest dilatancy angle [deg] (sin psi = -de_v / (2 de_1 - de_v), compression
-    positive, over steps of at least 1 % axial strain), the final coordination number."""
-    good = [r for r in rows if r['sin_phi'] is not None]
-    if len(good) < 5:
-        return {}
-    end = good[-1]['axial']
-    last = [r['sin_phi'] for r in good if r['axial'] >= 0.8 * end]
-    peak = max(r['sin_phi'] for r in good)
-    psi = None
-    j = 0
-    for i in range(len(good)):
-        while j < i and good[i]['axial'] - good[j + 1]['axial'] >= 0.01:
-            j += 1
-        d1, dv = good[i]['axial'] - good[j]['axial'], good[i]['volumetric'] - good[j]['volumetric']
-        if d1 >= 0.01:
-            s = -dv / (2 * d1 - dv)
-            psi = s if psi is None else max(psi, s)
-    deg = lambda s: math.degrees(math.asin(max(-1.0, min(1.0, s))))   # noqa: E731
-    mob = [r['mobilised'] for r in good if r['axial'] >= 0.8 * end and r['mobilised'] is not None]
-    return dict(phi_peak_deg=deg(peak), phi_cs_deg=deg(sum(last) / len(last)), psi_max_deg=None if psi is None else deg(psi),
-                coordination_final=good[-1]['coordination'], mobilised_final=(sum(mob) / len(mob)) if mob else None,
-                volumetric_final=good[-1]['volumetric'])
 
 
 def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, provenance=None, progress=True):
