@@ -975,10 +975,6 @@ template <class Sink> struct MindlinFamily {
 			plainHertzMindlin<false>(law.scene, geom, phys, I, b1, b2, c);
 		return true;
 	}
-	// Law2_ScGeom_MindlinPhys_Mindlin::go's arithmetic for an overlapping contact without adhesion,
-	// energy or moment, in its order; Damped: its viscous damping (betan/betas or beta) on. c.force
-	// is the force on particle 1, c.fn the magnitude of the normal force (with its viscous part, as
-	// Mindlin leaves normalForce)
 	// the damped case out of line: inlined beside the undamped one, it cost the undamped contact 85
 	// instructions (callgrind, 1000 spheres, type A: register pressure in the one pass); the call costs
 	// the damped one a few
@@ -986,6 +982,10 @@ template <class Sink> struct MindlinFamily {
 	{
 		plainHertzMindlin<true>(scene, geom, phys, I, b1, b2, c);
 	}
+	// Law2_ScGeom_MindlinPhys_Mindlin::go's arithmetic for an overlapping contact without adhesion,
+	// energy or moment, in its order; Damped: its viscous damping (betan/betas or beta) on. c.force
+	// is the force on particle 1, c.fn the magnitude of the normal force (with its viscous part, as
+	// Mindlin leaves normalForce)
 	template <bool Damped>
 	static ROLLING_ALWAYS_INLINE void plainHertzMindlin(const Scene* scene, ScGeom& geom, MindlinPhys& phys, const Interaction* I, const Body& b1, const Body& b2, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
 	{

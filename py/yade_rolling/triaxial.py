@@ -29,10 +29,9 @@ import yade
 import yade.wrapper as W
 from yade import pack, utils
 
-from .strength import summary  # noqa: F401 (part of this module's API)
-
 from . import checkpoint
 from .models import Params, functors, fuse_loops, material
+from .strength import summary
 
 O = yade.Omega()
 MODELS = ('A', 'B', 'C', 'D', 'cohfrict', 'none')   # none: YADE's linear law alone, the no-rolling baseline

@@ -17,7 +17,7 @@ run straight
 ( YADE_ROLLING_RUNS="$work/killed" "$yade" -n -x "$here/scripts/sandpile_full.py" "${args[@]}" >"$work/killed1.log" 2>&1 ) &
 pid=$!
 # a failing check below must not leave the job running
-trap 'pkill -9 -P $pid 2>/dev/null; kill -9 $pid 2>/dev/null; rm -rf "$work"' EXIT
+trap 'pkill -9 -P $pid 2>/dev/null || true; kill -9 $pid 2>/dev/null || true; rm -rf "$work"' EXIT
 for _ in $(seq 600); do
   [ "$(ls "$work/killed/$job"/ckpt-*.json 2>/dev/null | wc -l)" -ge 2 ] && break
   sleep 0.1
