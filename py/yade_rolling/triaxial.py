@@ -228,3 +228,46 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
         checkpoint.write_record(workdir, record)
     log('finished: phi_peak %.2f deg, phi_cs %.2f deg, wall %.0f s' % (record.get('phi_peak_deg', float('nan')), record.get('phi_cs_deg', float('nan')), record['wall_time']))
     return record
+
+
+def fluctuations(steps=3000, extra_strain=0.0, spin_every=10, window=51):
+    """Step-scale fluctuations from the current (sheared) state, the signature of at-rest chatter:
+    runs `steps` steps, the axial strain advanced by `extra_strain` over them (0: held where the
+    controller's goal left it, i.e. at a vanishing strain rate), sampling the stress every step and the
+    spins every `spin_every` steps. Returns the rms of sin(phi) about its moving mean over `window`
+    steps (stress noise [-]), the mean step-to-step change of the spheres' angular velocities relative
+    to their mean magnitude (spin jitter [-]: of order 1 when spins flip at every step, as type A's
+    torque makes a resting contact do, small when they evolve smoothly), and the wall time [s]."""
+    import numpy as np
+    if not (isinstance(steps, int) and steps >= 10):
+        raise ValueError('steps must be an int >= 10, got %r' % (steps,))
+    if not (isinstance(spin_every, int) and 1 <= spin_every < steps):
+        raise ValueError('spin_every must be an int in [1, steps), got %r' % (spin_every,))
+    if not (isinstance(window, int) and window >= 3 and window % 2 == 1 and window < steps):
+        raise ValueError('window must be an odd int in [3, steps), got %r' % (window,))
+    c = _controller()
+    if c.stressMask != 3:
+        raise ValueError('fluctuations: the scene must be in the shear phase (start_shear), controller stressMask is %d' % c.stressMask)
+    c.goal = (c.goal[0], c.goal[1], c.strain[2] - extra_strain)
+    spheres = [b for b in O.bodies if isinstance(b.shape, W.Sphere)]
+    sin_phi, jitter, spin = [], [], []
+    wall0 = time.time()
+    for i in range(steps):
+        if i % spin_every == 0:
+            prev = np.array([b.state.angVel for b in spheres])
+            O.step()
+            now = np.array([b.state.angVel for b in spheres])
+            mag = np.linalg.norm(now, axis=1).mean()
+            if mag > 0:
+                jitter.append(np.linalg.norm(now - prev, axis=1).mean() / mag)
+            spin.append(mag)
+        else:
+            O.step()
+        s1, s3 = -c.stress[2], -0.5 * (c.stress[0] + c.stress[1])
+        sin_phi.append((s1 - s3) / (s1 + s3))
+    # noise at the step scale: the residual about a centred moving mean over `window` steps, which
+    # follows the slower drift (the relaxation when the strain is held, the shear's trend)
+    y = np.array(sin_phi)
+    residual = y[window // 2:len(y) - window // 2] - np.convolve(y, np.ones(window) / window, mode='valid')
+    return dict(steps=steps, extra_strain=extra_strain, window=window, sin_phi_mean=float(y.mean()), stress_noise=float(np.sqrt((residual ** 2).mean())),
+                spin_jitter=float(np.mean(jitter)) if jitter else None, spin_mean=float(np.mean(spin)), wall_time=time.time() - wall0)

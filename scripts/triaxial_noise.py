@@ -1,0 +1,44 @@
+# At-rest chatter in the triaxial record (issue 18): from the final state of each finished job at one
+# mu_r (30 % strain, critical state), step-scale fluctuations of the stress ratio and of the spins, with
+# the axial strain held (vanishing strain rate) and at the test's strain rate. Reads the jobs'
+# checkpoints (bash scripts/run.sh triaxial), writes nothing into them.
+#   bash scripts/run.sh yade -n -x scripts/triaxial_noise.py [--mu_r=0.1] [--steps=1000] [--out=records/triaxial_noise.json]
+import datetime
+import glob
+import json
+import os
+import subprocess
+import sys
+
+import yade
+from yade_rolling import checkpoint, triaxial
+
+O = yade.Omega()
+opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
+mu_r, steps = float(opt.get('mu_r', 0.1)), int(opt.get('steps', 1000))
+out = opt.get('out', 'records/triaxial_noise.json')
+runs = os.environ.get('YADE_ROLLING_RUNS', '/var/cache/yade-rolling/runs/triaxial')
+here = os.path.dirname(os.path.abspath(__file__))
+commit = subprocess.run(['git', '-C', here, 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
+rows = []
+for model in triaxial.MODELS:
+    mu = 0.0 if model == 'none' else mu_r
+    jobs = sorted(glob.glob(os.path.join(runs, '%s-mu%g-n*-seed1' % (model, mu))))
+    if not jobs or not os.path.exists(os.path.join(jobs[0], 'record.json')):
+        print('[noise] %s at mu_r = %g: no finished job, skipped' % (model, mu), flush=True)
+        continue
+    row = dict(model=model, mu_r=mu, job=os.path.basename(jobs[0]))
+    for phase in ('held', 'sheared'):
+        if checkpoint.resume(jobs[0], lambda m: None) is None:
+            raise RuntimeError('no usable checkpoint in %s' % jobs[0])
+        rate = triaxial.TriaxialSpec(**{k: v for k, v in json.load(open(os.path.join(jobs[0], 'record.json')))['spec'].items()}).strain_rate
+        row[phase] = triaxial.fluctuations(steps=steps, extra_strain=0.0 if phase == 'held' else rate * steps * O.dt)
+    print('[noise] %-8s mu_r = %g: stress noise held %.2e, sheared %.2e; spin jitter held %.3f, sheared %.3f' % (
+        model, mu, row['held']['stress_noise'], row['sheared']['stress_noise'], row['held']['spin_jitter'], row['sheared']['spin_jitter']), flush=True)
+    rows.append(row)
+record = dict(command='bash scripts/run.sh yade -n -x scripts/triaxial_noise.py --mu_r=%g --steps=%d --out=%s' % (mu_r, steps, out),
+              commit=commit, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=rows)
+with open(out, 'w') as f:
+    json.dump(record, f, indent=1)
+print('[noise] %d jobs -> %s' % (len(rows), out))
+os._exit(0)
