@@ -22,8 +22,8 @@ for path in sorted(glob.glob(os.path.join(src, '*', 'record.json'))):
     d['rows'] = rows[::step] + ([rows[-1]] if (len(rows) - 1) % step else [])
     d['job'] = os.path.basename(os.path.dirname(path))
     runs.append(d)
-runs.sort(key=lambda r: (r['model'], r['spec']['mu_r']))
-record = dict(command='bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table scripts/triaxial.py)', commit=commit,
+runs.sort(key=lambda r: (r['model'], r['spec']['mu_r'], r['spec'].get('seed', 1)))
+record = dict(command='bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table, and scripts/triaxial_seeds.table for further seeds, with scripts/triaxial.py)', commit=commit,
               date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs)
 os.makedirs(os.path.dirname(os.path.abspath(dst)), exist_ok=True)
 with open(dst, 'w') as f:

@@ -81,7 +81,9 @@ if os.path.exists(sweep_path):   # written by scripts/run.sh sweep
     extra_figs += sweep_figs
 triaxial_path = os.path.join(args.records, 'triaxial.json')
 if os.path.exists(triaxial_path):   # written by scripts/run.sh triaxial
-    tri_md, tri_figs = report.triaxial_markdown(json.load(open(triaxial_path)), args.out)
+    noise_path = os.path.join(args.records, 'triaxial_noise.json')   # written by scripts/triaxial_noise.py
+    tri_md, tri_figs = report.triaxial_markdown(json.load(open(triaxial_path)), args.out,
+                                                json.load(open(noise_path)) if os.path.exists(noise_path) else None)
     extra_md += tri_md
     extra_figs += tri_figs
 peers_path = os.path.join(args.out, 'peers.json')

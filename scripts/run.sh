@@ -6,7 +6,8 @@
 #   scripts/run.sh sandpile-full   set up, then the full-size sandpile jobs (yade-batch, checkpointed, hours; resumable)
 #   scripts/run.sh sweep           set up, then the reduced sandpile over mu_r for C and A (yade-batch) -> records/sandpile_mu_r.json
 #   scripts/run.sh triaxial        set up, then the periodic triaxial tests over classes and mu_r (yade-batch, checkpointed, hours;
-#                                  resumable) -> records/triaxial.json (the finished jobs so far)
+#                                  resumable) -> records/triaxial.json (the finished jobs so far); --table=scripts/triaxial_seeds.table
+#                                  (first argument) runs further seeds into the same record
 #   scripts/run.sh peers           set up, install Debian's liggghts and lammps, then Cases 1, 2 and the hold in both beside ours -> results/peers.json
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
@@ -77,13 +78,16 @@ case "$cmd" in
     /usr/bin/python3 "$here/scripts/gather_sweep.py" "$work/results/sandpile" "$here/records/sandpile_mu_r.json" \
         "$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)" ;;
   triaxial)
+    # --table=FILE (first argument): another table of jobs into the same record, e.g. scripts/triaxial_seeds.table
+    table=scripts/triaxial.table
+    if [[ ${1:-} == --table=* ]]; then table=${1#--table=}; shift; fi
     runs=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs/triaxial}
     mkdir -p "$runs"
     export YADE_ROLLING_RUNS=$runs
     YADE_ROLLING_COMMIT=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown); export YADE_ROLLING_COMMIT
-    echo "[triaxial] jobs of scripts/triaxial.table; checkpoints and logs in $runs" >&2
+    echo "[triaxial] jobs of $table; checkpoints and logs in $runs" >&2
     cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/triaxial.@.log" "$@" \
-        scripts/triaxial.table scripts/triaxial.py || echo "[triaxial] some jobs did not finish (see the logs); run again to resume" >&2
+        "$table" scripts/triaxial.py || echo "[triaxial] some jobs did not finish (see the logs); run again to resume" >&2
     /usr/bin/python3 "$here/scripts/gather_triaxial.py" "$runs" "$here/records/triaxial.json" "$YADE_ROLLING_COMMIT" ;;
   peers)
     # optional (about 240 MB of Debian packages): the other codes, then the cross-code cases

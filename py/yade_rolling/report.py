@@ -875,15 +875,26 @@ def browser_check(html_path, browser='chromium', timeout=120):
 TRIAXIAL_NAMES = {'cohfrict': "YADE CohesionMoment (anchor)", 'none': 'no rolling resistance (CundallStrack)'}
 
 
+TRIAXIAL_GRID_MODELS = ('A', 'B', 'C', 'D', 'cohfrict')      # scripts/triaxial.table, with the no-rolling law at 0
+TRIAXIAL_GRID_MU_R = (0, 0.02, 0.05, 0.1, 0.2, 0.5)
+
+
 def triaxial_facts(record):
-    """Per class: friction angles against mu_r, the trend checks the literature suggests, C against
+    """Per class (seed 1): friction angles against mu_r, the trend checks the literature suggests, C against
     YADE's moment law, and the whole-run wall time against the no-rolling law."""
-    by = {}
+    by, seeds = {}, {}
     for r in record.get('runs', []):
-        by.setdefault(r['model'], []).append(r)
+        if r['spec'].get('seed', 1) == 1:
+            by.setdefault(r['model'], []).append(r)
+        else:   # further seeds of a job: its seed scatter, kept out of the curves
+            seeds.setdefault((r['model'], r['spec']['mu_r']), []).append(r)
     for runs in by.values():
         runs.sort(key=lambda r: r['spec']['mu_r'])
-    facts = dict(models={}, checks=[])
+    facts = dict(models={}, checks=[], scatter=[],
+                 missing=['%s %g' % (m, mu) for m in TRIAXIAL_GRID_MODELS for mu in TRIAXIAL_GRID_MU_R
+                          if not any(abs(r['spec']['mu_r'] - mu) < 1e-12 for r in by.get(m, []))])
+    if not by.get('none'):
+        facts['missing'].append('none 0')
     base = by.get('none', [None])[0]
     for m, runs in sorted(by.items()):
         mus = [r['spec']['mu_r'] for r in runs]
@@ -899,9 +910,18 @@ def triaxial_facts(record):
             d['cpu_ratio'] = [None if c is None else c / base['cpu_time'] for c in d['cpu']]
         if len(runs) >= 3 and all(c is not None for c in cs):
             d['rises'] = cs[-1] > cs[0]
+            d['peak_rises'] = d['phi_peak'][-1] > d['phi_peak'][0]
             steps = [b - a for a, b in zip(cs, cs[1:])]
             d['levels_off'] = len(steps) >= 2 and steps[-1] < max(steps)   # the last increase is not the largest
         facts['models'][m] = d
+    for (m, mu), others in sorted(seeds.items()):
+        first = [r for r in by.get(m, []) if abs(r['spec']['mu_r'] - mu) < 1e-12]
+        if first:
+            for key in ('phi_peak_deg', 'phi_cs_deg'):
+                v = [first[0].get(key)] + [r.get(key) for r in others]
+                if None not in v:
+                    facts['scatter'].append(dict(model=m, mu_r=mu, angle=key, seeds=[1] + [r['spec']['seed'] for r in others],
+                                                 values=v, spread=max(v) - min(v)))
     if 'C' in facts['models'] and 'cohfrict' in facts['models']:
         c, y = facts['models']['C'], facts['models']['cohfrict']
         common = [mu for mu in c['mu_r'] if mu in y['mu_r']]
@@ -909,8 +929,9 @@ def triaxial_facts(record):
     return facts
 
 
-def triaxial_markdown(record, out):
-    """Section on the triaxial record, its table and its two figures."""
+def triaxial_markdown(record, out, noise=None):
+    """Section on the triaxial record, its table and its two figures; with `noise` (the record of
+    scripts/triaxial_noise.py), the step-scale fluctuations of each class."""
     if not record or not record.get('runs'):
         return ('\n## Periodic triaxial tests\n\nNo finished job in `records/triaxial.json` yet: `bash scripts/run.sh triaxial` runs '
                 '(and resumes) them.\n'), []
@@ -937,17 +958,25 @@ def triaxial_markdown(record, out):
                 _fmt(d['coordination'][i], 3), _fmt(d['mobilised'][i], 2), d['wall'][i],
                 '%.2f' % d['wall_ratio'][i] if 'wall_ratio' in d else '—', '—' if d['cpu'][i] is None else '%.0f' % d['cpu'][i], '—' if cpu_ratio is None else '%.2f' % cpu_ratio))
     md.append('')
+    md.append('- Matrix: %d of the %d jobs of `scripts/triaxial.table` are in the record%s.' % (
+        sum(len(d['mu_r']) for d in f['models'].values()), len(TRIAXIAL_GRID_MODELS) * len(TRIAXIAL_GRID_MU_R) + 1,
+        '; still to run: ' + ', '.join(f['missing']) if f['missing'] else ''))
     for m, d in f['models'].items():
         if 'rises' in d:
-            md.append('- %s: φ_cs %s from μ_r = %g to %g (%.1f → %.1f deg)%s.' % (
+            md.append('- %s: φ_cs %s from μ_r = %g to %g (%.1f → %.1f deg)%s; φ_peak %s (%.1f → %.1f deg).' % (
                 TRIAXIAL_NAMES.get(m, m), 'rises' if d['rises'] else 'does not rise', d['mu_r'][0], d['mu_r'][-1], d['phi_cs'][0], d['phi_cs'][-1],
-                ', levelling off' if d.get('levels_off') else ''))
+                ', levelling off' if d.get('levels_off') else ', not levelling off', 'rises' if d['peak_rises'] else 'does not rise',
+                d['phi_peak'][0], d['phi_peak'][-1]))
+    for sc in f['scatter']:
+        md.append('- Seed scatter, %s at μ_r = %g, %s: %s deg over seeds %s, spread %.2f deg.' % (
+            TRIAXIAL_NAMES.get(sc['model'], sc['model']), sc['mu_r'], 'φ_peak' if sc['angle'] == 'phi_peak_deg' else 'φ_cs',
+            ' / '.join('%.2f' % v for v in sc['values']), ', '.join(str(x) for x in sc['seeds']), sc['spread']))
     if f.get('C_vs_anchor'):
         md.append('- C against YADE\'s moment law, φ_cs: ' + '; '.join('μ_r = %g: %.1f vs %.1f deg' % t for t in f['C_vs_anchor'] if None not in t) + '.')
     figs = []
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     target = 0.1
-    for m, runs in sorted((m, [r for r in record['runs'] if r['model'] == m]) for m in f['models']):
+    for m, runs in sorted((m, [r for r in record['runs'] if r['model'] == m and r['spec'].get('seed', 1) == 1]) for m in f['models']):
         sel = [r for r in runs if abs(r['spec']['mu_r'] - target) < 1e-12] or ([r for r in runs] if m == 'none' else [])
         for r in sel[:1]:
             rows = [x for x in r['rows'] if x['sin_phi'] is not None]
@@ -976,7 +1005,45 @@ def triaxial_markdown(record, out):
                              'off; C beside YADE\'s moment law.')
     figs.append(name)
     md[2:2] = [figure_md(n) for n in figs]   # under the heading and the source paragraph, before the table
+    if noise and noise.get('runs'):
+        md += noise_markdown(noise)
     return '\n'.join(md) + '\n', figs
+
+
+def noise_facts(noise):
+    """Per class: spin jitter and stress noise, held and sheared, and their ratios to type C's."""
+    by = {r['model']: r for r in noise['runs']}
+    facts = {}
+    for m, r in by.items():
+        d = {'%s_%s' % (k, ph): r[ph][k] for ph in ('held', 'sheared') for k in ('spin_jitter', 'stress_noise')}
+        if 'C' in by:
+            for ph in ('held', 'sheared'):
+                d['noise_vs_C_%s' % ph] = r[ph]['stress_noise'] / by['C'][ph]['stress_noise']
+        facts[m] = d
+    return facts
+
+
+def noise_markdown(noise):
+    """Table and finding of scripts/triaxial_noise.py's record: at-rest chatter in spins and stress."""
+    f = noise_facts(noise)
+    r0 = noise['runs'][0]
+    md = ['', '**At-rest chatter** (`%s`, commit %s, %s): from each job\'s final state (30 %% strain), %d steps with the axial strain '
+          'held (a vanishing strain rate) and %d at the test\'s rate. Spin jitter: the mean step-to-step change of the spheres\' angular '
+          'velocities over their mean magnitude (about 2 when spins flip sign at every step). Stress noise: the rms of sin φ about its moving '
+          'mean over %d steps.' % (noise['command'], noise['commit'], noise['date'], r0['held']['steps'], r0['sheared']['steps'], r0['held']['window']), '',
+          '| class | μ_r | spin jitter, held | spin jitter, sheared | stress noise, held | stress noise, sheared | noise / C\'s, held | noise / C\'s, sheared |',
+          '|---|---|---|---|---|---|---|---|']
+    for r in noise['runs']:
+        d = f[r['model']]
+        md.append('| %s | %g | %.3f | %.3f | %.2e | %.2e | %s | %s |' % (
+            TRIAXIAL_NAMES.get(r['model'], r['model']), r['mu_r'], d['spin_jitter_held'], d['spin_jitter_sheared'], d['stress_noise_held'],
+            d['stress_noise_sheared'], *('—' if d.get(k) is None else '%.2f' % d[k] for k in ('noise_vs_C_held', 'noise_vs_C_sheared'))))
+    if 'C' in f:
+        chatter = [m for m in ('A', 'D') if m in f]
+        md += ['', '- Chatter, as measured: %s; C %.3f. Stress noise against C\'s with the strain held: %s.' % (
+            '; '.join('%s\'s spins flip at every step (jitter %.2f held)' % (m, f[m]['spin_jitter_held']) for m in chatter) or 'A and D not measured',
+            f['C']['spin_jitter_held'], ', '.join('%s %.1f ×' % (m, f[m]['noise_vs_C_held']) for m in f if m != 'C'))]
+    return md
 
 
 # ---------------------------------------------------------------------------------------------

@@ -116,17 +116,29 @@ class Report(unittest.TestCase):
             spec = dict(radius=1e-3, fuzz=0.3, confining=1e5, strain_rate=1.0, axial_strain=0.3, mu_s=0.5, damping=0.2, mu_r=mu)
             return dict(model=model, spec=spec, n=2000, inertial_number=3.3e-4, wall_time=wall, cpu_time=cpu, rows=rows, phi_peak_deg=phi_cs + 1,
                         phi_cs_deg=phi_cs, psi_max_deg=-2.0, coordination_final=4.0, mobilised_final=None)
+        seed2 = run('C', 0.1, 19.6, 640, 450)
+        seed2['spec']['seed'] = 2
         record = dict(command='bash scripts/run.sh triaxial', commit='abc1234', date='2026-12-16',
-                      runs=[run('C', 0, 16.0, 600), run('C', 0.1, 19.0, 650, 440), run('C', 0.5, 20.0, 660), run('none', 0, 15.9, 500, 400),
+                      runs=[run('C', 0, 16.0, 600), run('C', 0.1, 19.0, 650, 440), seed2, run('C', 0.5, 20.0, 660), run('none', 0, 15.9, 500, 400),
                             run('cohfrict', 0.1, 18.5, 700)])
-        md, figs = report.triaxial_markdown(record, tempfile.mkdtemp())
+        shake = lambda jitter, noise: dict(steps=1000, window=51, spin_jitter=jitter, stress_noise=noise)   # noqa: E731
+        noise = dict(command='scripts/triaxial_noise.py', commit='abc1234', date='2026-12-16',
+                     runs=[dict(model='A', mu_r=0.1, held=shake(1.7, 3e-5), sheared=shake(1.6, 1e-5)),
+                           dict(model='C', mu_r=0.1, held=shake(0.02, 1e-5), sheared=shake(0.02, 1e-5))])
+        md, figs = report.triaxial_markdown(record, tempfile.mkdtemp(), noise)
         rows = table_rows(md)
-        c = [r for r in rows['C'] if r[1] == '0.1'][0]
+        c = [r for r in rows['C'] if r[1] == '0.1' and len(r) == 11][0]
         self.assertEqual(numbers(c)[:4], [0.1, 20.0, 19.0, -2.0])   # mu_r, phi_peak, phi_cs, psi_max
         self.assertEqual(c[-3:], ['1.30', '440', '1.10'])            # wall 650 s against 500 s; CPU 440 s against 400 s
-        c0 = [r for r in rows['C'] if r[1] == '0'][0]
+        c0 = [r for r in rows['C'] if r[1] == '0' and len(r) == 11][0]
         self.assertEqual(c0[-2:], ['—', '—'])                        # no CPU time recorded: no CPU ratio
-        self.assertIn('C: φ_cs rises from μ_r = 0 to 0.5 (16.0 → 20.0 deg), levelling off.', md)
+        self.assertIn('C: φ_cs rises from μ_r = 0 to 0.5 (16.0 → 20.0 deg), levelling off; φ_peak rises (17.0 → 21.0 deg).', md)
+        self.assertEqual(len([r for r in rows['C'] if len(r) == 11]), 3)   # seed 2 is not a row of the table ...
+        self.assertIn('Seed scatter, C at μ_r = 0.1, φ_cs: 19.00 / 19.60 deg over seeds 1, 2, spread 0.60 deg.', md)   # ... but its scatter
+        self.assertIn('Matrix: 5 of the 31 jobs', md)
+        self.assertIn('still to run: A 0, A 0.02,', md)
+        self.assertEqual([r[-2:] for r in rows['A']], [['3.00', '1.00']])   # stress noise against C's, held and sheared
+        self.assertIn("A's spins flip at every step (jitter 1.70 held); C 0.020. Stress noise against C's with the strain held: A 3.0 ×.", md)
         self.assertIn('μ_r = 0.1: 19.0 vs 18.5 deg', md)
         self.assertEqual(figs, ['triaxial_curves.png', 'triaxial_phi.png'])
         self.assertIn('![triaxial_phi.png](triaxial_phi.png)', md)

@@ -30,6 +30,25 @@ class ReducedTriaxial(unittest.TestCase):
         self.assertIsNone(rec[0.0]['mobilised_final'])             # no cap at mu_r = 0
         self.assertGreater(rec[0.2]['mobilised_final'], 0.05)     # some contacts roll at the cap
 
+    def test_chatter_of_A_in_spins_not_of_C(self):
+        # the reduced version of records/triaxial_noise.json: a 300-sphere cell sheared to 3 %, then the
+        # strain held. Spins that flip sign at every step give a jitter of 2 (A measured 1.70 here, 1.70
+        # at full size); smoothly evolving spins give dt (d omega/dt)/omega << 1 (C measured 0.001, 0.016
+        # at full size). The bounds sit far from both and from each other.
+        jitter = {}
+        for m in ('A', 'C'):
+            triaxial.run(m, triaxial.TriaxialSpec(n_spheres=300, mu_r=0.2, axial_strain=0.03), progress=False)
+            f = triaxial.fluctuations(steps=300, spin_every=5)
+            print('triaxial %s mu_r=0.2 held: spin jitter %.4f, stress noise %.2e' % (m, f['spin_jitter'], f['stress_noise']))
+            self.assertTrue(math.isfinite(f['stress_noise']) and f['stress_noise'] > 0)
+            jitter[m] = f['spin_jitter']
+        self.assertGreater(jitter['A'], 1.0)
+        self.assertLess(jitter['C'], 0.1)
+        with self.assertRaisesRegex(ValueError, 'window'):
+            triaxial.fluctuations(steps=300, window=50)
+        with self.assertRaisesRegex(ValueError, 'steps'):
+            triaxial.fluctuations(steps=5)
+
     def test_bad_input(self):
         with self.assertRaisesRegex(ValueError, 'mu_r'):
             triaxial.build('C', triaxial.TriaxialSpec(mu_r=-1))
