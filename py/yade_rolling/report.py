@@ -914,6 +914,9 @@ def triaxial_facts(record):
             steps = [b - a for a, b in zip(cs, cs[1:])]
             d['levels_off'] = len(steps) >= 2 and steps[-1] < max(steps)   # the last increase is not the largest
         facts['models'][m] = d
+    facts['seed_costs'] = [dict(model=m, mu_r=mu, seed=r['spec']['seed'], cpu=r['cpu_time'], cpu_ratio=r['cpu_time'] / base['cpu_time'])
+                           for (m, mu), others in sorted(seeds.items()) for r in others
+                           if r.get('cpu_time') and base and base.get('cpu_time')]
     for (m, mu), others in sorted(seeds.items()):
         first = [r for r in by.get(m, []) if abs(r['spec']['mu_r'] - mu) < 1e-12]
         if first:
@@ -971,6 +974,9 @@ def triaxial_markdown(record, out, noise=None):
         md.append('- Seed scatter, %s at μ_r = %g, %s: %s deg over seeds %s, spread %.2f deg.' % (
             TRIAXIAL_NAMES.get(sc['model'], sc['model']), sc['mu_r'], 'φ_peak' if sc['angle'] == 'phi_peak_deg' else 'φ_cs',
             ' / '.join('%.2f' % v for v in sc['values']), ', '.join(str(x) for x in sc['seeds']), sc['spread']))
+    for sc in f['seed_costs']:
+        md.append('- Cost, %s at μ_r = %g, seed %d: CPU time %.0f s, %.2f × the no-rolling law\'s.' % (
+            TRIAXIAL_NAMES.get(sc['model'], sc['model']), sc['mu_r'], sc['seed'], sc['cpu'], sc['cpu_ratio']))
     if f.get('C_vs_anchor'):
         md.append('- C against YADE\'s moment law, φ_cs: ' + '; '.join('μ_r = %g: %.1f vs %.1f deg' % t for t in f['C_vs_anchor'] if None not in t) + '.')
     figs = []

@@ -135,6 +135,7 @@ class Report(unittest.TestCase):
         self.assertIn('C: φ_cs rises from μ_r = 0 to 0.5 (16.0 → 20.0 deg), levelling off; φ_peak rises (17.0 → 21.0 deg).', md)
         self.assertEqual(len([r for r in rows['C'] if len(r) == 11]), 3)   # seed 2 is not a row of the table ...
         self.assertIn('Seed scatter, C at μ_r = 0.1, φ_cs: 19.00 / 19.60 deg over seeds 1, 2, spread 0.60 deg.', md)   # ... but its scatter
+        self.assertIn('Cost, C at μ_r = 0.1, seed 2: CPU time 450 s, 1.12 × the no-rolling law\'s.', md)
         self.assertIn('Matrix: 5 of the 31 jobs', md)
         self.assertIn('still to run: A 0, A 0.02,', md)
         self.assertEqual([r[-2:] for r in rows['A']], [['3.00', '1.00']])   # stress noise against C's, held and sheared
