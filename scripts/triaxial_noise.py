@@ -18,8 +18,8 @@ opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '
 mu_r, steps = float(opt.get('mu_r', 0.1)), int(opt.get('steps', 1000))
 out = opt.get('out', 'records/triaxial_noise.json')
 runs = os.environ.get('YADE_ROLLING_RUNS', '/var/cache/yade-rolling/runs/triaxial')
-here = os.path.dirname(os.path.abspath(__file__))
-commit = subprocess.run(['git', '-C', here, 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
+# yade -x gives no usable __file__: the checkout is the working directory (scripts/run.sh yade runs there)
+commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
 rows = []
 for model in triaxial.MODELS:
     mu = 0.0 if model == 'none' else mu_r

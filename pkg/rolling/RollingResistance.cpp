@@ -1054,33 +1054,29 @@ template <class Sink> struct MindlinFamily {
 	template <bool Options, bool Pair, class Law, class PhysT>
 	ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
+		Vector3r torque1 = c.moment1;
+		Vector3r torque2 = Pair ? Vector3r(-c.moment1) : c.moment2;
+		if (!c.forceApplied) {
+			// the moments of the contact force as Mindlin takes them: about the centres from the contact
+			// point, or in a periodic cell (positions not wrapped) from the radii
+			if (!law.scene->isPeriodic) {
+				torque1 += (geom.contactPoint - c.s1->se3.position).cross(c.force);
+				torque2 -= (geom.contactPoint - c.s2->se3.position).cross(c.force);
+			} else {
+				torque1 += (geom.radius1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
+				torque2 += (geom.radius2 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
+			}
+		}
 		// the same one test per contact as the linear family's: a non-finite force or rolling torque
 		// leaves the sum non-finite
-		const Vector3r torque2Rolling = Pair ? Vector3r(-c.moment1) : c.moment2;
-		if (c.forceApplied) {
-			Real sum = c.moment1[0] + c.moment1[1] + c.moment1[2];
-			if (!Pair) sum += c.moment2[0] + c.moment2[1] + c.moment2[2];
-			if (nonFiniteSum(sum)) return law.nonFinite(I, phys, geom, c.fn);
-			law.scene->forces.addTorque(I->getId1(), c.moment1);
-			law.scene->forces.addTorque(I->getId2(), torque2Rolling);
-			return true;
-		}
-		// the moments of the contact force as Mindlin takes them: about the centres from the contact
-		// point, or in a periodic cell (positions not wrapped) from the radii
-		Vector3r torque1, torque2;
-		if (!law.scene->isPeriodic) {
-			torque1 = (geom.contactPoint - c.s1->se3.position).cross(c.force);
-			torque2 = -(geom.contactPoint - c.s2->se3.position).cross(c.force);
-		} else {
-			torque1 = (geom.radius1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
-			torque2 = (geom.radius2 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
-		}
-		torque1 += c.moment1;
-		torque2 += torque2Rolling;
 		Real sum = torque1[0] + torque1[1] + torque1[2];
 		if (!Pair) sum += c.moment2[0] + c.moment2[1] + c.moment2[2];
 		if (nonFiniteSum(sum)) return law.nonFinite(I, phys, geom, c.fn);
-		sink.apply(I->getId1(), I->getId2(), c.force, Vector3r(-c.force), torque1, torque2);
+		if (c.forceApplied) { // Mindlin's go() has applied the force and its moments: only the rolling torques
+			law.scene->forces.addTorque(I->getId1(), torque1);
+			law.scene->forces.addTorque(I->getId2(), torque2);
+		} else
+			sink.apply(I->getId1(), I->getId2(), c.force, Vector3r(-c.force), torque1, torque2);
 		return true;
 	}
 	static ROLLING_ALWAYS_INLINE Vector3r& rotate(const ScGeom& geom, Vector3r& v) { return geom.rotate(v); }

@@ -932,6 +932,16 @@ def triaxial_facts(record):
     return facts
 
 
+def _cpu_scatter(facts):
+    """The spread of CPU-time ratios within each class over its mu_r (the same work per step, give or
+    take the contacts), as a sentence."""
+    spreads = [(m, min(r), max(r)) for m, d in facts['models'].items() for r in [[x for x in d.get('cpu_ratio', []) if x is not None]] if len(r) >= 2]
+    if not spreads:
+        return 'not yet measured (fewer than two runs of a class with CPU time)'
+    return 'within a class, over μ_r, the ratio ranges over ' + ', '.join('%s %.2f–%.2f' % (TRIAXIAL_NAMES.get(m, m), lo, hi) for m, lo, hi in spreads) + \
+        ' (the other job beside each run shares the memory bus and caches)'
+
+
 def triaxial_markdown(record, out, noise=None):
     """Section on the triaxial record, its table and its two figures; with `noise` (the record of
     scripts/triaxial_noise.py), the step-scale fluctuations of each class."""
@@ -950,7 +960,8 @@ def triaxial_markdown(record, out, noise=None):
              spec['mu_s'], spec['damping']),
           'Cost: the whole run\'s wall time, and its CPU time where recorded (jobs started from commit df3ec5a on), each against '
           'the no-rolling law\'s run. The jobs ran beside other long jobs at varying load, so the wall-time ratio is not a cost '
-          'ratio; the CPU time is the one to compare (shared caches still move it by a few per cent).\n',
+          'ratio; the CPU time is the one to compare, within its own scatter: %s. The per-step cost measured without that '
+          'scatter is the instruction count (Performance).\n' % _cpu_scatter(f),
           '| class | μ_r | φ_peak [deg] | φ_cs [deg] | ψ_max [deg] | coordination | at full rolling mobilisation | wall time [s] | wall / no rolling | CPU time [s] | CPU / no rolling |',
           '|---|---|---|---|---|---|---|---|---|---|---|']
     for m, d in f['models'].items():
@@ -997,7 +1008,8 @@ def triaxial_markdown(record, out, noise=None):
     axes[0].set_title('μ_r = %g' % target)
     name = _save(fig, out, 'triaxial_curves.png')
     FIGURE_CAPTIONS[name] = ('Triaxial tests at μ_r = %g: stress ratio and volumetric strain against axial strain, one line per class '
-                             '(and the no-rolling law). What to see: how much strength rolling resistance adds, and A\'s and D\'s noise.' % target)
+                             '(and the no-rolling law), sampled every 0.2 %% of strain. What to see: how much strength rolling resistance adds. A\'s and '
+                             'D\'s chatter is a step-scale effect: the chatter table measures it.' % target)
     figs.append(name)
     fig, ax = plt.subplots(figsize=(6, 4))
     for m, d in f['models'].items():
@@ -1048,7 +1060,7 @@ def noise_markdown(noise):
         chatter = [m for m in ('A', 'D') if m in f]
         md += ['', '- Chatter, as measured: %s; C %.3f. Stress noise against C\'s with the strain held: %s.' % (
             '; '.join('%s\'s spins flip at every step (jitter %.2f held)' % (m, f[m]['spin_jitter_held']) for m in chatter) or 'A and D not measured',
-            f['C']['spin_jitter_held'], ', '.join('%s %.1f ×' % (m, f[m]['noise_vs_C_held']) for m in f if m != 'C'))]
+            f['C']['spin_jitter_held'], ', '.join('%s %.1f ×' % (TRIAXIAL_NAMES.get(m, m), f[m]['noise_vs_C_held']) for m in f if m != 'C'))]
     return md
 
 
