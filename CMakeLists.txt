@@ -91,6 +91,10 @@ if(benchmark_FOUND)
   add_executable(kernel_bench bench/kernel_bench.cpp)
   target_link_libraries(kernel_bench PRIVATE rolling_kernels benchmark::benchmark)
   target_compile_options(kernel_bench PRIVATE ${ROLLING_MODULE_OPTIONS})
+  # the contact state's layout: YADE's heap objects against arrays of their own (issue 17)
+  add_executable(contact_layout_bench bench/contact_layout_bench.cpp)
+  target_link_libraries(contact_layout_bench PRIVATE rolling_kernels benchmark::benchmark)
+  target_compile_options(contact_layout_bench PRIVATE ${ROLLING_MODULE_OPTIONS})
 endif()
 
 # ---- YADE module --------------------------------------------------------------------------------

@@ -49,6 +49,8 @@ case "$cmd" in
     cd "$here" && mkdir -p results
     echo "[bench] kernels" >&2
     "$build/kernel_bench" --benchmark_min_time=0.3 --benchmark_out=results/kernel_bench.json --benchmark_out_format=json
+    echo "[bench] the contact state's layout: YADE-shaped heap objects against arrays (issue 17)" >&2
+    "$build/contact_layout_bench" --benchmark_min_time=1 --benchmark_out=results/contact_layout_bench.json --benchmark_out_format=json
     echo "[bench] whole steps, 1 thread, 2 threads, growth with size" >&2
     OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x scripts/bench_step.py --n=10000 --out=results/bench_step.json
     "$YADE_EXE" -n -j2 -x scripts/bench_step.py --n=10000 --out=results/bench_step_2threads.json
