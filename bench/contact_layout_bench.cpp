@@ -112,8 +112,10 @@ struct PaddedState : State {
 
 // scattered: allocated in a shuffled order and visited in another (a long run's state); fresh: allocated
 // and visited in body order (a packing just made, the best case of this layout); sorted: allocated
-// scattered, visited in body order (what a loop could do by sorting its visit, without reallocating)
-enum class Heap { fresh, scattered, sorted };
+// scattered, visited in body order (what a loop could do by sorting its visit, without reallocating);
+// compacted: bodies in body order, contacts in the container's (shuffled) order, allocated in the order
+// they are visited (what reallocating them in the loop's order, or O.save then O.load, leaves)
+enum class Heap { fresh, scattered, sorted, compacted };
 void HeapObjects(benchmark::State& st, Heap heap)
 {
 	const bool scattered = heap != Heap::fresh;
@@ -123,7 +125,7 @@ void HeapObjects(benchmark::State& st, Heap heap)
 	std::vector<std::unique_ptr<PaddedState>> owner(p.pos.size());
 	for (size_t i = 0; i < order.size(); ++i)
 		order[i] = i;
-	if (scattered) std::shuffle(order.begin(), order.end(), rng);
+	if (scattered && heap != Heap::compacted) std::shuffle(order.begin(), order.end(), rng);
 	for (size_t i : order) { // bodies allocated out of order when scattered
 		owner[i] = std::make_unique<PaddedState>();
 		p.init(*owner[i], i);
@@ -141,8 +143,14 @@ void HeapObjects(benchmark::State& st, Heap heap)
 		I->phys = std::shared_ptr<char[]>(new char[physBytes]());
 		interactions[i] = I;
 	}
-	// the container's order: the collider's, not the bodies'
-	if (scattered) std::shuffle(interactions.begin(), interactions.end(), rng);
+	// the container's order: the collider's, not the bodies' (compacted: the order of allocation)
+	if (heap == Heap::compacted) {
+		std::vector<std::shared_ptr<HeapInteraction>> inAllocationOrder;
+		for (size_t i : corder)
+			inAllocationOrder.push_back(interactions[i]);
+		interactions.swap(inAllocationOrder);
+	} else if (scattered)
+		std::shuffle(interactions.begin(), interactions.end(), rng);
 	if (heap == Heap::sorted)
 		std::sort(interactions.begin(), interactions.end(), [](const auto& a, const auto& b) { return a->id1 < b->id1 || (a->id1 == b->id1 && a->id2 < b->id2); });
 	size_t real = 0;
@@ -189,5 +197,6 @@ void OwnArrays(benchmark::State& st)
 BENCHMARK_CAPTURE(HeapObjects, fresh, Heap::fresh)->Arg(10)->Arg(22)->Arg(32);
 BENCHMARK_CAPTURE(HeapObjects, scattered, Heap::scattered)->Arg(10)->Arg(22)->Arg(32);
 BENCHMARK_CAPTURE(HeapObjects, sorted, Heap::sorted)->Arg(10)->Arg(22)->Arg(32);
+BENCHMARK_CAPTURE(HeapObjects, compacted, Heap::compacted)->Arg(10)->Arg(22)->Arg(32);
 BENCHMARK(OwnArrays)->Arg(10)->Arg(22)->Arg(32);
 BENCHMARK_MAIN();

@@ -9,7 +9,9 @@
 #     hertz-none hertz-A hertz-B hertz-C hertz-D hertz-moment: the Hertz-Mindlin family and YADE's includeMoment;
 #     hertz-* + '-viscous', e.g. hertz-C-viscous: with Mindlin's viscous damping on (betan = betas = 0.3);
 #     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off;
-#     any variant + '-fused', e.g. C-fused, none-fused: the same functors in FusedInteractionLoop)
+#     any variant + '-fused', e.g. C-fused, none-fused: the same functors in FusedInteractionLoop;
+#     then + '-scattered' or '-compacted': the contacts' objects reallocated in a shuffled order (a long
+#     run's heap), or shuffled then compacted again (yade_rolling.models.compact_contacts))
 #   --scaling --variants=none,C,C-fused  the sizes with these variants
 #   --instructions: count instructions per step instead of timing (repeatable on a noisy machine); run
 #     under callgrind, see scripts/bench_instructions.sh (--cache there: simulated cache misses too)
@@ -24,7 +26,7 @@ import yade
 import yade.wrapper as W
 from yade import utils
 
-from yade_rolling.models import Params, functors, fuse_loops, material
+from yade_rolling.models import Params, compact_contacts, functors, fuse_loops, material
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) if '=' in a else (a[2:], '1') for a in sys.argv[1:] if a.startswith('--'))
@@ -54,6 +56,10 @@ def positions(n, seed=1):
 
 def build(variant, pts, width):
     O.resetThisScene()
+    # '<variant>-scattered' / '-compacted': the heap layout of the contacts' objects, set by build_scenes
+    for layout in ('-scattered', '-compacted'):
+        if variant.endswith(layout):
+            variant = variant[:-len(layout)]
     # '<variant>-fused': the same functors in yade-rolling's FusedInteractionLoop instead of InteractionLoop
     fused = variant.endswith('-fused')
     if fused:
@@ -169,6 +175,12 @@ def build_scenes(variants, pts, width, dt):
         build(v, pts, width)
         O.dt = dt
         O.run(20, True)
+        # the contacts' geometry and phys reallocated in a shuffled order (a long run's scattered heap),
+        # then, for '-compacted', again in the container's order (compact_contacts)
+        if v.endswith('-scattered') or v.endswith('-compacted'):
+            compact_contacts(shuffle_seed=1)
+        if v.endswith('-compacted'):
+            compact_contacts()
     return scene
 
 

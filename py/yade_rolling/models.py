@@ -252,6 +252,19 @@ def fuse_loops(O=None):
     return fused
 
 
+def compact_contacts(shuffle_seed=-1):
+    """Reallocate every real contact's geometry and phys in the current scene, copies made in the
+    order of O.interactions (the order the loops visit) before any is swapped in, as O.save then
+    O.load would leave them (FusedInteractionLoop.compactContacts, which works whichever loop the scene
+    uses). Contacts made and broken over a long run leave these objects scattered over the heap, and
+    the step then waits on memory (records/compaction.json). The trajectory does not change (tested).
+    Caveat: a Python reference to an old I.geom or I.phys, held across the call, keeps the old object,
+    which no longer follows the contact; read I.phys anew. shuffle_seed >= 0: copies in a shuffled
+    order instead (a scattered heap, to measure what scatter costs). Returns the number of contacts moved."""
+    # copies made in C++: objects made from Python would be released by the loop without the GIL
+    return W.FusedInteractionLoop().compactContacts(shuffleSeed=shuffle_seed)
+
+
 def check_engines(O=None):
     """Raise ValueError before the run if an InteractionLoop
     - lists one of the base classes Ip2_RollingMat_RollingMat_RollingPhys / Law2_ScGeom_RollingPhys_Rolling;

@@ -12,7 +12,7 @@ import yade.wrapper as W
 from yade import utils
 
 from test_api import _spheres_in_box
-from yade_rolling.models import HERTZ_MODELS, Params, ROLLING_MODELS, check_engines, fuse_loops, functors, material
+from yade_rolling.models import HERTZ_MODELS, Params, ROLLING_MODELS, check_engines, compact_contacts, fuse_loops, functors, material
 
 O = yade.Omega()
 
@@ -83,6 +83,35 @@ class SameTrajectory(unittest.TestCase):
     def test_no_rolling_law_bit_for_bit(self):
         # YADE's own linear law in the fused loop: it goes through its functor, the geometry in the loop
         self.assertSame('none')
+
+    def test_compacted_contacts_keep_the_trajectory(self):
+        # compact_contacts copies every contact's geometry and phys: scattered (a shuffled order), then
+        # compacted, mid-pour (contacts opening and closing after it), under both loops, every class;
+        # the trajectory must stay the same bits
+        for model in ROLLING_MODELS + ('none',):
+            for fused in (False, True):
+                ref = self.run_box(model, fused, steps=20000)
+                p = Params(mu_r=0.3, eta_r=0.3)
+                ip2, law2 = functors(model, p)
+                _spheres_in_box(model, law2, n=60, mu_r=0.3, eta_r=0.3, ip2=ip2)
+                if fused:
+                    fuse_loops()
+                O.run(16000, True)   # landed: the pour's first contacts
+                moved = compact_contacts(shuffle_seed=1)
+                O.run(2000, True)
+                self.assertEqual(compact_contacts(), O.interactions.countReal())
+                O.run(2000, True)
+                msg = "%s fused=%s, %d contacts moved" % (model, fused, moved)
+                self.assertGreater(moved, 10, msg)   # measured 17 (none) to 35 contacts: the first of the pour
+                self.assertEqual(state(), ref['state'], msg)
+                self.assertEqual(contacts(), ref['contacts'], msg)
+        O.run()   # running: it must refuse, not race the loop
+        try:
+            with self.assertRaisesRegex(RuntimeError, 'between steps'):
+                compact_contacts()
+        finally:
+            O.pause()
+            O.wait()
 
     def test_save_and_load_midway(self):
         # A run saved and loaded midway is not the uninterrupted run bit for bit under either loop (the
