@@ -39,8 +39,9 @@ def steps_for(n):
 REPEATS = int(opt.get('repeats', 1))     # a variant's time in a round: the best of this many
 OUT = opt.get('out', 'results/bench_step.json')
 # the commit measured, named when the bench starts: a commit made while it runs is not what it measured
-COMMIT = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True,
-                        cwd=os.path.dirname(os.path.abspath(__file__))).stdout.strip() or 'unknown'
+# (under yade -x, __file__ may be yade's own path: then the working directory, the checkout, is asked)
+COMMIT = next((c for c in (subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, cwd=d).stdout.strip()
+                           for d in (os.path.dirname(os.path.abspath(__file__)), os.getcwd())) if c), 'unknown')
 CACHE_MODEL = opt.get('cache-model', '')   # the cache callgrind simulated (bench_instructions.sh --cache)
 R = 0.005
 
