@@ -28,10 +28,11 @@ for model in triaxial.MODELS:
         print('[noise] %s at mu_r = %g: no finished job, skipped' % (model, mu), flush=True)
         continue
     row = dict(model=model, mu_r=mu, job=os.path.basename(jobs[0]))
+    with open(os.path.join(jobs[0], 'record.json')) as f:
+        rate = triaxial.TriaxialSpec(**json.load(f)['spec']).strain_rate
     for phase in ('held', 'sheared'):
         if checkpoint.resume(jobs[0], lambda m: None) is None:
             raise RuntimeError('no usable checkpoint in %s' % jobs[0])
-        rate = triaxial.TriaxialSpec(**{k: v for k, v in json.load(open(os.path.join(jobs[0], 'record.json')))['spec'].items()}).strain_rate
         row[phase] = triaxial.fluctuations(steps=steps, extra_strain=0.0 if phase == 'held' else rate * steps * O.dt)
     print('[noise] %-8s mu_r = %g: stress noise held %.2e, sheared %.2e; spin jitter held %.3f, sheared %.3f' % (
         model, mu, row['held']['stress_noise'], row['sheared']['stress_noise'], row['held']['spin_jitter'], row['sheared']['spin_jitter']), flush=True)

@@ -236,8 +236,8 @@ def fluctuations(steps=3000, extra_strain=0.0, spin_every=10, window=51):
     controller's goal left it, i.e. at a vanishing strain rate), sampling the stress every step and the
     spins every `spin_every` steps. Returns the rms of sin(phi) about its moving mean over `window`
     steps (stress noise [-]), the mean step-to-step change of the spheres' angular velocities relative
-    to their mean magnitude (spin jitter [-]: of order 1 when spins flip at every step, as type A's
-    torque makes a resting contact do, small when they evolve smoothly), and the wall time [s]."""
+    to their mean magnitude (spin jitter [-]: about 2 when spins flip sign at every step, as type A's
+    torque makes a resting contact's do, much less than 1 when they evolve smoothly), and the wall time [s]."""
     import numpy as np
     if not (isinstance(steps, int) and steps >= 10):
         raise ValueError('steps must be an int >= 10, got %r' % (steps,))
