@@ -257,7 +257,7 @@ def compact_contacts(shuffle_seed=-1):
     order of O.interactions (the order the loops visit) before any is swapped in, as O.save then
     O.load would leave them (FusedInteractionLoop.compactContacts, which works whichever loop the scene
     uses). Contacts made and broken over a long run leave these objects scattered over the heap, and
-    the step then waits on memory (records/compaction.json). The trajectory does not change (tested).
+    the step then waits on memory (records/compaction_step.json; docs/performance.md). The trajectory does not change (tested).
     Caveat: a Python reference to an old I.geom or I.phys, held across the call, keeps the old object,
     which no longer follows the contact; read I.phys anew. shuffle_seed >= 0: copies in a shuffled
     order instead (a scattered heap, to measure what scatter costs). Returns the number of contacts moved."""
