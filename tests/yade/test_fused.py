@@ -139,22 +139,32 @@ class SameTrajectory(unittest.TestCase):
     def test_hertz_family_bit_for_bit(self):
         # the family's own forces and the rolling torque go to the loop's arrays, as the linear family's;
         # with Mindlin's calcEnergy, Mindlin's own go() applies them to the container, as under InteractionLoop
+        # (a third run: fused, its contacts scattered then compacted midway, MindlinPhys copied by
+        # compact_contacts: the same trajectory again)
         for model, calc_energy in (('A', False), ('C', False), ('C', True)):
             runs = []
-            for fused in (False, True):
+            for fused, compacted in ((False, False), (True, False), (True, True)):
                 p = Params(mu_r=0.3, family='hertz', poisson=0.3)
                 ip2, law2 = functors(model, p)
                 law2.hertz.calcEnergy = calc_energy
                 _spheres_in_box(model, law2, n=60, mu_r=0.3, ip2=ip2)
                 if fused:
                     fuse_loops()
-                O.run(20000, True)
+                if compacted:
+                    O.run(16000, True)
+                    self.assertGreater(compact_contacts(shuffle_seed=2), 10, model)
+                    O.run(2000, True)
+                    compact_contacts()
+                    O.run(2000, True)
+                else:
+                    O.run(20000, True)
                 if fused:   # geometry in the loop, Mindlin's own turn of the tangent plane
                     self.assertGreater(fused_loop().fusedContacts, 100, model)
                     self.assertEqual(fused_loop().turnedContacts, 0, model)
                 runs.append((state(), O.interactions.countReal(), law2.hertz.shearEnergy))
             self.assertGreater(runs[0][1], 50, model)
             self.assertEqual(runs[1], runs[0], model)
+            self.assertEqual(runs[2], runs[0], model)
             self.assertEqual(runs[0][2] > 0, calc_energy)
 
 
