@@ -979,7 +979,7 @@ def triaxial_markdown(record, out, noise=None):
         if 'rises' in d:
             md.append('- %s: φ_cs %s from μ_r = %g to %g (%.1f → %.1f deg)%s; φ_peak %s (%.1f → %.1f deg).' % (
                 TRIAXIAL_NAMES.get(m, m), 'rises' if d['rises'] else 'does not rise', d['mu_r'][0], d['mu_r'][-1], d['phi_cs'][0], d['phi_cs'][-1],
-                ', levelling off' if d.get('levels_off') else ', not levelling off', 'rises' if d['peak_rises'] else 'does not rise',
+                '' if not d['rises'] else ', levelling off' if d.get('levels_off') else ', not levelling off', 'rises' if d['peak_rises'] else 'does not rise',
                 d['phi_peak'][0], d['phi_peak'][-1]))
     for sc in f['scatter']:
         md.append('- Seed scatter, %s at μ_r = %g, %s: %s deg over seeds %s, spread %.2f deg.' % (
