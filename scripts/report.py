@@ -83,7 +83,8 @@ triaxial_path = os.path.join(args.records, 'triaxial.json')
 if os.path.exists(triaxial_path):   # written by scripts/run.sh triaxial
     noise_path = os.path.join(args.records, 'triaxial_noise.json')   # written by scripts/triaxial_noise.py
     tri_md, tri_figs = report.triaxial_markdown(json.load(open(triaxial_path)), args.out,
-                                                json.load(open(noise_path)) if os.path.exists(noise_path) else None)
+                                                json.load(open(noise_path)) if os.path.exists(noise_path) else None,
+                                                report.batch_jobs('scripts/triaxial.table'))
     extra_md += tri_md
     extra_figs += tri_figs
 peers_path = os.path.join(args.out, 'peers.json')

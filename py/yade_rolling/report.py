@@ -875,13 +875,17 @@ def browser_check(html_path, browser='chromium', timeout=120):
 TRIAXIAL_NAMES = {'cohfrict': "YADE CohesionMoment (anchor)", 'none': 'no rolling resistance (CundallStrack)'}
 
 
-TRIAXIAL_GRID_MODELS = ('A', 'B', 'C', 'D', 'cohfrict')      # scripts/triaxial.table, with the no-rolling law at 0
-TRIAXIAL_GRID_MU_R = (0, 0.02, 0.05, 0.1, 0.2, 0.5)
+def batch_jobs(table_path):
+    """(model, mu_r) of every line of a yade-batch table with those columns (scripts/triaxial.table),
+    read by YADE's own table reader."""
+    from yade.utils import TableParamReader
+    return [(v['model'].strip('\'"'), float(v['mu_r'])) for _, v in sorted(TableParamReader(table_path).paramDict().items())]
 
 
-def triaxial_facts(record):
+def triaxial_facts(record, jobs=()):
     """Per class (seed 1): friction angles against mu_r, the trend checks the literature suggests, C against
-    YADE's moment law, and the whole-run wall time against the no-rolling law."""
+    YADE's moment law, and the whole-run wall time against the no-rolling law; with `jobs` (batch_jobs
+    of the table), those not in the record yet."""
     by, seeds = {}, {}
     for r in record.get('runs', []):
         if r['spec'].get('seed', 1) == 1:
@@ -890,11 +894,8 @@ def triaxial_facts(record):
             seeds.setdefault((r['model'], r['spec']['mu_r']), []).append(r)
     for runs in by.values():
         runs.sort(key=lambda r: r['spec']['mu_r'])
-    facts = dict(models={}, checks=[], scatter=[],
-                 missing=['%s %g' % (m, mu) for m in TRIAXIAL_GRID_MODELS for mu in TRIAXIAL_GRID_MU_R
-                          if not any(abs(r['spec']['mu_r'] - mu) < 1e-12 for r in by.get(m, []))])
-    if not by.get('none'):
-        facts['missing'].append('none 0')
+    facts = dict(models={}, scatter=[], seed_costs=[], jobs=len(jobs),
+                 missing=['%s %g' % (m, mu) for m, mu in jobs if not any(abs(r['spec']['mu_r'] - mu) < 1e-12 for r in by.get(m, []))])
     base = by.get('none', [None])[0]
     for m, runs in sorted(by.items()):
         mus = [r['spec']['mu_r'] for r in runs]
@@ -914,10 +915,10 @@ def triaxial_facts(record):
             steps = [b - a for a, b in zip(cs, cs[1:])]
             d['levels_off'] = len(steps) >= 2 and steps[-1] < max(steps)   # the last increase is not the largest
         facts['models'][m] = d
-    facts['seed_costs'] = [dict(model=m, mu_r=mu, seed=r['spec']['seed'], cpu=r['cpu_time'], cpu_ratio=r['cpu_time'] / base['cpu_time'])
-                           for (m, mu), others in sorted(seeds.items()) for r in others
-                           if r.get('cpu_time') and base and base.get('cpu_time')]
     for (m, mu), others in sorted(seeds.items()):
+        if base and base.get('cpu_time'):
+            facts['seed_costs'] += [dict(model=m, mu_r=mu, seed=r['spec']['seed'], cpu=r['cpu_time'], cpu_ratio=r['cpu_time'] / base['cpu_time'])
+                                    for r in others if r.get('cpu_time')]
         first = [r for r in by.get(m, []) if abs(r['spec']['mu_r'] - mu) < 1e-12]
         if first:
             for key in ('phi_peak_deg', 'phi_cs_deg'):
@@ -935,20 +936,25 @@ def triaxial_facts(record):
 def _cpu_scatter(facts):
     """The spread of CPU-time ratios within each class over its mu_r (the same work per step, give or
     take the contacts), as a sentence."""
-    spreads = [(m, min(r), max(r)) for m, d in facts['models'].items() for r in [[x for x in d.get('cpu_ratio', []) if x is not None]] if len(r) >= 2]
+    spreads = []
+    for m, d in facts['models'].items():
+        ratios = [x for x in d.get('cpu_ratio', []) if x is not None]
+        if len(ratios) >= 2:
+            spreads.append((m, min(ratios), max(ratios)))
     if not spreads:
         return 'not yet measured (fewer than two runs of a class with CPU time)'
     return 'within a class, over μ_r, the ratio ranges over ' + ', '.join('%s %.2f–%.2f' % (TRIAXIAL_NAMES.get(m, m), lo, hi) for m, lo, hi in spreads) + \
         ' (the other job beside each run shares the memory bus and caches)'
 
 
-def triaxial_markdown(record, out, noise=None):
+def triaxial_markdown(record, out, noise=None, jobs=()):
     """Section on the triaxial record, its table and its two figures; with `noise` (the record of
-    scripts/triaxial_noise.py), the step-scale fluctuations of each class."""
+    scripts/triaxial_noise.py), the step-scale fluctuations of each class; with `jobs` (batch_jobs of
+    scripts/triaxial.table), how much of the table the record holds."""
     if not record or not record.get('runs'):
         return ('\n## Periodic triaxial tests\n\nNo finished job in `records/triaxial.json` yet: `bash scripts/run.sh triaxial` runs '
                 '(and resumes) them.\n'), []
-    f = triaxial_facts(record)
+    f = triaxial_facts(record, jobs)
     spec = record['runs'][0]['spec']
     md = ['\n## Periodic triaxial tests (record)\n',
           'Read from `records/triaxial.json` (`%s`, commit %s, %s; %d finished jobs): %d spheres (radii %g mm ± %d %%) in a periodic '
@@ -972,9 +978,9 @@ def triaxial_markdown(record, out, noise=None):
                 _fmt(d['coordination'][i], 3), _fmt(d['mobilised'][i], 2), d['wall'][i],
                 '%.2f' % d['wall_ratio'][i] if 'wall_ratio' in d else '—', '—' if d['cpu'][i] is None else '%.0f' % d['cpu'][i], '—' if cpu_ratio is None else '%.2f' % cpu_ratio))
     md.append('')
-    md.append('- Matrix: %d of the %d jobs of `scripts/triaxial.table` are in the record%s.' % (
-        sum(len(d['mu_r']) for d in f['models'].values()), len(TRIAXIAL_GRID_MODELS) * len(TRIAXIAL_GRID_MU_R) + 1,
-        '; still to run: ' + ', '.join(f['missing']) if f['missing'] else ''))
+    if f['jobs']:
+        md.append('- Matrix: %d of the %d jobs of `scripts/triaxial.table` are in the record%s.' % (
+            f['jobs'] - len(f['missing']), f['jobs'], '; still to run: ' + ', '.join(f['missing']) if f['missing'] else ''))
     for m, d in f['models'].items():
         if 'rises' in d:
             md.append('- %s: φ_cs %s from μ_r = %g to %g (%.1f → %.1f deg)%s; φ_peak %s (%.1f → %.1f deg).' % (

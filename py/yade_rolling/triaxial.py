@@ -152,15 +152,21 @@ def _rolling_mobilised():
     return full / n if n else None
 
 
+def _stresses(c):
+    """The controller's axial and lateral stress [Pa] (compression positive) and sin(phi) = (s1 - s3)/(s1 + s3)
+    (None without compression)."""
+    s1, s3 = -c.stress[2], -0.5 * (c.stress[0] + c.stress[1])
+    return s1, s3, (s1 - s3) / (s1 + s3) if s1 + s3 > 0 else None
+
+
 def sample(n_spheres, strain0):
     """One row of the record: axial and volumetric strain (from the start of the shear, compression
     positive), the principal stresses [Pa], q/p, the coordination number, the rolling mobilisation."""
     c = _controller()
     e = [-(c.strain[i] - strain0[i]) for i in range(3)]
-    s1, s3 = -c.stress[2], -0.5 * (c.stress[0] + c.stress[1])
+    s1, s3, sin_phi = _stresses(c)
     contacts = sum(1 for I in O.interactions if I.isReal)
-    return dict(axial=e[2], volumetric=e[0] + e[1] + e[2], sigma1=s1, sigma3=s3,
-                sin_phi=(s1 - s3) / (s1 + s3) if s1 + s3 > 0 else None,
+    return dict(axial=e[2], volumetric=e[0] + e[1] + e[2], sigma1=s1, sigma3=s3, sin_phi=sin_phi,
                 coordination=2.0 * contacts / n_spheres, mobilised=_rolling_mobilised(), time=O.time)
 
 
@@ -263,8 +269,7 @@ def fluctuations(steps=3000, extra_strain=0.0, spin_every=10, window=51):
             spin.append(mag)
         else:
             O.step()
-        s1, s3 = -c.stress[2], -0.5 * (c.stress[0] + c.stress[1])
-        sin_phi.append((s1 - s3) / (s1 + s3))
+        sin_phi.append(_stresses(c)[2])
     # noise at the step scale: the residual about a centred moving mean over `window` steps, which
     # follows the slower drift (the relaxation when the strain is held, the shear's trend)
     y = np.array(sin_phi)

@@ -125,7 +125,10 @@ class Report(unittest.TestCase):
         noise = dict(command='scripts/triaxial_noise.py', commit='abc1234', date='2026-12-16',
                      runs=[dict(model='A', mu_r=0.1, held=shake(1.7, 3e-5), sheared=shake(1.6, 1e-5)),
                            dict(model='C', mu_r=0.1, held=shake(0.02, 1e-5), sheared=shake(0.02, 1e-5))])
-        md, figs = report.triaxial_markdown(record, tempfile.mkdtemp(), noise)
+        table = os.path.join(tempfile.mkdtemp(), 'triaxial.table')
+        with open(table, 'w') as t:   # the shape of scripts/triaxial.table
+            t.write("# the matrix\nmodel mu_r\n'C' 0\n'C' 0.1\n'C' 0.5\n'A' 0   # not run yet\n'A' 0.02\n'none' 0\n'cohfrict' 0.1\n")
+        md, figs = report.triaxial_markdown(record, tempfile.mkdtemp(), noise, report.batch_jobs(table))
         rows = table_rows(md)
         c = [r for r in rows['C'] if r[1] == '0.1' and len(r) == 11][0]
         self.assertEqual(numbers(c)[:4], [0.1, 20.0, 19.0, -2.0])   # mu_r, phi_peak, phi_cs, psi_max
@@ -136,8 +139,7 @@ class Report(unittest.TestCase):
         self.assertEqual(len([r for r in rows['C'] if len(r) == 11]), 3)   # seed 2 is not a row of the table ...
         self.assertIn('Seed scatter, C at μ_r = 0.1, φ_cs: 19.00 / 19.60 deg over seeds 1, 2, spread 0.60 deg.', md)   # ... but its scatter
         self.assertIn('Cost, C at μ_r = 0.1, seed 2: CPU time 450 s, 1.12 × the no-rolling law\'s.', md)
-        self.assertIn('Matrix: 5 of the 31 jobs', md)
-        self.assertIn('still to run: A 0, A 0.02,', md)
+        self.assertIn('Matrix: 5 of the 7 jobs of `scripts/triaxial.table` are in the record; still to run: A 0, A 0.02.', md)
         self.assertEqual([r[-2:] for r in rows['A']], [['3.00', '1.00']])   # stress noise against C's, held and sheared
         self.assertIn("A's spins flip at every step (jitter 1.70 held); C 0.020. Stress noise against C's with the strain held: A 3.0 ×.", md)
         self.assertIn('μ_r = 0.1: 19.0 vs 18.5 deg', md)
