@@ -8,6 +8,8 @@
 #include <core/Scene.hpp>
 #include <core/State.hpp>
 #include <pkg/common/Sphere.hpp>
+#include <pkg/common/Wall.hpp>
+#include <pkg/dem/Ig2_Facet_Sphere_ScGeom.hpp>
 #include <pkg/dem/Ig2_Sphere_Sphere_ScGeom.hpp>
 #include <pkg/dem/ScGeom.hpp>
 
@@ -75,6 +77,8 @@ FusedInteractionLoop::Fast FusedInteractionLoop::findFast() const
 	Fast fast;
 	for (const auto& f : geomDispatcher->functors)
 		if (f && typeid(*f) == typeid(Ig2_Sphere_Sphere_ScGeom)) fast.sphereSphere = static_cast<const Ig2_Sphere_Sphere_ScGeom*>(f.get());
+		else if (f && typeid(*f) == typeid(Ig2_Wall_Sphere_ScGeom) && !static_cast<const Ig2_Wall_Sphere_ScGeom&>(*f).hertzian)
+			fast.wallSphere = static_cast<const Ig2_Wall_Sphere_ScGeom*>(f.get()); // (`hertzian`'s factor is private to the functor)
 	for (const auto& f : lawDispatcher->functors)
 		if (auto* law = dynamic_cast<Law2_ScGeom_RollingPhys_Rolling*>(f.get())) fast.laws.push_back({ f.get(), law, law->turnsWithTheLoop() });
 	for (const auto& f : physDispatcher->functors)
@@ -88,12 +92,12 @@ bool FusedInteractionLoop::sphereSphere(
 	// Ig2_Sphere_Sphere_ScGeom::go's arithmetic after its distance test (done by the caller), in its
 	// order (the results are the same bits), without its virtual call through shared pointers and its
 	// copy of the geometry's shared pointer
-	const State&   s1 = *b1.state;
-	const State&   s2 = *b2.state;
-	const Real     r1 = static_cast<const Sphere&>(*b1.shape).radius;
-	const Real     r2 = static_cast<const Sphere&>(*b2.shape).radius;
-	Vector3r       normal = (s2.se3.position + shift2) - s1.se3.position;
-	const bool isNew = !I->geom;
+	const State& s1     = *b1.state;
+	const State& s2     = *b2.state;
+	const Real   r1     = static_cast<const Sphere&>(*b1.shape).radius;
+	const Real   r2     = static_cast<const Sphere&>(*b2.shape).radius;
+	Vector3r     normal = (s2.se3.position + shift2) - s1.se3.position;
+	const bool   isNew  = !I->geom;
 	if (isNew) I->geom = shared_ptr<ScGeom>(new ScGeom());
 	ScGeom&    geom = static_cast<ScGeom&>(*I->geom);
 	const Real norm = normal.norm();
@@ -103,9 +107,41 @@ bool FusedInteractionLoop::sphereSphere(
 	geom.penetrationDepth       = penetrationDepth;
 	geom.radius1                = r1;
 	geom.radius2                = r2;
-	if (isNew || !turn || !ig2.avoidGranularRatcheting) {
+	return precomputeOrTurn(geom, s1, s2, shift2, I, normal, isNew, ig2.avoidGranularRatcheting, turn);
+}
+
+bool FusedInteractionLoop::wallSphere(
+        const Ig2_Wall_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I, Vector3r* turn) const
+{
+	// Ig2_Wall_Sphere_ScGeom::go's arithmetic after its distance test (done by the caller), in its order
+	const State& s1     = *b1.state;
+	const State& s2     = *b2.state;
+	const Wall&  wall   = static_cast<const Wall&>(*b1.shape);
+	const Real   radius = static_cast<const Sphere&>(*b2.shape).radius;
+	const int    ax     = wall.axis;
+	const Real   dist   = s2.se3.position[ax] + shift2[ax] - s1.se3.position[ax];
+	Vector3r     contactPoint = s2.se3.position + shift2;
+	contactPoint[ax]          = s1.se3.position[ax];
+	Vector3r normal(0., 0., 0.);
+	if (wall.sense == 0) normal[ax] = dist > 0 ? 1. : -1.;
+	else
+		normal[ax] = wall.sense == 1 ? 1. : -1;
+	const bool isNew = !I->geom;
+	if (isNew) I->geom = shared_ptr<ScGeom>(new ScGeom());
+	ScGeom& geom          = static_cast<ScGeom&>(*I->geom);
+	geom.radius1          = radius; // the wall's equivalent radius (not `hertzian`: that one goes through the functor)
+	geom.radius2          = radius;
+	geom.contactPoint     = contactPoint;
+	geom.penetrationDepth = -(math::abs(dist) - radius);
+	return precomputeOrTurn(geom, s1, s2, shift2, I, normal, isNew, ig2.noRatch, turn);
+}
+
+bool FusedInteractionLoop::precomputeOrTurn(
+        ScGeom& geom, const State& s1, const State& s2, const Vector3r& shift2, const shared_ptr<Interaction>& I, const Vector3r& normal, bool isNew, bool avoidGranularRatcheting, Vector3r* turn) const
+{
+	if (isNew || !turn || !avoidGranularRatcheting) {
 		// the rotation of the tangent plane and the shear increment: YADE's own function
-		geom.precompute(s1, s2, scene, I, normal, isNew, shift2, ig2.avoidGranularRatcheting);
+		geom.precompute(s1, s2, scene, I, normal, isNew, shift2, avoidGranularRatcheting);
 		return false;
 	}
 	// ScGeom::precompute's arithmetic, in its order, for a law that turns its vectors by `turn`
@@ -171,6 +207,15 @@ inline void FusedInteractionLoop::contact(
 		if (geomCreated) turned = sphereSphere(*fast.sphereSphere, b1, b2, shift2, Ip, rolling && rolling->turns && wasReal ? turn : nullptr);
 		++counts[0];
 		counts[2] += turned;
+	} else if (I->functorCache.geom.get() == fast.wallSphere) {
+		// (Ig2_Wall_Sphere_ScGeom's distance test: the wall's side does not matter)
+		if (!wasReal) {
+			const int ax = static_cast<const Wall&>(*b1.shape).axis;
+			geomCreated  = !(math::abs(b2.state->se3.position[ax] + shift2[ax] - b1.state->se3.position[ax]) > static_cast<const Sphere&>(*b2.shape).radius);
+		}
+		if (geomCreated) turned = wallSphere(*fast.wallSphere, b1, b2, shift2, Ip, rolling && rolling->turns && wasReal ? turn : nullptr);
+		++counts[0];
+		counts[2] += turned;
 	} else {
 		geomCreated = I->functorCache.geom->go(b1.shape, b2.shape, *b1.state, *b2.state, shift2, /*force*/ false, Ip);
 		++counts[1];
@@ -216,30 +261,6 @@ inline void FusedInteractionLoop::contact(
 		if (callbackPtrs[j]) (*callbackPtrs[j])(callbacks[j].get(), I);
 }
 
-// Every interaction is a chain of heap objects (the interaction, its geometry and phys, two bodies
-// and their states) that a large scene has out of cache: the loop asks for them a few interactions
-// ahead, each level once the one before it has arrived (a hint: nothing is read through a pointer
-// that is not in cache yet, except one level per distance)
-inline void FusedInteractionLoop::prefetch(InteractionContainer& intrs, long i, long size) const
-{
-	if (i + 8 < size) __builtin_prefetch(intrs[i + 8].get());
-	if (i + 4 < size) {
-		const Interaction* J = intrs[i + 4].get();
-		__builtin_prefetch(J->geom.get());
-		__builtin_prefetch(J->phys.get());
-		__builtin_prefetch(reinterpret_cast<const char*>(J->phys.get()) + 64);
-		__builtin_prefetch(scene->bodies->body[J->getId1()].get());
-		__builtin_prefetch(scene->bodies->body[J->getId2()].get());
-	}
-	if (i + 2 < size) {
-		const Interaction* J  = intrs[i + 2].get();
-		const Body*        b1 = scene->bodies->body[J->getId1()].get();
-		const Body*        b2 = scene->bodies->body[J->getId2()].get();
-		if (b1) __builtin_prefetch(b1->state.get());
-		if (b2) __builtin_prefetch(b2->state.get());
-	}
-}
-
 template <bool Periodic>
 void FusedInteractionLoop::share(
         InteractionContainer& intrs, long size, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3])
@@ -249,7 +270,6 @@ void FusedInteractionLoop::share(
 #pragma omp for schedule(guided)
 #endif
 	for (long i = 0; i < size; i++) {
-		prefetch(intrs, i, size);
 		contact<Periodic>(intrs[i], fast, sink, cellHsize, removeUnseen, counts);
 	}
 }

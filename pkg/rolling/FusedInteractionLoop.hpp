@@ -14,6 +14,8 @@
 namespace yade {
 
 class Ig2_Sphere_Sphere_ScGeom;
+class Ig2_Wall_Sphere_ScGeom;
+class ScGeom;
 
 // clang-format off
 class FusedInteractionLoop : public InteractionLoop {
@@ -24,6 +26,7 @@ class FusedInteractionLoop : public InteractionLoop {
 	// this step's functors of the fast paths, found once per step in the dispatchers
 	struct Fast {
 		const Ig2_Sphere_Sphere_ScGeom*                                  sphereSphere = nullptr; // exactly that class (not ScGeom6D's)
+		const Ig2_Wall_Sphere_ScGeom*                                    wallSphere   = nullptr; // exactly that class
 		struct RollingLaw {
 			const LawFunctor*                functor;
 			Law2_ScGeom_RollingPhys_Rolling* law;
@@ -44,6 +47,12 @@ class FusedInteractionLoop : public InteractionLoop {
 	// Ig2_Sphere_Sphere_ScGeom::go computes it; with `turn` (an existing contact whose law turns with
 	// the loop) the turn of ScGeom::precompute into turn[0], turn[1] instead of the geometry: true if so
 	bool sphereSphere(const Ig2_Sphere_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I, Vector3r* turn) const;
+	// the same for a wall (b1) and a sphere, as Ig2_Wall_Sphere_ScGeom::go computes it
+	bool wallSphere(const Ig2_Wall_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I, Vector3r* turn) const;
+	// the shared end of both: ScGeom::precompute, or (turn given, avoidGranularRatcheting) its
+	// arithmetic with the turn handed to the law; true if turned
+	bool precomputeOrTurn(ScGeom& geom, const State& s1, const State& s2, const Vector3r& shift2, const shared_ptr<Interaction>& I, const Vector3r& normal, bool isNew,
+	                      bool avoidGranularRatcheting, Vector3r* turn) const;
 	// one interaction of the loop; counts[0] and [1]: contacts on the fast path and through YADE's
 	// functors, counts[2]: those of [0] whose turn the loop computed
 	template <bool Periodic>
@@ -51,8 +60,6 @@ class FusedInteractionLoop : public InteractionLoop {
 	// this thread's share of the interactions (an OpenMP worksharing loop, inside the parallel region)
 	template <bool Periodic>
 	void share(InteractionContainer& intrs, long size, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3]);
-	// the objects of the interactions a few steps ahead of i asked for from memory
-	void prefetch(InteractionContainer& intrs, long i, long size) const;
 	// the per-thread sums added to the ForceContainer and zeroed
 	void flush(int threads);
 
@@ -62,9 +69,9 @@ public:
 	// shuffleSeed >= 0, in a shuffled one: a scattered heap, to measure what scatter costs)
 	long compactContacts(long shuffleSeed);
 	// clang-format off
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(FusedInteractionLoop,InteractionLoop,"Opt-in replacement of :yref:`InteractionLoop` for scenes with the yade-rolling laws: constructed and configured exactly as :yref:`InteractionLoop` (three lists of Ig2, Ip2 and Law2 functors; the same dispatchers, :yref:`callbacks<InteractionLoop.callbacks>`, ``ompThreads``), and a subclass of it, so that scripts, :yref:`O.interactions<Omega.interactions>`, ``I.geom``/``I.phys``, ``O.save``/``O.load``, ``O.trackEnergy``, periodic cells and the collider work as with it. What it does differently, per contact: a sphere-sphere :yref:`Ig2_Sphere_Sphere_ScGeom` geometry is computed in the loop (the functor's arithmetic: same results; for an existing contact of a yade-rolling law of the linear family, ScGeom::precompute's turn of the tangent plane too, which the law then uses instead of ScGeom::rotate), an existing contact's yade-rolling Ip2 is not called (it would only test that the phys exists), and the forces and torques of the yade-rolling laws (linear family) are summed in per-thread arrays and added to the ForceContainer once per body after the loop instead of four times per contact. Every other contact (facets, boxes, walls, other Ig2, Ip2 or Law2 functors, the Hertz-Mindlin family, which applies Mindlin's own forces) goes through YADE's functors as in :yref:`InteractionLoop`. With :yref:`loopOnSortedInteractions<InteractionLoop.loopOnSortedInteractions>` it runs :yref:`InteractionLoop`'s own loop. Trajectories: bit for bit those of :yref:`InteractionLoop` with one thread when no engine before the loop adds forces; otherwise the sums are taken in another order (round-off; docs/performance.md).",
-		((long,fusedContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry was computed in the loop at the last step (sphere-sphere)."))
-		((long,functorContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry went through an Ig2 functor at the last step (facet, box, wall, ...)."))
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(FusedInteractionLoop,InteractionLoop,"Opt-in replacement of :yref:`InteractionLoop` for scenes with the yade-rolling laws: constructed and configured exactly as :yref:`InteractionLoop` (three lists of Ig2, Ip2 and Law2 functors; the same dispatchers, :yref:`callbacks<InteractionLoop.callbacks>`, ``ompThreads``), and a subclass of it, so that scripts, :yref:`O.interactions<Omega.interactions>`, ``I.geom``/``I.phys``, ``O.save``/``O.load``, ``O.trackEnergy``, periodic cells and the collider work as with it. What it does differently, per contact: a sphere-sphere :yref:`Ig2_Sphere_Sphere_ScGeom` or wall-sphere :yref:`Ig2_Wall_Sphere_ScGeom` geometry is computed in the loop (the functor's arithmetic: same results; for an existing contact of a yade-rolling law of the linear family, ScGeom::precompute's turn of the tangent plane too, which the law then uses instead of ScGeom::rotate), an existing contact's yade-rolling Ip2 is not called (it would only test that the phys exists), and the forces and torques of the yade-rolling laws (linear family) are summed in per-thread arrays and added to the ForceContainer once per body after the loop instead of four times per contact. Every other contact (facets, boxes, other Ig2, Ip2 or Law2 functors, the Hertz-Mindlin family, which applies Mindlin's own forces) goes through YADE's functors as in :yref:`InteractionLoop`. With :yref:`loopOnSortedInteractions<InteractionLoop.loopOnSortedInteractions>` it runs :yref:`InteractionLoop`'s own loop. Trajectories: bit for bit those of :yref:`InteractionLoop` with one thread when no engine before the loop adds forces; otherwise the sums are taken in another order (round-off; docs/performance.md).",
+		((long,fusedContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry was computed in the loop at the last step (sphere-sphere through :yref:`Ig2_Sphere_Sphere_ScGeom`, wall-sphere through :yref:`Ig2_Wall_Sphere_ScGeom`)."))
+		((long,functorContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry went through an Ig2 functor at the last step (facet, box, ...)."))
 		((long,turnedContacts,0,(Attr::readonly|Attr::noSave),"Contacts among :yref:`fusedContacts<FusedInteractionLoop.fusedContacts>` whose turn (the rotation of the tangent plane, ScGeom::precompute's) the loop computed itself at the last step, for a yade-rolling law of the linear family; the others (new contacts, other laws, the Hertz-Mindlin family) use ScGeom::precompute."))
 		,/*ctor*/
 		,/*py*/ .def("compactContacts",&FusedInteractionLoop::compactContacts,(boost::python::arg("shuffleSeed")=-1),"Reallocate the geometry and phys of every real contact of the current scene, copies made in the order of :yref:`O.interactions<Omega.interactions>` (the order the loops visit) before any is swapped in, so that they lie in memory in that order, as after ``O.save`` then ``O.load``. Contacts made and broken over a long run leave these objects scattered over the heap and the step waits on memory (records/compaction_step.json measures the cost: 1.6-1.9 x at 10,000 spheres on a loaded machine). Known types only (ScGeom, ScGeom6D, FrictPhys, MindlinPhys and the yade-rolling phys classes); others stay where they are. The trajectory does not change (tested). A Python reference to an old ``I.geom`` or ``I.phys`` held across the call keeps the old object, which no longer follows the contact. Call it between steps (RuntimeError while the scene runs). Returns the number of contacts moved; works whichever loop the scene uses. With ``shuffleSeed`` >= 0 the copies are made in a shuffled order instead (a scattered heap, to measure what scatter costs).")

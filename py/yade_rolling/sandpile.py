@@ -78,7 +78,7 @@ class SandpileSpec:
     sample_every: float = 0.1    # pile-height sampling period [s]
     safety: float = 0.3          # fraction of the stable time step
     seed: int = 1
-    fused: bool = False          # run the contacts in FusedInteractionLoop (same trajectory, cheaper; off while records made without it run)
+    fused: bool = True           # contacts in FusedInteractionLoop (the same trajectory, cheaper); False: YADE's InteractionLoop
 
     @property
     def scale(self):

@@ -55,7 +55,7 @@ class TriaxialSpec:
     safety: float = 0.3           # dt as a fraction of utils.PWaveTimeStep() [-]
     sample_strain: float = 0.002  # axial strain between samples [-]
     seed: int = 1
-    fused: bool = False           # run the contacts in FusedInteractionLoop (same trajectory, cheaper; off while records made without it run)
+    fused: bool = True            # contacts in FusedInteractionLoop (the same trajectory, cheaper); False: YADE's InteractionLoop
 
     def inertial_number(self):
         return self.strain_rate * 2 * self.radius * math.sqrt(self.density / self.confining)

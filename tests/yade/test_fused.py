@@ -45,17 +45,25 @@ class SameTrajectory(unittest.TestCase):
         out = dict(state=state(), contacts=contacts(), real=O.interactions.countReal(), energy=dict(O.energy.items()) if energy else {})
         if fused:
             out['fused'], out['functor'], out['turned'] = fused_loop().fusedContacts, fused_loop().functorContacts, fused_loop().turnedContacts
+            # the interactions the loop's own geometry is for: sphere-sphere and wall-sphere
+            shapes = [type(b.shape) for b in O.bodies]
+            pairs = [{shapes[I.id1], shapes[I.id2]} for I in O.interactions.all(onlyReal=False)]
+            out['walls'] = sum(1 for p in pairs if p == {W.Wall, W.Sphere})
+            out['own_geometry'] = out['walls'] + sum(1 for p in pairs if p == {W.Sphere})
         return out
 
     def assertSame(self, model, **kw):
         ref = self.run_box(model, False, **kw)
         got = self.run_box(model, True, **kw)
         msg = '%s %s' % (model, kw)
-        # at 20,000 steps (0.2 s) the pour has landed: measured 64-85 contacts, 124-139 sphere-sphere
-        # interactions (real or potential) in the loop, 30-33 through the box, wall and facet Ig2s
+        # at 20,000 steps (0.2 s) the pour has landed: measured 56-85 contacts; 133-154 sphere-sphere and
+        # wall-sphere interactions (real or potential; 3-6 of them with the walls) whose geometry the loop
+        # computes, and 21-26 through the box and facet Ig2s
         self.assertGreater(ref['real'], 50, msg)
         self.assertGreater(got['fused'], 100, msg)
-        self.assertGreater(got['functor'], 20, msg)
+        self.assertEqual(got['fused'], got['own_geometry'], msg)
+        self.assertGreater(got['walls'], 2, msg)
+        self.assertGreater(got['functor'], 15, msg)
         # and the loop's own turn of the tangent plane for the existing sphere-sphere contacts of the
         # linear family's laws (none for YADE's own law, which uses ScGeom::rotate)
         if model == 'none':
@@ -105,7 +113,14 @@ class SameTrajectory(unittest.TestCase):
                 self.assertGreater(moved, 10, msg)   # measured 17 (none) to 35 contacts: the first of the pour
                 self.assertEqual(state(), ref['state'], msg)
                 self.assertEqual(contacts(), ref['contacts'], msg)
-        O.run()   # running: it must refuse, not race the loop
+        # running: it must refuse, not race the loop. (Stepping is awaited first: YADE's ThreadRunner
+        # starts its thread without waiting for it, so pausing and resetting at once would free the
+        # runner before its thread reads it, a crash in the next test about one run in three)
+        import time
+        started = O.iter
+        O.run()
+        while O.iter == started:
+            time.sleep(0.001)
         try:
             with self.assertRaisesRegex(RuntimeError, 'between steps'):
                 compact_contacts()
@@ -177,7 +192,9 @@ class Scenarios(unittest.TestCase):
             r = sandpile.run('C', sandpile.SandpileSpec(n_discs=60, t_flow=0.4, fused=fused), progress=False)
             runs.append((r.series['height'], r.series['final']))
             if fused:
-                self.assertGreater(fused_loop().turnedContacts, 5)   # measured 10 contacts between discs at 0.4 s
+                # measured 21 of its 22 contacts at 0.4 s: 10 between discs, 11 with the front and back walls
+                self.assertGreater(fused_loop().turnedContacts, 15)
+                self.assertEqual(fused_loop().functorContacts, 0)   # no facet reached yet: every geometry the loop's own
         self.assertGreater(max(runs[0][0]), 0)
         self.assertEqual(runs[1], runs[0])
 
