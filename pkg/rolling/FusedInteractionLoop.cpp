@@ -86,6 +86,33 @@ FusedInteractionLoop::Fast FusedInteractionLoop::findFast() const
 	return fast;
 }
 
+// (always inlined into both geometries: out of line, its call with nine arguments cost the fused step
+// of C 1.4 % more instructions, bench_instructions.sh at 3,000 spheres)
+ROLLING_KERNEL_INLINE bool FusedInteractionLoop::precomputeOrTurn(
+        ScGeom& geom, const State& s1, const State& s2, const Vector3r& shift2, const shared_ptr<Interaction>& I, const Vector3r& normal, bool isNew, bool avoidGranularRatcheting, Vector3r* turn) const
+{
+	if (isNew || !turn || !avoidGranularRatcheting) {
+		// the rotation of the tangent plane and the shear increment: YADE's own function
+		geom.precompute(s1, s2, scene, I, normal, isNew, shift2, avoidGranularRatcheting);
+		return false;
+	}
+	// ScGeom::precompute's arithmetic, in its order, for a law that turns its vectors by `turn`
+	// instead of ScGeom::rotate (whose own axes, private to ScGeom, are then not updated: no one
+	// reads them before the next precompute)
+	turn[0]          = geom.normal.cross(normal);
+	const Real angle = scene->dt * 0.5 * geom.normal.dot(s1.angVel + s2.angVel);
+	turn[1]          = angle * geom.normal;
+	geom.normal      = normal;
+	// ScGeom::getIncidentVel with avoidGranularRatcheting, then its tangential part
+	const Real     alpha    = (geom.radius1 + geom.radius2) / (geom.radius1 + geom.radius2 - geom.penetrationDepth);
+	const Vector3r shiftVel = scene->isPeriodic ? scene->cell->intrShiftVel(I->cellDist) : Vector3r::Zero();
+	Vector3r       relativeVelocity = (s2.vel - s1.vel) * alpha + s2.angVel.cross(-geom.radius2 * geom.normal) - s1.angVel.cross(geom.radius1 * geom.normal);
+	relativeVelocity += alpha * shiftVel;
+	relativeVelocity = relativeVelocity - geom.normal.dot(relativeVelocity) * geom.normal;
+	geom.shearInc    = relativeVelocity * scene->dt;
+	return true;
+}
+
 bool FusedInteractionLoop::sphereSphere(
         const Ig2_Sphere_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I, Vector3r* turn) const
 {
@@ -134,31 +161,6 @@ bool FusedInteractionLoop::wallSphere(
 	geom.contactPoint     = contactPoint;
 	geom.penetrationDepth = -(math::abs(dist) - radius);
 	return precomputeOrTurn(geom, s1, s2, shift2, I, normal, isNew, ig2.noRatch, turn);
-}
-
-bool FusedInteractionLoop::precomputeOrTurn(
-        ScGeom& geom, const State& s1, const State& s2, const Vector3r& shift2, const shared_ptr<Interaction>& I, const Vector3r& normal, bool isNew, bool avoidGranularRatcheting, Vector3r* turn) const
-{
-	if (isNew || !turn || !avoidGranularRatcheting) {
-		// the rotation of the tangent plane and the shear increment: YADE's own function
-		geom.precompute(s1, s2, scene, I, normal, isNew, shift2, avoidGranularRatcheting);
-		return false;
-	}
-	// ScGeom::precompute's arithmetic, in its order, for a law that turns its vectors by `turn`
-	// instead of ScGeom::rotate (whose own axes, private to ScGeom, are then not updated: no one
-	// reads them before the next precompute)
-	turn[0]          = geom.normal.cross(normal);
-	const Real angle = scene->dt * 0.5 * geom.normal.dot(s1.angVel + s2.angVel);
-	turn[1]          = angle * geom.normal;
-	geom.normal      = normal;
-	// ScGeom::getIncidentVel with avoidGranularRatcheting, then its tangential part
-	const Real     alpha    = (geom.radius1 + geom.radius2) / (geom.radius1 + geom.radius2 - geom.penetrationDepth);
-	const Vector3r shiftVel = scene->isPeriodic ? scene->cell->intrShiftVel(I->cellDist) : Vector3r::Zero();
-	Vector3r       relativeVelocity = (s2.vel - s1.vel) * alpha + s2.angVel.cross(-geom.radius2 * geom.normal) - s1.angVel.cross(geom.radius1 * geom.normal);
-	relativeVelocity += alpha * shiftVel;
-	relativeVelocity = relativeVelocity - geom.normal.dot(relativeVelocity) * geom.normal;
-	geom.shearInc    = relativeVelocity * scene->dt;
-	return true;
 }
 
 template <bool Periodic>
