@@ -72,9 +72,9 @@ def measure(path):
                 loop_fused_over_interaction_loop=median(loop_ratio), loop_quartiles=quartiles(loop_ratio))
 
 
-out = dict(_provenance=dict(command='yade -n -j1 -x scripts/fused_ab.py ' + ' '.join(sys.argv[1:]), commit=COMMIT,
+out = dict(_provenance=dict(command='yade -n -j%d -x scripts/fused_ab.py %s' % (O.numThreads, ' '.join(sys.argv[1:])), commit=COMMIT,
                             date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()), load_average=os.getloadavg()[0],
-                            rounds=ROUNDS, steps=STEPS))
+                            rounds=ROUNDS, steps=STEPS, threads=O.numThreads))
 for item in opt['scenes'].split(','):
     name, path = item.split('=', 1)
     out[name] = measure(path)
