@@ -57,14 +57,16 @@ record_instructions = None
 if os.path.exists(os.path.join(args.records, 'instructions.json')):
     record_instructions = json.load(open(os.path.join(args.records, 'instructions.json')))
     extra_md += report.instructions_markdown(record_instructions, 'records/instructions.json')
-# the fused contact loop's committed records (scripts/bench_step.py --scaling, scripts/fused_scenarios.py)
+# the fused contact loop's committed records (scripts/bench_step.py --scaling, scripts/fused_scenarios.py, scripts/fused_ab.py)
 fused_steps = {}
 for threads, name in ((1, 'fused_step.json'), (2, 'fused_step_2threads.json')):
     if os.path.exists(os.path.join(args.records, name)):
         fused_steps[threads] = json.load(open(os.path.join(args.records, name)))
 if fused_steps:
     scen = os.path.join(args.records, 'fused_scenarios.json')
-    extra_md += report.fused_markdown(fused_steps, json.load(open(scen)) if os.path.exists(scen) else None)
+    saved = {threads: json.load(open(os.path.join(args.records, name)))
+             for threads, name in ((1, 'fused_ab.json'), (2, 'fused_ab_2threads.json')) if os.path.exists(os.path.join(args.records, name))}
+    extra_md += report.fused_markdown(fused_steps, json.load(open(scen)) if os.path.exists(scen) else None, saved or None)
 cache = os.path.join(args.out, 'bench_cache.json')
 if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
     extra_md += report.cache_markdown(json.load(open(cache)))

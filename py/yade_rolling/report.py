@@ -552,9 +552,10 @@ def bench_markdown(bench, title='', explained=False):
         row)
 
 
-def fused_markdown(steps, scenarios=None):
+def fused_markdown(steps, scenarios=None, saved_states=None):
     """The fused contact loop (issue 17) from its committed records: `steps` {threads: bench_step.py
-    --scaling output with variants none, C and C-fused} and `scenarios` (scripts/fused_scenarios.py)."""
+    --scaling output with variants none, C and C-fused}, `scenarios` (scripts/fused_scenarios.py) and
+    `saved_states` {threads: scripts/fused_ab.py output}."""
     md = ['## Fused contact loop (FusedInteractionLoop) — record\n',
           'Whole YADE steps of bench_step.py\'s settling packing at each size: YADE\'s linear law under `InteractionLoop` (no rolling), '
           'type C under `InteractionLoop`, and type C with the same functors under `FusedInteractionLoop` (the same trajectory, bit for '
@@ -583,6 +584,24 @@ def fused_markdown(steps, scenarios=None):
             for m, d in sorted(scenarios.get(case, {}).items()):
                 md.append('| %s | %s | %s | %.1f | %.1f | %.2f x |' % (case, m, 'yes' if d['same'] else '**no**', d['wall_s_interaction_loop'],
                                                                   d['wall_s_fused'], d['speedup']))
+        md.append('')
+    if saved_states:
+        md.append('**On the long runs\' saved states** (`scripts/fused_ab.py`): a checkpoint of the full-size run loaded, its Python '
+                  'engines dropped, then stepped in alternating rounds with `InteractionLoop` and `FusedInteractionLoop` swapped in '
+                  'place (the same functors); medians over rounds of the ratio within a round. Whole-run wall times (above) scatter '
+                  'between consecutive runs on this machine by more than the gain; these ratios do not.\n')
+        md += ['| state | threads | bodies | contacts | InteractionLoop ms/step | fused ms/step | fused / InteractionLoop (quartiles) | the loop alone |',
+               '|---|---|---|---|---|---|---|---|']
+        for threads, rec in sorted(saved_states.items()):
+            for name, d in sorted((k, v) for k, v in rec.items() if not k.startswith('_')):
+                md.append('| %s | %d | %d | %d | %.3f | %.3f | %.3f (%.3f–%.3f) | %.3f |' % (
+                    name, threads, d['bodies'], d['contacts'], d['ms_per_step']['InteractionLoop'], d['ms_per_step']['FusedInteractionLoop'],
+                    d['fused_over_interaction_loop'], d['quartiles'][0], d['quartiles'][1], d['loop_fused_over_interaction_loop']))
+        md.append('')
+        for threads, rec in sorted(saved_states.items()):
+            pv = rec.get('_provenance', {})
+            md.append('%d thread(s): `%s`, commit %s, %s, load average %.1f.' % (threads, pv.get('command', '?'), pv.get('commit', '?'),
+                                                                               pv.get('date', '?'), pv.get('load_average', float('nan'))))
         md.append('')
     return '\n'.join(md) + '\n'
 

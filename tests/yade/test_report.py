@@ -265,6 +265,19 @@ class Report(unittest.TestCase):
         for fig in figs:
             self.assertGreater(os.path.getsize(os.path.join(out, fig)), 1000)
 
+    def test_fused_saved_states_table(self):
+        # scripts/fused_ab.py's record tabled: one row per state and thread count, the medians as recorded
+        def state(il, fused, ratio):
+            return dict(bodies=3125, contacts=4560, ms_per_step={'InteractionLoop': il, 'FusedInteractionLoop': fused},
+                        fused_over_interaction_loop=ratio, quartiles=[ratio - 0.02, ratio + 0.03], loop_fused_over_interaction_loop=ratio - 0.05)
+        prov = dict(command='yade -n -j1 -x scripts/fused_ab.py', commit='abc1234', date='2026-12-17 01:30 UTC', load_average=1.0)
+        saved = {1: dict(_provenance=prov, **{'sandpile-C': state(1.3, 1.2, 0.92)}), 2: dict(_provenance=prov, **{'sandpile-C': state(1.0, 0.8, 0.8)})}
+        md = report.fused_markdown({}, None, saved)
+        rows = table_rows(md)['sandpile-C']
+        self.assertEqual([numbers(r) for r in rows], [[1, 3125, 4560, 1.3, 1.2, 0.92, 0.9, 0.95, 0.87],
+                                                      [2, 3125, 4560, 1.0, 0.8, 0.8, 0.78, 0.83, 0.75]])
+        self.assertIn('commit abc1234', md)
+
     def test_sweep_record_facts(self):
         rows = [dict(model=m, mu_r=mu, discs=300, t_flow=4.0, height=0.05 + 0.1 * mu, angle_deg=10 + 40 * mu, height_drift=0.0,
                      kinetic=1e-9, wall_time=60.0) for m in ('A', 'C') for mu in (0.0, 0.1, 0.3)]
