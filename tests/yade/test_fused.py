@@ -5,6 +5,7 @@ import math
 import os
 import random
 import tempfile
+import time
 import unittest
 
 import yade
@@ -114,9 +115,8 @@ class SameTrajectory(unittest.TestCase):
                 self.assertEqual(state(), ref['state'], msg)
                 self.assertEqual(contacts(), ref['contacts'], msg)
         # running: it must refuse, not race the loop. (Stepping is awaited first: YADE's ThreadRunner
-        # starts its thread without waiting for it, so pausing and resetting at once would free the
-        # runner before its thread reads it, a crash in the next test about one run in three)
-        import time
+        # starts its thread without waiting for it, so pausing and resetting at once could free the
+        # runner before its thread read it: the next test crashed in 5 of 11 runs measured)
         started = O.iter
         O.run()
         while O.iter == started:
