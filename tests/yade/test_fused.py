@@ -89,6 +89,29 @@ class SameTrajectory(unittest.TestCase):
         self.assertSame('D', energy=True, ip2_kw=dict(twisting=True))
         self.assertSame('C', eta_r=0.0, law2_kw=dict(sphericalBodies=False))
 
+    def test_hertzian_walls_through_their_functor(self):
+        # Ig2_Wall_Sphere_ScGeom with `hertzian` (its private factor on the wall's radius) is left to the
+        # functor: the same trajectory, and its wall contacts counted among functorContacts
+        runs = []
+        for fused in (False, True):
+            _spheres_in_box('C', functors('C', Params(mu_r=0.3))[1], n=60, mu_r=0.3)
+            loop = [e for e in O.engines if isinstance(e, W.InteractionLoop)][0]
+            for f in loop.geomDispatcher.functors:
+                if isinstance(f, W.Ig2_Wall_Sphere_ScGeom):
+                    f.hertzian = True
+            if fused:
+                fuse_loops()
+            O.run(20000, True)
+            runs.append((state(), contacts()))
+            if fused:
+                shapes = [type(b.shape) for b in O.bodies]
+                pairs = [{shapes[I.id1], shapes[I.id2]} for I in O.interactions.all(onlyReal=False)]
+                walls = sum(1 for p in pairs if p == {W.Wall, W.Sphere})
+                self.assertGreater(walls, 2)
+                self.assertEqual(fused_loop().fusedContacts, sum(1 for p in pairs if p == {W.Sphere}))
+        self.assertGreater(len(runs[0][1]), 50)
+        self.assertEqual(runs[1], runs[0])
+
     def test_no_rolling_law_bit_for_bit(self):
         # YADE's own linear law in the fused loop: it goes through its functor, the geometry in the loop
         self.assertSame('none')
@@ -132,8 +155,9 @@ class SameTrajectory(unittest.TestCase):
         # A run saved and loaded midway is not the uninterrupted run bit for bit under either loop (the
         # collider rebuilds the interactions in another order, so the sums per body are taken in
         # another order); what must hold is that the fused loop continues a loaded scene exactly as
-        # InteractionLoop does, and that it comes back from the file as itself
-        for model in ('A', 'C'):
+        # InteractionLoop does, and that it comes back from the file as itself; every class, and YADE's
+        # linear law
+        for model in ROLLING_MODELS + ('none',):
             runs = []
             for fused in (False, True):
                 _spheres_in_box(model, functors(model, Params(mu_r=0.3))[1], n=60, mu_r=0.3)
