@@ -27,6 +27,14 @@ def contacts():
                   for I in O.interactions if I.isReal)
 
 
+def pair_counts():
+    """Interactions (real or potential) between two spheres and between a wall and a sphere: the
+    ones whose geometry the fused loop computes itself (with Ig2_Wall_Sphere_ScGeom not hertzian)."""
+    shapes = [type(b.shape) for b in O.bodies]
+    pairs = [{shapes[I.id1], shapes[I.id2]} for I in O.interactions.all(onlyReal=False)]
+    return sum(1 for p in pairs if p == {W.Sphere}), sum(1 for p in pairs if p == {W.Wall, W.Sphere})
+
+
 def fused_loop():
     return [e for e in O.engines if isinstance(e, W.FusedInteractionLoop)][0]
 
@@ -46,11 +54,8 @@ class SameTrajectory(unittest.TestCase):
         out = dict(state=state(), contacts=contacts(), real=O.interactions.countReal(), energy=dict(O.energy.items()) if energy else {})
         if fused:
             out['fused'], out['functor'], out['turned'] = fused_loop().fusedContacts, fused_loop().functorContacts, fused_loop().turnedContacts
-            # the interactions the loop's own geometry is for: sphere-sphere and wall-sphere
-            shapes = [type(b.shape) for b in O.bodies]
-            pairs = [{shapes[I.id1], shapes[I.id2]} for I in O.interactions.all(onlyReal=False)]
-            out['walls'] = sum(1 for p in pairs if p == {W.Wall, W.Sphere})
-            out['own_geometry'] = out['walls'] + sum(1 for p in pairs if p == {W.Sphere})
+            spheres, out['walls'] = pair_counts()
+            out['own_geometry'] = spheres + out['walls']
         return out
 
     def assertSame(self, model, **kw):
@@ -104,11 +109,9 @@ class SameTrajectory(unittest.TestCase):
             O.run(20000, True)
             runs.append((state(), contacts()))
             if fused:
-                shapes = [type(b.shape) for b in O.bodies]
-                pairs = [{shapes[I.id1], shapes[I.id2]} for I in O.interactions.all(onlyReal=False)]
-                walls = sum(1 for p in pairs if p == {W.Wall, W.Sphere})
+                spheres, walls = pair_counts()
                 self.assertGreater(walls, 2)
-                self.assertEqual(fused_loop().fusedContacts, sum(1 for p in pairs if p == {W.Sphere}))
+                self.assertEqual(fused_loop().fusedContacts, spheres)
         self.assertGreater(len(runs[0][1]), 50)
         self.assertEqual(runs[1], runs[0])
 
