@@ -27,6 +27,7 @@ import yade.wrapper as W
 from yade import utils
 
 from yade_rolling.models import Params, compact_contacts, functors, fuse_loops, material
+from yade_rolling.rounds import median, quartiles
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) if '=' in a else (a[2:], '1') for a in sys.argv[1:] if a.startswith('--'))
@@ -261,9 +262,6 @@ def main():
         print('[bench] n=%d contacts: %s' % (n, ', '.join('%s %d' % (v, c) for v, c in contact_counts(scene, variants).items())), flush=True)
         O.reset()            # the scenes of this size freed before the next
 
-        def median(xs):
-            xs = sorted(xs)
-            return xs[len(xs) // 2] if len(xs) % 2 else 0.5 * (xs[len(xs) // 2 - 1] + xs[len(xs) // 2])
         ratio = {v: median([a / b for a, b in zip(res[v], res['none'])]) for v in variants}
         if instr:
             out[n] = dict(instructions_per_step={v: res[v][0] for v in variants}, ratio_to_none=ratio,
@@ -282,9 +280,6 @@ def main():
         else:
             loop_ratio = {v: median([a / b for a, b in zip(res_loop[v], res_loop['none'])]) for v in variants}
 
-            def quartiles(xs):
-                xs = sorted(xs)
-                return xs[len(xs) // 4], xs[(3 * len(xs)) // 4]
             iqr = {v: quartiles([a / b for a, b in zip(res[v], res['none'])]) for v in variants}
             # the quartiles of the round ratios, not their range: with many short rounds the range only
             # says how bad the worst moment of the machine was

@@ -16,22 +16,13 @@ import yade
 import yade.wrapper as W
 
 from yade_rolling.models import fuse_loops
+from yade_rolling.rounds import median, quartiles
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
 ROUNDS, STEPS = int(opt.get('rounds', 16)), int(opt.get('steps', 300))
 OUT = opt.get('out', 'results/fused_ab.json')
 COMMIT = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
-
-
-def median(xs):
-    s = sorted(xs)
-    return 0.5 * (s[(len(s) - 1) // 2] + s[len(s) // 2])
-
-
-def quartiles(xs):
-    s = sorted(xs)
-    return [s[len(s) // 4], s[(3 * len(s)) // 4]]
 
 
 def measure(path):

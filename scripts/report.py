@@ -58,15 +58,16 @@ if os.path.exists(os.path.join(args.records, 'instructions.json')):
     record_instructions = json.load(open(os.path.join(args.records, 'instructions.json')))
     extra_md += report.instructions_markdown(record_instructions, 'records/instructions.json')
 # the fused contact loop's committed records (scripts/bench_step.py --scaling, scripts/fused_scenarios.py, scripts/fused_ab.py)
-fused_steps = {}
-for threads, name in ((1, 'fused_step.json'), (2, 'fused_step_2threads.json')):
-    if os.path.exists(os.path.join(args.records, name)):
-        fused_steps[threads] = json.load(open(os.path.join(args.records, name)))
+def by_threads(stem):
+    """{threads: record} of records/<stem>.json (1 thread) and <stem>_2threads.json, those present."""
+    paths = {1: os.path.join(args.records, stem + '.json'), 2: os.path.join(args.records, stem + '_2threads.json')}
+    return {threads: json.load(open(p)) for threads, p in paths.items() if os.path.exists(p)}
+
+
+fused_steps = by_threads('fused_step')
 if fused_steps:
     scen = os.path.join(args.records, 'fused_scenarios.json')
-    saved = {threads: json.load(open(os.path.join(args.records, name)))
-             for threads, name in ((1, 'fused_ab.json'), (2, 'fused_ab_2threads.json')) if os.path.exists(os.path.join(args.records, name))}
-    extra_md += report.fused_markdown(fused_steps, json.load(open(scen)) if os.path.exists(scen) else None, saved or None)
+    extra_md += report.fused_markdown(fused_steps, json.load(open(scen)) if os.path.exists(scen) else None, by_threads('fused_ab') or None)
 cache = os.path.join(args.out, 'bench_cache.json')
 if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
     extra_md += report.cache_markdown(json.load(open(cache)))

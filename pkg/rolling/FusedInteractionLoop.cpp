@@ -199,23 +199,22 @@ inline void FusedInteractionLoop::contact(
 	const Vector3r shift2  = Periodic ? Vector3r(cellHsize * I->cellDist.cast<Real>()) : Vector3r::Zero();
 	bool           geomCreated = true, turned = false;
 	Vector3r       turn[2];
-	if (I->functorCache.geom.get() == fast.sphereSphere) {
-		// (a potential contact: the distance test first, and no turn from a previous step)
-		if (!wasReal) {
+	const IGeomFunctor* ig2 = I->functorCache.geom.get();
+	if (ig2 == fast.sphereSphere || ig2 == fast.wallSphere) {
+		const bool sphere = ig2 == fast.sphereSphere;
+		// a potential contact: the functor's distance test first (for a wall, on either side), and no
+		// turn from a previous step
+		if (!wasReal && sphere) {
 			const Real d = fast.sphereSphere->interactionDetectionFactor
 			        * (static_cast<const Sphere&>(*b1.shape).radius + static_cast<const Sphere&>(*b2.shape).radius);
 			geomCreated = !(math::pow(d, 2) - ((b2.state->se3.position + shift2) - b1.state->se3.position).squaredNorm() < 0);
-		}
-		if (geomCreated) turned = sphereSphere(*fast.sphereSphere, b1, b2, shift2, Ip, rolling && rolling->turns && wasReal ? turn : nullptr);
-		++counts[0];
-		counts[2] += turned;
-	} else if (I->functorCache.geom.get() == fast.wallSphere) {
-		// (Ig2_Wall_Sphere_ScGeom's distance test: the wall's side does not matter)
-		if (!wasReal) {
+		} else if (!wasReal) {
 			const int ax = static_cast<const Wall&>(*b1.shape).axis;
 			geomCreated  = !(math::abs(b2.state->se3.position[ax] + shift2[ax] - b1.state->se3.position[ax]) > static_cast<const Sphere&>(*b2.shape).radius);
 		}
-		if (geomCreated) turned = wallSphere(*fast.wallSphere, b1, b2, shift2, Ip, rolling && rolling->turns && wasReal ? turn : nullptr);
+		Vector3r* const turnHere = rolling && rolling->turns && wasReal ? turn : nullptr;
+		if (geomCreated)
+			turned = sphere ? sphereSphere(*fast.sphereSphere, b1, b2, shift2, Ip, turnHere) : wallSphere(*fast.wallSphere, b1, b2, shift2, Ip, turnHere);
 		++counts[0];
 		counts[2] += turned;
 	} else {
