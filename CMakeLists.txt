@@ -131,4 +131,10 @@ if(YADE_BUILD_DIR)
     add_test(NAME "batch.${_t}" COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/batch/test_${_t}.sh" "${YADE_EXE}")
     set_tests_properties("batch.${_t}" PROPERTIES LABELS yade TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()
+  # a table through a real (local, single-node) SLURM: submit, kill, requeue, resume, gather
+  add_test(NAME slurm.table COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm/test_slurm.sh" "${YADE_EXE}")
+  set_tests_properties(slurm.table PROPERTIES LABELS yade TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
+  # one scene across processes: yade.mpy on 3 ranks against the serial run
+  add_test(NAME mpi.mpy_pour COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/mpi/test_mpy.sh" "${YADE_EXE}")
+  set_tests_properties(mpi.mpy_pour PROPERTIES LABELS yade TIMEOUT 300 ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()

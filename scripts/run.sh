@@ -9,6 +9,8 @@
 #                                  resumable) -> records/triaxial.json (the finished jobs so far); --table=scripts/triaxial_seeds.table
 #                                  (first argument) runs further seeds into the same record
 #   scripts/run.sh peers           set up, install Debian's liggghts and lammps, then Cases 1, 2 and the hold in both beside ours -> results/peers.json
+#   scripts/run.sh cluster ARGS... set up, then a table on SLURM: submit TABLE SCRIPT --runs=DIR [--partition= --account=
+#                                  --time= --cpus= --lines=] | status DIR | gather DIR (scripts/cluster.py; docs/setup.md)
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
 # Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
@@ -40,6 +42,9 @@ export YADE_EXE
 
 case "$cmd" in
   setup) ;;
+  cluster)
+    # a table as a SLURM array job: submit TABLE SCRIPT --runs=DIR [options] | status DIR | gather DIR
+    cd "$here" && /usr/bin/python3 scripts/cluster.py "$@" ;;
   test)
     cd "$build" && ctest --output-on-failure -j"$(nproc)" "$@" ;;
   report)

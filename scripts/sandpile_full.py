@@ -19,7 +19,7 @@ from yade.params import table  # noqa: E402
 runs = os.environ.get('YADE_ROLLING_RUNS', '/var/cache/yade-rolling/runs/sandpile-full')
 job = '%s-seed%d-n%d-t%g' % (table.model, table.seed, table.discs, table.flowTime)
 spec = sandpile.SandpileSpec(n_discs=table.discs, t_flow=table.flowTime, seed=table.seed, sample_every=table.sampleEvery)
-provenance = dict(command='bash scripts/run.sh sandpile-full (yade-batch scripts/sandpile_full.table scripts/sandpile_full.py)',
+provenance = dict(command=os.environ.get('YADE_ROLLING_COMMAND', 'bash scripts/run.sh sandpile-full (yade-batch scripts/sandpile_full.table scripts/sandpile_full.py)'),
                   commit=os.environ.get('YADE_ROLLING_COMMIT', 'unknown'))
 sandpile.run_checkpointed(table.model, spec, os.path.join(runs, job), checkpoint_every=table.checkpointEvery,
                           label=job, provenance=provenance)

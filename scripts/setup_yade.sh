@@ -37,6 +37,8 @@ YADE_CMAKE_OPTS=(
   -DDISABLE_ALL=ON -DENABLE_OPENMP=ON -DENABLE_LOGGER=ON -DENABLE_MULTI_REAL_HP=OFF
   -DDISABLE_SAVE_TEMPS=ON -DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16
   -DNOSUFFIX=ON
+  # yade.mpy: one scene across processes (YADE_MPI changes Body/Scene layout; the module follows)
+  -DENABLE_MPI=ON
 )
 
 APT_BUILD_DEPS=(
@@ -47,6 +49,9 @@ APT_BUILD_DEPS=(
   libcgal-dev libgmp-dev libmpfr-dev
   # the report: Markdown to HTML by a maintained library, and the HTML checked in a headless browser
   python3-markdown chromium
+  # yade.mpy (Open MPI + mpi4py) and the SLURM runner's local test cluster
+  openmpi-bin libopenmpi-dev python3-mpi4py
+  slurmctld slurmd slurm-client munge
 )
 
 log() { printf '[setup %s] %s\n' "$(date +%H:%M:%S)" "$*" >&2; }

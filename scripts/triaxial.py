@@ -17,7 +17,7 @@ from yade.params import table  # noqa: E402
 runs = os.environ.get('YADE_ROLLING_RUNS', '/var/cache/yade-rolling/runs/triaxial')
 job = '%s-mu%g-n%d-e%g-seed%d' % (table.model, table.mu_r, table.spheres, table.strain, table.seed)
 spec = triaxial.TriaxialSpec(n_spheres=table.spheres, mu_r=table.mu_r, axial_strain=table.strain, seed=table.seed)
-provenance = dict(command='bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table scripts/triaxial.py)',
+provenance = dict(command=os.environ.get('YADE_ROLLING_COMMAND', 'bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table scripts/triaxial.py)'),
                   commit=os.environ.get('YADE_ROLLING_COMMIT', 'unknown'))
 triaxial.run(table.model, spec, workdir=os.path.join(runs, job), label=job, provenance=provenance)
 os._exit(0)

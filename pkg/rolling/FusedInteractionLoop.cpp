@@ -178,6 +178,14 @@ inline void FusedInteractionLoop::contact(
 		scene->interactions->requestErase(I);
 		return;
 	}
+#ifdef YADE_MPI
+	// as InteractionLoop under yade.mpy: a pair of two bodies of other subdomains is not this rank's,
+	// and is reset so that no stale state stays
+	if (scene->subdomain != b1_->subdomain && scene->subdomain != b2_->subdomain) {
+		scene->interactions->requestErase(I->getId1(), I->getId2());
+		return;
+	}
+#endif
 	if (b1_->isClump() || b2_->isClump()) return;
 	if (!I->functorCache.geomExists) return;
 	if (!b1_->shape || !b2_->shape) return;
@@ -228,7 +236,7 @@ inline void FusedInteractionLoop::contact(
 	// phys: made once; an existing contact's yade-rolling Ip2 only tests that it exists, so it is not called
 	if (!I->functorCache.phys) I->functorCache.phys = physDispatcher->getFunctor2D(b1.material, b2.material, swap);
 	if (!I->functorCache.phys) {
-		RollingInputError::schedule(scene, "FusedInteractionLoop: no Ip2 functor for materials " + b1.material->getClassName() + " and " + b2.material->getClassName() + ".");
+		RollingInputError::schedule(scene, this, "FusedInteractionLoop: no Ip2 functor for materials " + b1.material->getClassName() + " and " + b2.material->getClassName() + ".");
 		return;
 	}
 	const IPhysFunctor* ip2 = I->functorCache.phys.get();
@@ -239,7 +247,7 @@ inline void FusedInteractionLoop::contact(
 		I->functorCache.constLaw = lawDispatcher->getFunctor2D(I->geom, I->phys, swap);
 		if (!I->functorCache.constLaw) {
 			RollingInputError::schedule(
-			        scene,
+			        scene, this,
 			        "FusedInteractionLoop: none of the Law2 functors handles interaction #" + std::to_string(I->getId1()) + "+#" + std::to_string(I->getId2())
 			                + " (geom " + I->geom->getClassName() + ", phys " + I->phys->getClassName() + ").");
 			return;
@@ -335,6 +343,14 @@ void FusedInteractionLoop::action()
 			threadForce[k].resize(nBodies, Vector3r::Zero());
 			threadTorque[k].resize(nBodies, Vector3r::Zero());
 		}
+	// a step that ended by an exception between the loop and the flush (a functor of YADE's, or a
+	// build without OpenMP) left per-thread sums: dropped, as that step's forces are
+	if (sumsPending)
+		for (int k = 0; k < threads; k++) {
+			std::fill(threadForce[k].begin(), threadForce[k].end(), Vector3r::Zero());
+			std::fill(threadTorque[k].begin(), threadTorque[k].end(), Vector3r::Zero());
+		}
+	sumsPending     = true;
 	const Fast fast = findFast();
 	long       fused = 0, functor = 0, turnedHere = 0;
 #ifdef YADE_OPENMP
@@ -356,6 +372,7 @@ void FusedInteractionLoop::action()
 		turnedHere += counts[2];
 	}
 	flush(threads);
+	sumsPending     = false;
 	fusedContacts   = fused;
 	functorContacts = functor;
 	turnedContacts  = turnedHere;

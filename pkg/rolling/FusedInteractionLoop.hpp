@@ -22,6 +22,7 @@ class FusedInteractionLoop : public InteractionLoop {
 	// this step's per-thread sums of the forces and torques of the yade-rolling laws, by body id
 	// (zero between steps): added to the scene's ForceContainer once per body after the loop
 	std::vector<std::vector<Vector3r>> threadForce, threadTorque;
+	bool                               sumsPending = false; // between the loop's start and the flush
 	std::vector<IntrCallback::FuncPtr> callbackPtrs; // this step's functions of the callbacks (null: inactive)
 	// this step's functors of the fast paths, found once per step in the dispatchers
 	struct Fast {

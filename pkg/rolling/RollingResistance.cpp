@@ -37,6 +37,14 @@ namespace kr = rolling::kernel;
 #define ROLLING_PER_CONTACT __attribute__((no_stack_protector))
 
 namespace {
+	// A functor's scene pointer, written from inside the loop by whichever thread meets the functor
+	// first after a change of scene: atomic accesses, so that concurrent writes of the same value are
+	// well-defined; a plain load and no store at every other contact.
+	inline void adoptScene(Functor& f, Scene* scene)
+	{
+		if (__atomic_load_n(&f.scene, __ATOMIC_RELAXED) != scene) __atomic_store_n(&f.scene, scene, __ATOMIC_RELAXED);
+	}
+
 	// Parameter checks shared by every class: a clear ValueError naming the parameter and its range.
 	void requireRange(const char* cls, const char* name, Real v, Real lo, Real hi, bool loOpen = false)
 	{
@@ -51,9 +59,9 @@ namespace {
 	const Real inf                    = std::numeric_limits<Real>::infinity();
 	const Real maxFrictionCoefficient = 1e3; // of rolling and twisting, see RollingMat::postLoad
 	const Real absurdMagnitude        = 1e100; // of a contact's forces [N] and torques [N m], see Law2_ScGeom_RollingPhys_Rolling::finish
-	// The one test per contact of both families: sum (of a torque's components) not finite or beyond
-	// absurdMagnitude; squared rather than abs(), one instruction less
-	inline bool nonFiniteSum(Real sum) { return __builtin_expect(!(absurdMagnitude * absurdMagnitude >= sum * sum), 0); }
+	// The one test per contact of both families: a sum of squared norms not finite or beyond
+	// absurdMagnitude squared
+	inline bool nonFiniteSum(Real squares) { return __builtin_expect(!(absurdMagnitude * absurdMagnitude >= squares), 0); }
 	// The rigid body a particle moves with: its clump for a clump member (whose own mass and inertia
 	// do not move), else itself
 	inline const Body& rigidBody(const Scene& scene, const Body& b) { return b.isClumpMember() ? *scene.bodies->body[b.clumpId] : b; }
@@ -111,51 +119,64 @@ namespace {
 } // namespace
 
 // ------------------------------------------------------------------------------------------------
-RollingInputError& RollingInputError::front(Scene* scene, const std::string& message)
+InteractionLoop* RollingInputError::loopHolding(const Scene* scene, const Functor* functor)
 {
-	// engines of the next step: those already scheduled (O.engines set during this step) or the current ones
-	std::vector<shared_ptr<Engine>> next = scene->_nextEngines.empty() ? scene->engines : scene->_nextEngines;
-	if (next.empty() || !dynamic_cast<RollingInputError*>(next.front().get())) {
-		auto raiser     = shared_ptr<RollingInputError>(new RollingInputError);
-		raiser->message = message;
+	for (const auto& e : scene->engines)
+		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get())) {
+			for (const auto& f : loop->physDispatcher->functors)
+				if (f.get() == functor) return loop;
+			for (const auto& f : loop->lawDispatcher->functors)
+				if (f.get() == functor) return loop;
+		}
+	return nullptr;
+}
+
+RollingInputError& RollingInputError::pending(Scene* scene, const Engine* loop)
+{
+	auto& engines = scene->engines;
+	size_t at     = engines.size();
+	for (size_t i = 0; i < engines.size() && at == engines.size(); i++)
+		if (engines[i].get() == loop || (!loop && dynamic_cast<const InteractionLoop*>(engines[i].get()))) at = i + 1;
+	// already there: this step has an error (or an install) for this loop
+	if (at < engines.size())
+		if (auto* r = dynamic_cast<RollingInputError*>(engines[at].get())) return *r;
+	if (at >= engines.size() && !scene->_nextEngines.empty())
+		if (auto* r = dynamic_cast<RollingInputError*>(scene->_nextEngines.front().get())) return *r;
+	auto raiser = shared_ptr<RollingInputError>(new RollingInputError);
+	if (at < engines.size()) {
+		// the loop is running: its own element of the vector is not touched, and the vector is not
+		// resized, so Scene::moveToNextTimeStep's iteration over it meets the raiser at the next place
+		raiser->slot      = at;
+		raiser->displaced = engines[at];
+		engines[at]       = raiser;
+	} else {
+		// nothing after the loop in this step: the front of the next one
+		raiser->nextStep = true;
+		std::vector<shared_ptr<Engine>> next = scene->_nextEngines.empty() ? engines : scene->_nextEngines;
 		next.insert(next.begin(), raiser);
 		scene->_nextEngines = next;
 	}
-	auto& raiser = static_cast<RollingInputError&>(*scene->_nextEngines.front());
-	// one scheduled only to add a callback has no error yet: this one is it (the first error is kept)
-	if (raiser.message.empty()) raiser.message = message;
-	return raiser;
+	return *raiser;
 }
 
-void RollingInputError::schedule(Scene* scene, const std::string& message)
-{
-#pragma omp critical(yade_rolling_input_error)
-	front(scene, message);
-}
-
-void RollingInputError::scheduleNonFinite(Scene* scene, const std::string& message)
+void RollingInputError::schedule(Scene* scene, const Engine* loop, const std::string& message)
 {
 #pragma omp critical(yade_rolling_input_error)
 	{
-		RollingInputError& r = front(scene, message);
-		if (r.rewind.on) ++r.moreContacts;
+		RollingInputError& r = pending(scene, loop);
+		if (r.message.empty()) r.message = message; // the first error is kept
+	}
+}
+
+void RollingInputError::scheduleNonFinite(Scene* scene, const Engine* loop, const std::string& message)
+{
+#pragma omp critical(yade_rolling_input_error)
+	{
+		RollingInputError& r = pending(scene, loop);
+		if (r.nonFinite) ++r.moreContacts;
 		else {
-			if (r.message != message) r.message += " Also: " + message; // an input error found earlier in this step
-			r.rewind.on   = true;
-			r.rewind.iter = scene->iter;
-			r.rewind.time = scene->time;
-			if (scene->isPeriodic) {
-				// this step's prologue has moved the cell: hSize = F prevHSize and trsf = F trsf_before with one F
-				const Cell& cell = *scene->cell;
-				r.rewind.hSize   = cell.prevHSize;
-				r.rewind.trsf    = cell.prevHSize * cell.hSize.inverse() * cell.trsf;
-			}
-			// this step's integration would move the bodies with the loop's forces: skipped
-			for (const auto& e : scene->engines)
-				if (dynamic_cast<NewtonIntegrator*>(e.get()) && !e->dead) {
-					e->dead = true;
-					r.rewind.integrators.push_back(e);
-				}
+			r.nonFinite = true;
+			r.message   = r.message.empty() ? message : r.message + " Also: " + message; // an input error found earlier in this step
 		}
 	}
 }
@@ -163,11 +184,39 @@ void RollingInputError::scheduleNonFinite(Scene* scene, const std::string& messa
 void RollingInputError::scheduleInstall(Scene* scene, InteractionLoop* loop, const shared_ptr<IntrCallback>& cb)
 {
 #pragma omp critical(yade_rolling_input_error)
-	front(scene, std::string()).installs.emplace_back(loop, cb);
+	pending(scene, loop).installs.emplace_back(loop, cb);
+}
+
+void RollingInputError::abandonStep(Scene* scene, const std::string& message)
+{
+	if (scene->isPeriodic) {
+		// this step's prologue has moved the cell: hSize = F prevHSize and trsf = F trsf_before with one F
+		Cell& cell = *scene->cell;
+		cell.trsf  = cell.prevHSize * cell.hSize.inverse() * cell.trsf;
+		cell.hSize = cell.prevHSize;
+		cell.integrateAndUpdate(0); // its derived quantities
+	}
+	// outside the engine loop again: O.engines set by the user applies at once, and the next step
+	// starts with its prologue (a subStep left at 0 would make YADE skip it)
+	scene->subStep = -1;
+	throw std::invalid_argument("yade-rolling: " + message);
 }
 
 void RollingInputError::action()
 {
+	// out of the engines first (kept alive until this returns)
+	shared_ptr<Engine> self;
+	if (nextStep) {
+		std::vector<shared_ptr<Engine>> rest;
+		for (const auto& e : scene->engines)
+			if (e.get() != this) rest.push_back(e);
+			else
+				self = e;
+		scene->_nextEngines = rest;
+	} else if (slot < scene->engines.size() && scene->engines[slot].get() == this) {
+		self                 = scene->engines[slot];
+		scene->engines[slot] = displaced;
+	}
 	for (auto& [loop, cb] : installs) {
 		bool present = false;
 		for (const auto& c : loop->callbacks)
@@ -175,25 +224,18 @@ void RollingInputError::action()
 		if (!present) loop->callbacks.push_back(cb);
 	}
 	installs.clear();
-	// out of the engines again from the next step on (O.engines shows the user's list), then raise
-	std::vector<shared_ptr<Engine>> rest;
-	for (const auto& e : scene->engines)
-		if (e.get() != this) rest.push_back(e);
-	scene->_nextEngines = rest;
-	if (rewind.on) {
-		// the step that produced the non-finite force moved no body: the counters (and the cell) back to its start
-		for (const auto& e : rewind.integrators)
-			e->dead = false;
-		scene->iter = rewind.iter;
-		scene->time = rewind.time;
-		if (scene->isPeriodic) {
-			scene->cell->hSize = rewind.hSize;
-			scene->cell->trsf  = rewind.trsf;
-			scene->cell->integrateAndUpdate(0); // its derived quantities
+	if (message.empty()) {
+		// only an install: the step goes on with the engine whose place this was
+		if (displaced && !displaced->dead && displaced->isActivated()) {
+			displaced->scene = scene;
+			displaced->action();
 		}
-		if (moreContacts > 0) message += " (" + std::to_string(moreContacts) + " more contact(s) of the same step were non-finite too.)";
+		return;
 	}
-	if (!message.empty()) throw std::invalid_argument("yade-rolling: " + message);
+	std::string text = message;
+	if (moreContacts > 0) text += " (" + std::to_string(moreContacts) + " more contact(s) of the same step were non-finite too.)";
+	if (nextStep) throw std::invalid_argument("yade-rolling: " + text);
+	abandonStep(scene, text);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -232,6 +274,12 @@ Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I, 
 IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
 {
 	if (scene->dt == checkedDt && !recheck) return nullptr;
+	// O.dt changed, but not above any stable step known: passes without looking at the contacts
+	if (!recheck && scene->dt <= knownBound) {
+		checkedDt = scene->dt;
+		warned    = false;
+		return nullptr;
+	}
 	recheck = false;
 	// the mode of the Ip2 whose loop this check is in
 	const Ip2_RollingMat_RollingMat_EpsdPhys* ip2 = nullptr;
@@ -258,6 +306,8 @@ IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
 			worst           = I.get();
 		}
 	}
+	++passes;
+	knownBound = worstStableStep;
 	if (!(scene->dt > worstStableStep)) {
 		warned = false;
 		return nullptr;
@@ -276,13 +326,23 @@ IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
 	          "Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck = 'off'.";
 	if (ip2->timeStepCheck == "raise") {
 		checkedDt = std::numeric_limits<Real>::quiet_NaN(); // raised again at the next step until it is fixed
-		// the step is abandoned inside the loop: the next one starts from its first engine
-		if (scene->_nextEngines.empty()) scene->_nextEngines = scene->engines;
-		throw std::invalid_argument("yade-rolling: " + message);
+		// (serial, before the loop's parallel region: the step is abandoned before any force)
+		RollingInputError::abandonStep(scene, message);
 	}
 	if (!warned) LOG_WARN(message);
 	warned = true;
 	return nullptr;
+}
+
+void RollingTimeStepCheck::contactMade(Real dt, Real s)
+{
+	Real bound;
+	__atomic_load(&knownBound, &bound, __ATOMIC_RELAXED);
+	if (s < bound) {
+#pragma omp critical(yade_rolling_time_step_bound)
+		if (s < knownBound) __atomic_store(&knownBound, &s, __ATOMIC_RELAXED);
+	}
+	if (dt > s) __atomic_store_n(&recheck, true, __ATOMIC_RELAXED);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -335,14 +395,7 @@ std::vector<std::string> Ip2_RollingMat_RollingMat_RollingPhys::acceptedGeometry
 	return names;
 }
 
-InteractionLoop* Ip2_RollingMat_RollingMat_RollingPhys::ownLoop() const
-{
-	for (const auto& e : scene->engines)
-		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get()))
-			for (const auto& f : loop->physDispatcher->functors)
-				if (f.get() == this) return loop;
-	return nullptr;
-}
+InteractionLoop* Ip2_RollingMat_RollingMat_RollingPhys::ownLoop() const { return RollingInputError::loopHolding(scene, this); }
 
 std::string Ip2_RollingMat_RollingMat_RollingPhys::checkLawFor(const shared_ptr<IPhys>& phys, Interaction& I) const
 {
@@ -392,7 +445,7 @@ void Ip2_RollingMat_RollingMat_RollingPhys::putAside(Interaction& I, const std::
 	static const shared_ptr<LawFunctor> discard(new DiscardLaw);
 	if (!I.phys) I.phys = shared_ptr<RollingPhys>(new RollingPhys);
 	I.functorCache.constLaw = discard;
-	RollingInputError::schedule(scene, message);
+	RollingInputError::schedule(scene, ownLoop(), message);
 }
 
 std::string Ip2_RollingMat_RollingMat_RollingPhys::checkGeometry(const Interaction& I) const
@@ -521,7 +574,7 @@ shared_ptr<PhysT> Ip2_RollingMat_RollingMat_RollingPhys::makeMindlinPhys(
 	const shared_ptr<Material>    a(shared_ptr<Material>(), const_cast<RollingMat*>(&m1));
 	const shared_ptr<Material>    b(shared_ptr<Material>(), const_cast<RollingMat*>(&m2));
 	const shared_ptr<Interaction> in(shared_ptr<Interaction>(), &I);
-	hertz->scene = scene;
+	adoptScene(*hertz, scene);
 	hertz->go(a, b, in);
 	auto phys = shared_ptr<PhysT>(new PhysT);
 	static_cast<MindlinPhys&>(*phys) = static_cast<const MindlinPhys&>(*I.phys);
@@ -628,26 +681,29 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_Epsd
 void Ip2_RollingMat_RollingMat_EpsdPhys::checkTimeStep(const Interaction& I) const
 {
 	if (checkMode == CheckMode::Off || !I.phys) return;
-	if (!check) {
+	// `check` is found or made once, under the lock; the threads that come later read checkFound,
+	// published after it (acquire/release), never the shared_ptr itself
+	RollingTimeStepCheck* c = __atomic_load_n(&checkFound, __ATOMIC_ACQUIRE);
+	if (!c) {
 #pragma omp critical(yade_rolling_time_step_check)
-		if (!check) {
-			// the check of this loop: the one it has (a scene saved and loaded), or a new one added at the next step
-			InteractionLoop* loop = ownLoop();
-			if (loop) {
-				for (const auto& c : loop->callbacks)
-					if (!check) check = boost::dynamic_pointer_cast<RollingTimeStepCheck>(c);
-				if (!check) {
-					check = shared_ptr<RollingTimeStepCheck>(new RollingTimeStepCheck);
-					RollingInputError::scheduleInstall(scene, loop, check);
+		{
+			if (!check) {
+				// the check of this loop: the one it has (a scene saved and loaded), or a new one added once the loop has run
+				if (InteractionLoop* loop = ownLoop()) {
+					for (const auto& cb : loop->callbacks)
+						if (!check) check = boost::dynamic_pointer_cast<RollingTimeStepCheck>(cb);
+					if (!check) {
+						check = shared_ptr<RollingTimeStepCheck>(new RollingTimeStepCheck);
+						RollingInputError::scheduleInstall(scene, loop, check);
+					}
 				}
 			}
+			c = check.get();
+			if (c) __atomic_store_n(&checkFound, c, __ATOMIC_RELEASE);
 		}
-		if (!check) return; // not run by an InteractionLoop
+		if (!c) return; // not run by an InteractionLoop
 	}
-	if (scene->dt > RollingTimeStepCheck::stableStep(*scene, I, static_cast<const EpsdPhys&>(*I.phys))) {
-#pragma omp atomic write
-		check->recheck = true;
-	}
+	c->contactMade(scene->dt, RollingTimeStepCheck::stableStep(*scene, I, static_cast<const EpsdPhys&>(*I.phys)));
 }
 
 void Ip2_RollingMat_RollingMat_EpsdPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
@@ -717,7 +773,7 @@ void Law2_ScGeom_RollingPhys_Rolling::postLoad(Law2_ScGeom_RollingPhys_Rolling&)
 bool Law2_ScGeom_RollingPhys_Rolling::go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*)
 {
 	RollingInputError::schedule(
-	        scene,
+	        scene, RollingInputError::loopHolding(scene, this),
 	        "Law2_ScGeom_RollingPhys_Rolling is a base class: use Law2_ScGeom_ConstantTorquePhys_ConstantTorque (A), "
 	        "Law2_ScGeom_ViscousRollingPhys_ViscousRolling (B), Law2_ScGeom_EpsdPhys_Epsd (C) or Law2_ScGeom_ParticleTorquePhys_ParticleTorque (D).");
 	return false;
@@ -828,15 +884,12 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::finish(const Interac
 		torque2 += c.moment2;
 	// the normal dashpot acts through the centres: in the force, not in the moments
 	const Vector3r force1 = Options ? Vector3r(c.force - c.normalDampingForce * geom.normal) : c.force, force2 = -force1;
-	// One test per contact for a result that is not finite: a non-finite contact force or rolling
-	// torque leaves torque1 non-finite (its moment arm is finite and inf*0 is NaN), so the sum of
-	// torque1's components stands for all of them (D's own torque on 2 has the same coefficient and
-	// normal force as its torque on 1; the normal dashpot is added). The bound is not the largest
-	// double but 1e100 (N m): a finite torque of 1e296 turns into a spin whose square overflows
-	// NewtonIntegrator's rotation, which is past this point; no physical contact comes within 80
-	// orders of magnitude of it. Squared rather than abs(): one instruction less (the budget is 0.5 %).
-	Real sum = torque1[0] + torque1[1] + torque1[2];
-	if (Options) sum += c.normalDampingForce;
+	// One test per contact for a result that is not finite or absurdly large: the squared norms of
+	// the force and of both torques, summed (no term can cancel another, as components of one vector
+	// can). The bound is not the largest double but 1e100 (N, N m): a finite torque of 1e296 turns into
+	// a spin whose square overflows NewtonIntegrator's rotation, which is past this point; no physical
+	// contact comes within 80 orders of magnitude of it (a square beyond 1e308 is inf: caught too).
+	const Real sum = force1.squaredNorm() + torque1.squaredNorm() + torque2.squaredNorm();
 	if (nonFiniteSum(sum)) return nonFinite(I, phys, geom, c.fn);
 	// The sink takes references: handing it copies keeps c itself out of memory (were its
 	// address to escape, every member written above would be stored to the stack first).
@@ -860,7 +913,7 @@ __attribute__((noinline, cold)) bool Law2_ScGeom_RollingPhys_Rolling::nonFinite(
 	        + " s. That step was not integrated: the bodies, O.iter and O.time are as at the end of the last good step, and the contact "
 	          "is made anew from the materials at the next step. Usual causes: O.dt above the contact's stable step (see "
 	          "yade_rolling.models.stable_dt()) or a stiffness or coefficient whose magnitude overflows.";
-	RollingInputError::scheduleNonFinite(scene, message);
+	RollingInputError::scheduleNonFinite(scene, RollingInputError::loopHolding(scene, this), message);
 	return false;
 }
 
@@ -944,9 +997,14 @@ template <class Sink> struct LinearFamily {
 // are cheaper than it (docs/performance.md). The other cases (adhesion, calcEnergy, includeMoment, a
 // contact apart) go to Mindlin's own go(), the one implementation of those options, and only the
 // rolling torques are added after it.
+void refuseOnHertz(const char* what, const char* instead)
+{
+	throw std::invalid_argument(std::string("the Hertz-Mindlin laws have no ") + what + ": it " + instead + ".");
+}
+
 void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz)
 {
-	if (hertz) hertz->scene = Omega::instance().getScene().get();
+	if (hertz) adoptScene(*hertz, Omega::instance().getScene().get());
 }
 
 template <class Sink> struct MindlinFamily {
@@ -956,10 +1014,10 @@ template <class Sink> struct MindlinFamily {
 	ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, ScGeom& geom, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
 		if (!hertz) {
-			RollingInputError::schedule(law.scene, law.getClassName() + ".hertz is None: give it a Law2_ScGeom_MindlinPhys_Mindlin.");
+			RollingInputError::schedule(law.scene, RollingInputError::loopHolding(law.scene, &law), law.getClassName() + ".hertz is None: give it a Law2_ScGeom_MindlinPhys_Mindlin.");
 			return false;
 		}
-		hertz->scene          = law.scene;
+		adoptScene(*hertz, law.scene);
 		const auto& bodies    = law.scene->bodies->body;
 		const bool  ownForces = geom.penetrationDepth >= 0 && !hertz->includeAdhesion && !hertz->calcEnergy && !hertz->includeMoment;
 		c.forceApplied        = !ownForces;
@@ -968,7 +1026,9 @@ template <class Sink> struct MindlinFamily {
 		const Body& b2 = *bodies[I->getId2()];
 		c.s1           = b1.state.get();
 		c.s2           = b2.state.get();
-		if (!ownForces) c.fn = phys.normalForce.norm(); // the Hertz force (with DMT adhesion when on)
+		// the caps' load: the elastic Hertz force, in the arithmetic of the own-forces path (Mindlin's
+		// normalForce carries its dashpot and adhesion here)
+		if (!ownForces) c.fn = geom.penetrationDepth > 0 ? Vector3r((phys.kno * math::pow(geom.penetrationDepth, 1.5)) * geom.normal).norm() : Real(0);
 		else if (phys.betan != 0. || phys.betas != 0. || phys.beta != 0.) // Mindlin's useDamping
 			dampedHertzMindlin(law.scene, geom, phys, I, b1, b2, c);
 		else
@@ -984,8 +1044,8 @@ template <class Sink> struct MindlinFamily {
 	}
 	// Law2_ScGeom_MindlinPhys_Mindlin::go's arithmetic for an overlapping contact without adhesion,
 	// energy or moment, in its order; Damped: its viscous damping (betan/betas or beta) on. c.force
-	// is the force on particle 1, c.fn the magnitude of the normal force (with its viscous part, as
-	// Mindlin leaves normalForce)
+	// is the force on particle 1, c.fn the magnitude of the elastic normal force (the caps' load;
+	// Mindlin's normalForce keeps its viscous part)
 	template <bool Damped>
 	static ROLLING_ALWAYS_INLINE void plainHertzMindlin(const Scene* scene, ScGeom& geom, MindlinPhys& phys, const Interaction* I, const Body& b1, const Body& b2, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
 	{
@@ -1017,6 +1077,7 @@ template <class Sink> struct MindlinFamily {
 		Vector3r&      shearElastic = geom.rotate(phys.shearElastic);
 		shearElastic                = shearElastic - phys.ks * du;
 		if (Damped) {
+			c.fn = phys.normalForce.norm(); // the caps' load: elastic, before the dashpot
 			// normal dashpot on the approach velocity (across a periodic boundary with the image's shift),
 			// never pulling: at most cancelling the elastic force
 			const Vector3r shift2     = scene->isPeriodic ? scene->cell->intrShiftPos(I->cellDist) : Vector3r::Zero();
@@ -1036,8 +1097,10 @@ template <class Sink> struct MindlinFamily {
 		geom.rotate(phys.usTotal) -= du; // elastic and plastic, kept as Mindlin keeps it
 		phys.isSliding    = false;
 		phys.shearViscous = Vector3r::Zero();
-		c.fn              = phys.normalForce.norm();
-		const Real maxFs  = c.fn * phys.tangensOfFrictionAngle;
+		// Mindlin's Coulomb cap is on the normal force with its dashpot
+		const Real fnTotal = phys.normalForce.norm();
+		if (!Damped) c.fn = fnTotal;
+		const Real maxFs = fnTotal * phys.tangensOfFrictionAngle;
 		if (shearElastic.squaredNorm() > maxFs * maxFs) {
 			phys.isSliding   = true;
 			const Real ratio = maxFs / shearElastic.norm();
@@ -1069,8 +1132,9 @@ template <class Sink> struct MindlinFamily {
 		}
 		// the same one test per contact as the linear family's: a non-finite force or rolling torque
 		// leaves the sum non-finite
-		Real sum = torque1[0] + torque1[1] + torque1[2];
-		if (!Pair) sum += c.moment2[0] + c.moment2[1] + c.moment2[2];
+		// (Mindlin's go() applied its force itself: its normalForce and shearForce are that force)
+		const Vector3r force = c.forceApplied ? Vector3r(phys.normalForce + phys.shearForce) : c.force;
+		const Real     sum   = force.squaredNorm() + torque1.squaredNorm() + torque2.squaredNorm();
 		if (nonFiniteSum(sum)) return law.nonFinite(I, phys, geom, c.fn);
 		if (c.forceApplied) { // Mindlin's go() has applied the force and its moments: only the rolling torques
 			law.scene->forces.addTorque(I->getId1(), torque1);

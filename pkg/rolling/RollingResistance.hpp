@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <cstring>
 #include <initializer_list>
+#include <limits>
 #include <string>
 #include <tuple>
 #include <typeinfo>
@@ -165,7 +166,7 @@ REGISTER_SERIALIZABLE(ParticleTorquePhys);
 // the same rolling attributes as the linear family's classes (kr, ktw: RotStiffFrictPhys, its base).
 #define YADE_ROLLING_MINDLIN_COMMON_ATTRS \
 		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m].")) \
-		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]; the cap is $\\mu_rR_rf_n$ with $f_n$ the Hertz normal force (:yref:`MindlinPhys` ``normalForce``, elastic).")) \
+		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]; the cap is $\\mu_rR_rf_n$ with $f_n$ the elastic Hertz normal force $k_{no}u_n^{3/2}$ (without the viscous part of ``betan``/``en`` and without adhesion, as on the linear family; 0 while the particles are apart).")) \
 		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
 #define YADE_ROLLING_MINDLIN_PHYS(Name, doc, own, cold) \
 	class Name : public MindlinPhys { \
@@ -194,60 +195,66 @@ template <class PhysT> OptionalContactState& optionalState(PhysT& phys)
 }
 
 // ------------------------------------------------------------------------------------------------
-// A mistake found by a functor inside InteractionLoop's OpenMP region cannot travel out of it as an
-// exception (the process would terminate). The functor puts the contact aside and schedules this
-// engine at the front of the next step, where it takes itself out of the engines again and raises
-// the error as a Python exception from O.step() / O.run().
+// A mistake found by a functor inside a loop's OpenMP region cannot leave it as an exception (the
+// process would terminate). The functor records it in this engine, which takes the place of the
+// engine right after the loop in O.engines for the rest of the step; when the step reaches it, it puts
+// that engine back and raises, so that the step stops before anything (NewtonIntegrator first) acts on
+// the loop's forces. The error lives only until then: no flag, no engine, no rewind is left in the
+// scene, in O.engines or in a saved simulation, whatever the user does after the exception.
 class RollingInputError : public GlobalEngine {
-	// After a non-finite force: the integrators switched off for the step it was found in (so that no
-	// body moved), and the step counters and periodic cell to put back before raising.
-	struct Rewind {
-		bool                            on = false;
-		long                            iter;
-		Real                            time;
-		Matrix3r                        hSize, trsf;
-		std::vector<shared_ptr<Engine>> integrators;
-	};
-	Rewind rewind;
-	long   moreContacts = 0; // non-finite contacts of the same step beyond the one named
+	shared_ptr<Engine> displaced;        // the engine whose place this one holds for the rest of the step
+	size_t             slot         = 0; // its index in scene->engines
+	bool               nextStep     = false; // no engine after the loop: at the front of the next step instead
+	long               moreContacts = 0;     // non-finite contacts of the same step beyond the one named
+	bool               nonFinite    = false;
 	// callbacks to add to an InteractionLoop (which cannot change while it runs): done first, then
 	// the error raised if there is one
 	std::vector<std::pair<InteractionLoop*, shared_ptr<IntrCallback>>> installs;
-	// the raiser at the front of the next step's engines, made if there is none (call inside the critical section)
-	static RollingInputError& front(Scene* scene, const std::string& message);
+	// the raiser of this step for `loop` (null: the first InteractionLoop), made if there is none;
+	// call inside the critical section
+	static RollingInputError& pending(Scene* scene, const Engine* loop);
 
 public:
-	// Called from inside the loop (any thread): schedule the error once for this step.
-	static void schedule(Scene* scene, const std::string& message);
-	// The same for a contact whose force or torque is not finite; besides, this step's integrators
-	// are switched off, and the raiser puts the step counters (and the cell) back before raising, so
-	// that the bodies are as at the end of the last good step.
-	static void scheduleNonFinite(Scene* scene, const std::string& message);
-	// Add cb to loop's callbacks at the start of the next step (no error raised for it).
+	// Called from inside the loop (any thread): schedule the error once for this step (the first one is named).
+	static void schedule(Scene* scene, const Engine* loop, const std::string& message);
+	// The same for a contact whose force or torque is not finite (the others of the step are counted).
+	static void scheduleNonFinite(Scene* scene, const Engine* loop, const std::string& message);
+	// Add cb to loop's callbacks once the loop has run (no error raised for it).
 	static void scheduleInstall(Scene* scene, InteractionLoop* loop, const shared_ptr<IntrCallback>& cb);
-	void        action() override;
-	YADE_CLASS_BASE_DOC_ATTRS(RollingInputError,GlobalEngine,"Raises an input error found by a yade-rolling functor inside :yref:`InteractionLoop` (for instance a rolling law given a contact geometry it cannot use, or a contact whose force came out infinite or NaN) as a Python ``ValueError`` from ``O.step()`` (``RuntimeError`` with the same message from ``O.run(..., wait=True)``/``O.wait()``, which is how YADE reports errors of a running simulation). Inserted by the functors themselves at the front of the next step and removed again when it fires (it also adds :yref:`RollingTimeStepCheck` to the loop's callbacks, which cannot change while the loop runs); never needed in a script. After a non-finite force the step it was found in is not integrated (:yref:`NewtonIntegrator` is skipped for it), and this engine puts ``O.iter``, ``O.time`` and a periodic cell back to the end of the last good step before raising.",
-		((string,message,"",,"The error to raise."))
+	// Undo what this step has done to the scene's state before its engines (the periodic cell's
+	// update), so that an exception leaves the scene at the end of the last good step; then raise.
+	[[noreturn]] static void abandonStep(Scene* scene, const std::string& message);
+	// the InteractionLoop (or FusedInteractionLoop) whose dispatchers hold functor, null if none
+	static InteractionLoop* loopHolding(const Scene* scene, const Functor* functor);
+	void                    action() override;
+	YADE_CLASS_BASE_DOC_ATTRS(RollingInputError,GlobalEngine,"Raises an input error found by a yade-rolling functor inside :yref:`InteractionLoop` (for instance a rolling law given a contact geometry it cannot use, or a contact whose force came out infinite or NaN) as a Python ``ValueError`` from the ``O.step()`` that met it (``RuntimeError`` with the same message from ``O.run(..., wait=True)``/``O.wait()``, which is how YADE reports errors of a running simulation). Never needed in a script, and never seen in ``O.engines`` between steps: the functor puts it in the place of the engine that follows the loop for the rest of the step; when the step reaches that place it puts the engine back and raises, so that no engine after the loop (:yref:`NewtonIntegrator`) runs in that step and ``O.iter``, ``O.time``, the bodies and a periodic cell stay as at the end of the last good step. (A loop with no engine after it: raised at the start of the next step.)",
+		((string,message,"",(Attr::readonly|Attr::noSave),"The error to raise."))
 	);
 };
 REGISTER_SERIALIZABLE(RollingInputError);
 
-// The time step against the stable step of every type C contact, checked once at the start of a
-// step's loop when O.dt has changed or a new contact was made above its limit; nothing per contact.
+// The time step against the stable step of every type C contact. A full pass over the contacts only
+// when O.dt rises above the smallest stable step known (the last pass's, lowered by every contact made
+// since) or a new contact is above its limit; a GlobalStiffnessTimeStepper changing O.dt at every step
+// below that bound costs one comparison per step. Nothing per contact and step.
 class RollingTimeStepCheck : public IntrCallback {
 public:
 	DECLARE_LOGGER;
-	bool        recheck = true; // a contact made during the last step is above its limit (set inside the loop)
+	bool        recheck    = true; // a contact made during the last step is above its limit (set inside the loop)
+	Real        knownBound = -std::numeric_limits<Real>::infinity(); // no contact has a smaller stable step [s] (-inf: not known yet, scan)
 	FuncPtr     stepInit() override;
+	// a new type C contact (inside the loop, any thread) whose stable step is s at the current dt
+	void contactMade(Real dt, Real s);
 	// the stable step of one type C contact [s] (inf: nothing that rolls), the formula of docs/models.md
 	static Real stableStep(const Scene& scene, const Interaction& I);
 	static Real stableStep(const Scene& scene, const Interaction& I, const EpsdPhys& phys);
-	YADE_CLASS_BASE_DOC_ATTRS(RollingTimeStepCheck,IntrCallback,"Checks ``O.dt`` against the stable step of the type C contacts (:yref:`Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck`): added to the :yref:`InteractionLoop`'s callbacks by the Ip2 when it makes its first contact. At the start of a step's loop, and only when ``O.dt`` has changed (by hand or by :yref:`GlobalStiffnessTimeStepper`) or a contact was made above its limit, it finds the contact with the smallest stable step and warns (once, until a check passes again) or raises. It adds nothing per contact (its per-interaction function is not activated).",
+	YADE_CLASS_BASE_DOC_ATTRS(RollingTimeStepCheck,IntrCallback,"Checks ``O.dt`` against the stable step of the type C contacts (:yref:`Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck`): added to the :yref:`InteractionLoop`'s callbacks by the Ip2 when it makes its first contact. At the start of a step's loop it compares ``O.dt`` with the smallest stable step known (that of the last pass over the contacts, lowered by every contact made since); only when ``O.dt`` is above it, or a contact was made above its limit, does it pass over the contacts, find the one with the smallest stable step and warn (once, until a check passes again) or raise. So a :yref:`GlobalStiffnessTimeStepper` that changes ``O.dt`` at every step costs one comparison per step while ``O.dt`` stays below the bound. A contact's stiffness or a body's mass changed from Python after the contact was made is seen at the next pass. It adds nothing per contact (its per-interaction function is not activated).",
 		((Real,checkedDt,NaN,(Attr::readonly|Attr::noSave),"O.dt of the last check [s]."))
-		((Real,worstStableStep,NaN,(Attr::readonly|Attr::noSave),"Smallest stable step found at the last check [s] (inf: no type C contact)."))
+		((Real,worstStableStep,NaN,(Attr::readonly|Attr::noSave),"Smallest stable step found at the last pass over the contacts [s] (inf: no type C contact)."))
 		((Vector2i,worstContact,Vector2i(-1,-1),(Attr::readonly|Attr::noSave),"Bodies of the contact with that stable step."))
 		((bool,warned,false,(Attr::readonly|Attr::noSave),"A warning has been given and no check has passed since."))
 		((string,message,"",(Attr::readonly|Attr::noSave),"The last warning or error given (empty: none)."))
+		((long,passes,0,(Attr::readonly|Attr::noSave),"Passes over the contacts made so far (a check answered by the bound makes none)."))
 	);
 };
 REGISTER_SERIALIZABLE(RollingTimeStepCheck);
@@ -352,6 +359,7 @@ protected:
 	// the check of this functor's loop, once added (see RollingTimeStepCheck)
 	enum class CheckMode { Warn, Raise, Off } checkMode = CheckMode::Warn;
 	mutable shared_ptr<RollingTimeStepCheck> check;
+	mutable RollingTimeStepCheck*            checkFound = nullptr; // check.get() once found, read without the lock
 	// at a new contact (inside the loop): the check added to the loop if it is not yet, told to run if I is above its limit
 	void checkTimeStep(const Interaction& I) const;
 
@@ -457,7 +465,7 @@ protected:
 	struct Contact {
 		State*                                   s1;
 		State*                                   s2;
-		Real                                     fn;                 // |F_n| >= 0 [N]
+		Real                                     fn;                 // elastic |F_n| >= 0, the load of the rolling and twisting caps (no dashpot, no adhesion) [N]
 		rolling::kernel::ContactKinematics<Real> rel;                // rolling part and twist rate of omega_1 - omega_2 (D: twist rate only)
 		Vector3r                                 force;              // elastic-frictional force on particle 1 (particle 2: the opposite) [N]
 		Real                                     normalDampingForce; // normal dashpot on 2 along n [N] (set only with Options)
@@ -638,6 +646,33 @@ REGISTER_SERIALIZABLE(Law2_ScGeom_ParticleTorquePhys_ParticleTorque);
 // when the law is made, loaded or given a new `hertz`, and at every contact, so that Python calls of
 // its energy methods before the first contact do not read a dangling scene
 void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz);
+// `hertz` as Python sees it: its scene set to the current one at each access, so that its energy
+// methods read the scene of the law (after O.load too: the law's postLoad runs while the loaded scene
+// is not yet the current one)
+template <class Law> shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin> pyHertz(Law& law)
+{
+	adoptCurrentScene(law.hertz.get());
+	return law.hertz;
+}
+template <class Law> void pySetHertz(Law& law, const shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>& hertz)
+{
+	law.hertz = hertz;
+	adoptCurrentScene(hertz.get());
+}
+// What the Hertz-Mindlin laws inherit from the linear family's base but cannot use, refused from
+// Python with where to look instead (a Hertz law shows only what applies to it).
+[[noreturn]] void refuseOnHertz(const char* what, const char* instead);
+inline Real pyHertzElasticEnergy(const Law2_ScGeom_RollingPhys_Rolling&)
+{
+	refuseOnHertz("elasticEnergy()", "is the linear law's 1/2 F^2/k; on Hertz-Mindlin use hertz.normElastEnergy() + hertz.shearEnergy (hertz.calcEnergy = True)");
+}
+inline bool pyHertzNeverErase(const Law2_ScGeom_RollingPhys_Rolling&) { refuseOnHertz("neverErase", "is the linear law's; set hertz.neverErase"); }
+inline void pyHertzSetNeverErase(Law2_ScGeom_RollingPhys_Rolling&, bool) { refuseOnHertz("neverErase", "is the linear law's; set hertz.neverErase"); }
+inline bool pyHertzTraceEnergy(const Law2_ScGeom_RollingPhys_Rolling&) { refuseOnHertz("traceEnergy", "is the linear law's; set hertz.calcEnergy (and O.trackEnergy for the rolling terms)"); }
+inline void pyHertzSetTraceEnergy(Law2_ScGeom_RollingPhys_Rolling&, bool) { refuseOnHertz("traceEnergy", "is the linear law's; set hertz.calcEnergy (and O.trackEnergy for the rolling terms)"); }
+inline bool pyHertzSphericalBodies(const Law2_ScGeom_RollingPhys_Rolling&) { refuseOnHertz("sphericalBodies", "is the linear law's; Mindlin's moments are taken from the contact point"); }
+inline void pyHertzSetSphericalBodies(Law2_ScGeom_RollingPhys_Rolling&, bool) { refuseOnHertz("sphericalBodies", "is the linear law's; Mindlin's moments are taken from the contact point"); }
+#define YADE_ROLLING_HERTZ_DOC "YADE's Hertz-Mindlin law whose normal and shear forces this law applies, with its options (set ``neverErase``, ``calcEnergy``, ``includeAdhesion`` there; its energy methods, e.g. ``hertz.normElastEnergy()``, read the current scene). Without adhesion, ``calcEnergy`` and ``includeMoment`` this law computes those forces itself, with Mindlin's arithmetic in its order (the same numbers, viscous damping included) and applied with the rolling torque; with any of them it calls this law's ``go()``, then adds the rolling torque. Its ``includeMoment`` must stay False: the rolling resistance is this class's."
 #define YADE_ROLLING_HERTZ_LAW2(Name, LinearLaw, PhysName, doc) \
 	class Name : public LinearLaw { \
 	public: \
@@ -646,11 +681,15 @@ void adoptCurrentScene(Law2_ScGeom_MindlinPhys_Mindlin* hertz);
 		/* one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces) */ \
 		template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*); \
 		bool turnsWithTheLoop() const override { return false; } \
-		void postLoad(Name&) { adoptCurrentScene(hertz.get()); } \
 		FUNCTOR2D(ScGeom,PhysName); \
-		YADE_CLASS_BASE_DOC_ATTRS_CTOR(Name,LinearLaw,doc, \
-			((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::triggerPostLoad,"YADE's Hertz-Mindlin law whose normal and shear forces this law applies, with its options (set ``neverErase``, ``calcEnergy``, ``includeAdhesion`` there; its energy methods, e.g. ``hertz.normElastEnergy()``, read the current scene). Without adhesion, ``calcEnergy`` and ``includeMoment`` this law computes those forces itself, with Mindlin's arithmetic in its order (the same numbers, viscous damping included) and applied with the rolling torque; with any of them it calls this law's ``go()``, then adds the rolling torque. Its ``includeMoment`` must stay False: the rolling resistance is this class's.")) \
+		YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Name,LinearLaw,doc, \
+			((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,YADE_ROLLING_HERTZ_DOC)) \
 			, /* ctor */ adoptCurrentScene(hertz.get()); \
+			, /* py */ .add_property("hertz", &pyHertz<Name>, &pySetHertz<Name>, YADE_ROLLING_HERTZ_DOC) \
+			.def("elasticEnergy", &pyHertzElasticEnergy, "Not on Hertz-Mindlin (ValueError): use ``hertz.normElastEnergy()`` + ``hertz.shearEnergy``.") \
+			.add_property("neverErase", &pyHertzNeverErase, &pyHertzSetNeverErase, "Not on Hertz-Mindlin (ValueError): set ``hertz.neverErase``.") \
+			.add_property("traceEnergy", &pyHertzTraceEnergy, &pyHertzSetTraceEnergy, "Not on Hertz-Mindlin (ValueError): set ``hertz.calcEnergy``.") \
+			.add_property("sphericalBodies", &pyHertzSphericalBodies, &pyHertzSetSphericalBodies, "Not on Hertz-Mindlin (ValueError): Mindlin takes the moments from the contact point.") \
 		); \
 	}; \
 	REGISTER_SERIALIZABLE(Name);

@@ -140,7 +140,8 @@ def build(model, s):
             ids.append(O.bodies.append(b))
         z += pitch
     ip2, law2 = functors(model, p)
-    law2.sphericalBodies = True
+    if p.family == 'linear':
+        law2.sphericalBodies = True   # (the Hertz family takes the moments from the contact point)
     O.engines = [
         W.ForceResetter(),
         W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Facet_Aabb(), W.Bo1_Wall_Aabb()], verletDist=0.2 * s.d_small),

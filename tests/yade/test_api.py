@@ -69,9 +69,9 @@ class BadInput(unittest.TestCase):
         def steps(n):
             for _ in range(n):
                 O.step()
-        # met in step 0, raised at the start of step 1
+        # met in step 0 and raised from it, before NewtonIntegrator: the step is not counted
         self.assertRaisesNaming(ValueError, words, steps, 2)
-        self.assertEqual(O.iter, 1)
+        self.assertEqual(O.iter, 0)
         self.assertEqual([e.__class__.__name__ for e in O.engines], engines)
         self.assertRaisesNaming(ValueError, words, steps, 3)     # continuing: still wrong, raised again
         self.bad_scene(*functors)

@@ -78,7 +78,7 @@ class DerivedQuantities(unittest.TestCase):
                 self.assertIn('not finite', raised)
                 self.assertIn('contact #0+#1', raised)
                 self.assertEqual(state_of([s]), before)
-                self.assertEqual(O.iter, it - 1)   # the bad step undone: the O.step() before this one found it
+                self.assertEqual(O.iter, it)   # the bad step not counted: the O.step() that met it raised
             else:
                 self.assertIsNone(raised, model)
             self.assertTrue(all_finite([s]), model)
@@ -170,8 +170,8 @@ class TimeStepAgainstTheStableStep(unittest.TestCase):
 
 
 class NonFiniteForce(unittest.TestCase):
-    """3. A law producing a non-finite force or torque raises at the next step naming the contact, and
-    the bodies, O.iter and O.time are those of the last good step."""
+    """3. A law producing a non-finite force or torque raises from the step that produced it, naming the
+    contact, and the bodies, O.iter and O.time are those of the last good step."""
 
     def provoke(self, model, attr):
         floor, s, _ = sphere_on_floor(model, mu_r=0.2, spin=5.0)
@@ -179,17 +179,17 @@ class NonFiniteForce(unittest.TestCase):
         good, it, t = state_of([s]), O.iter, O.time
         I = O.interactions[floor, s]
         setattr(I.phys, attr, float('inf'))   # whatever the cause: here a stiffness set from Python
-        O.step()                              # the bad step: found, not integrated
-        self.assertEqual(state_of([s]), good)
         with self.assertRaises(ValueError) as ctx:
-            O.step()
+            O.step()                          # the bad step: met in the loop, raised before NewtonIntegrator
         msg = str(ctx.exception)
         for words in ('contact #0+#1', 'not finite', 'last good step', 'k_n'):
             self.assertIn(words, msg)
         self.assertEqual(state_of([s]), good)
         self.assertEqual((O.iter, O.time), (it, t))
         self.assertTrue(all_finite([s]))
-        self.assertTrue(O.engines[-1].dead is False, 'NewtonIntegrator back on')
+        self.assertTrue(O.engines[-1].dead is False, 'NewtonIntegrator never switched off')
+        self.assertEqual([type(e).__name__ for e in O.engines], ['ForceResetter', 'InsertionSortCollider', 'InteractionLoop', 'NewtonIntegrator'])
+        self.assertEqual(O.subStep, -1)
         return s, good
 
     def test_each_class(self):

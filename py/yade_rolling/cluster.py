@@ -1,0 +1,258 @@
+"""A yade-batch table on a SLURM cluster: one `sbatch --array` job whose task k runs table line k
+through YADE's own table mechanism (YADE_BATCH=table:line and utils.readParamsFromTable, exactly as
+yade-batch runs it), the same job scripts unchanged. Tasks are requeueable: a task killed or
+pre-empted and requeued (or the table simply submitted again) resumes from its job's newest usable
+checkpoint, and a job whose record exists only reports it; the job scripts' own directory lock keeps
+two submissions from running one job twice at once.
+
+    python3 scripts/cluster.py submit TABLE SCRIPT --runs=DIR [--partition= --account= --time= --cpus= --lines=]
+    python3 scripts/cluster.py status DIR
+    python3 scripts/cluster.py gather DIR [--record=PATH]
+
+Everything a submission needs is written to DIR (a shared filesystem on a real cluster): the task
+script, the list of table lines, one log per line, and submission.json (table, script, lines, job ids,
+options, commit, date). No YADE import: this runs on a login node with the system python."""
+import datetime
+import json
+import os
+import re
+import shlex
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, '..', '..'))
+SUBMISSION = 'submission.json'
+
+# The task: table line of this array index, thread count from the cores SLURM gave the task, the job
+# script run by YADE as yade-batch runs it (YADE_BATCH=table:line), output appended to the line's log
+# (a requeued task adds to it). `exec`: SLURM's signals reach YADE itself.
+TASK_SCRIPT = '''#!/bin/bash
+set -u
+line=$(sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" {lines})
+threads=${{SLURM_CPUS_PER_TASK:-1}}
+log={logs}/line$line.log
+echo "[cluster] task $SLURM_ARRAY_TASK_ID of job ${{SLURM_ARRAY_JOB_ID:-$SLURM_JOB_ID}}, table line $line, restart ${{SLURM_RESTART_COUNT:-0}}, $threads thread(s), on $(hostname) at $(date -u +%FT%TZ)" >> "$log"
+export YADE_BATCH={table}:$line DISPLAY= OMP_NUM_THREADS=$threads
+export YADE_ROLLING_RUNS={runs} YADE_ROLLING_COMMIT={commit} YADE_ROLLING_COMMAND={command}
+cd {work}
+exec {yade} -n -j$threads -x {script} >> "$log" 2>&1
+'''
+
+
+def _commit():
+    try:
+        return subprocess.run(['git', '-C', ROOT, 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return 'unknown'
+
+
+def table_lines(table, yade):
+    """{line number: description} of a yade-batch table, read by YADE's own TableParamReader (the
+    reader yade-batch and readParamsFromTable use), in a YADE process of its own."""
+    code = ('import json,sys\nfrom yade.utils import TableParamReader\n'
+            'd=TableParamReader(sys.argv[1]).paramDict()\n'
+            'print("LINES"+json.dumps({k: v.get("description", "") for k, v in d.items()}))\nimport os\nos._exit(0)\n')
+    helper = os.path.join(os.path.dirname(os.path.abspath(table)), '.table_lines_%d.py' % os.getpid())
+    try:
+        with open(helper, 'w') as f:
+            f.write(code)
+        out = subprocess.run([yade, '-n', '-x', helper, os.path.abspath(table)], capture_output=True, text=True)
+    finally:
+        if os.path.exists(helper):
+            os.remove(helper)
+    for ln in out.stdout.splitlines():
+        if ln.startswith('LINES'):
+            return {int(k): v for k, v in json.loads(ln[5:]).items()}
+    raise RuntimeError('could not read the table %s with YADE (%s):\n%s' % (table, yade, out.stdout[-2000:] + out.stderr[-2000:]))
+
+
+def parse_lines(spec, available):
+    """A subset of table lines as yade-batch's --lines takes it ('3,5-7'); all lines if spec is empty."""
+    if not spec:
+        return sorted(available)
+    chosen = []
+    for part in spec.split(','):
+        if '-' in part:
+            a, b = (int(x) for x in part.split('-'))
+            chosen += list(range(a, b + 1))
+        else:
+            chosen.append(int(part))
+    missing = [l for l in chosen if l not in available]
+    if missing:
+        raise ValueError('--lines: %s not in the table (its lines: %s)' % (missing, sorted(available)))
+    return chosen
+
+
+def submit(table, script, runs, yade, partition=None, account=None, time_limit=None, cpus=1, lines=None, extra=(), sbatch='sbatch'):
+    """Write the submission into `runs` and submit it as one requeueable array job; returns the
+    submission dict (job id in submission['jobs'][-1])."""
+    table, script, runs = os.path.abspath(table), os.path.abspath(script), os.path.abspath(runs)
+    if not (isinstance(cpus, int) and cpus >= 1):
+        raise ValueError('--cpus must be an integer >= 1, got %r' % (cpus,))
+    if time_limit is not None and not re.match(r'^(\d+-)?\d+(:\d+){0,2}$', time_limit):
+        raise ValueError("--time must be SLURM's [days-]hours:minutes:seconds (or minutes), got %r" % time_limit)
+    available = table_lines(table, yade)
+    chosen = parse_lines(lines, available)
+    os.makedirs(os.path.join(runs, 'logs'), exist_ok=True)
+    os.makedirs(os.path.join(runs, 'work'), exist_ok=True)
+    path = os.path.join(runs, SUBMISSION)
+    previous = json.load(open(path)) if os.path.exists(path) else None
+    if previous and (previous['table'], previous['script']) != (table, script):
+        raise ValueError('%s holds a submission of %s with %s; use another --runs directory' % (runs, previous['table'], previous['script']))
+    commit = _commit()
+    with open(os.path.join(runs, 'lines'), 'w') as f:
+        f.write(''.join('%d\n' % l for l in chosen))
+    command = 'scripts/cluster.py submit %s %s (SLURM array, YADE_BATCH=table:line)' % (os.path.relpath(table, ROOT), os.path.relpath(script, ROOT))
+    task = os.path.join(runs, 'task.sh')
+    q = shlex.quote
+    with open(task, 'w') as f:
+        f.write(TASK_SCRIPT.format(lines=q(os.path.join(runs, 'lines')), logs=q(os.path.join(runs, 'logs')), table=q(table),
+                                   runs=q(os.path.join(runs, 'jobs')), commit=q(commit), command=q(command), work=q(os.path.join(runs, 'work')),
+                                   yade=q(yade), script=q(script)))
+    os.chmod(task, 0o755)
+    cmd = [sbatch, '--parsable', '--requeue', '--array=0-%d' % (len(chosen) - 1), '--cpus-per-task=%d' % cpus, '--ntasks=1',
+           '--job-name=yr-%s' % os.path.splitext(os.path.basename(table))[0], '--output=%s' % os.path.join(runs, 'logs', 'slurm-%A_%a.out')]
+    if partition:
+        cmd.append('--partition=%s' % partition)
+    if account:
+        cmd.append('--account=%s' % account)
+    if time_limit:
+        cmd.append('--time=%s' % time_limit)
+    cmd += list(extra) + [task]
+    out = subprocess.run(cmd, capture_output=True, text=True)
+    if out.returncode != 0:
+        raise RuntimeError('sbatch refused the submission: %s' % (out.stderr.strip() or out.stdout.strip()))
+    job = out.stdout.strip().split(';')[0]
+    sub = previous or dict(table=table, script=script, runs=runs, yade=yade, jobs=[])
+    sub.update(lines=chosen, descriptions={str(l): available[l] for l in chosen}, cpus=cpus, partition=partition, account=account,
+               time=time_limit, commit=commit, command=command)
+    sub['jobs'].append(dict(id=job, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', lines=chosen))
+    with open(path, 'w') as f:
+        json.dump(sub, f, indent=1)
+    return sub
+
+
+def _squeue(job):
+    """{array index: state} of the job's tasks still known to squeue."""
+    out = subprocess.run(['squeue', '-h', '-r', '-j', job, '-o', '%K %T'], capture_output=True, text=True)
+    states = {}
+    for ln in out.stdout.split('\n'):
+        parts = ln.split()
+        if len(parts) == 2 and parts[0].isdigit():
+            states[int(parts[0])] = parts[1]
+    return states
+
+
+def _finished_state(job, index):
+    """A task squeue no longer lists: its state from sacct (with accounting), else scontrol (while
+    the controller keeps it, MinJobAge), else None."""
+    out = subprocess.run(['sacct', '-n', '-P', '-X', '-j', '%s_%d' % (job, index), '-o', 'State'], capture_output=True, text=True)
+    if out.returncode == 0 and out.stdout.strip():
+        return out.stdout.split('\n')[0].split()[0]
+    out = subprocess.run(['scontrol', '-o', 'show', 'job', '%s_%d' % (job, index)], capture_output=True, text=True)
+    m = re.search(r'JobState=(\S+)', out.stdout)
+    return m.group(1) if m else None
+
+
+def last_progress(log):
+    """The last progress line of a task's log (simulated time, ETA, or the job's end), '' if none."""
+    if not os.path.exists(log):
+        return ''
+    keep = ''
+    with open(log, errors='replace') as f:
+        for ln in f:
+            ln = ln.rstrip()
+            if re.search(r'\bt = |ETA|finished|resumed|record|Error|error', ln):
+                keep = ln
+    return keep
+
+
+def status(runs):
+    """One row per table line: (line, description, state, last progress line). The state is the
+    newest submission's task state (squeue, sacct or scontrol)."""
+    sub = json.load(open(os.path.join(runs, SUBMISSION)))
+    job = sub['jobs'][-1]
+    queued = _squeue(job['id'])
+    rows = []
+    for k, line in enumerate(job['lines']):
+        state = queued.get(k) or _finished_state(job['id'], k) or 'UNKNOWN'
+        rows.append((line, sub['descriptions'].get(str(line), ''), state, last_progress(os.path.join(runs, 'logs', 'line%d.log' % line))))
+    return rows
+
+
+def records(runs):
+    """The finished jobs' records under the submission's jobs directory."""
+    jobs = os.path.join(runs, 'jobs')
+    return sorted(os.path.join(jobs, d, 'record.json') for d in (os.listdir(jobs) if os.path.isdir(jobs) else [])
+                  if os.path.exists(os.path.join(jobs, d, 'record.json')))
+
+
+def gather(runs, record=None):
+    """The gather step yade-batch's runs end with (scripts/run.sh), for the submission's job script:
+    triaxial.py -> scripts/gather_triaxial.py (records/triaxial.json), sandpile_full.py -> one record
+    per job in records/sandpile_full/, sandpile.py -> scripts/gather_sweep.py. Returns what it wrote."""
+    sub = json.load(open(os.path.join(runs, SUBMISSION)))
+    name = os.path.basename(sub['script'])
+    py = sys.executable or '/usr/bin/python3'
+    if name == 'triaxial.py':
+        dst = record or os.path.join(ROOT, 'records', 'triaxial.json')
+        subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_triaxial.py'), os.path.join(runs, 'jobs'), dst, sub['commit']], check=True)
+        return [dst]
+    if name == 'sandpile_full.py':
+        import shutil
+        dst = record or os.path.join(ROOT, 'records', 'sandpile_full')
+        os.makedirs(dst, exist_ok=True)
+        out = []
+        for rec in records(runs):
+            out.append(os.path.join(dst, os.path.basename(os.path.dirname(rec)) + '.json'))
+            shutil.copyfile(rec, out[-1])
+        return out
+    if name == 'sandpile.py':
+        dst = record or os.path.join(ROOT, 'records', 'sandpile_mu_r.json')
+        subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_sweep.py'), os.path.join(runs, 'work', 'results', 'sandpile'), dst],
+                       check=True)
+        return [dst]
+    raise ValueError('no gather step is known for %s (triaxial.py, sandpile_full.py, sandpile.py)' % name)
+
+
+def main(argv):
+    import argparse
+    ap = argparse.ArgumentParser(prog='cluster.py', description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sp = ap.add_subparsers(dest='cmd', required=True)
+    s = sp.add_parser('submit', help='submit a table as a SLURM array job')
+    s.add_argument('table')
+    s.add_argument('script')
+    s.add_argument('--runs', required=True, help='directory of this submission: checkpoints, records, logs (shared filesystem)')
+    s.add_argument('--partition')
+    s.add_argument('--account')
+    s.add_argument('--time', help="per-task time limit, SLURM's [days-]hh:mm:ss")
+    s.add_argument('--cpus', type=int, default=1, help='cores per task; the OpenMP thread count follows them (default 1)')
+    s.add_argument('--lines', help="a subset of the table's lines, as yade-batch's --lines ('3,5-7')")
+    s.add_argument('--yade', default=os.environ.get('YADE_EXE', 'yade'))
+    s.add_argument('--sbatch-arg', action='append', default=[], help='further sbatch option (repeatable)')
+    t = sp.add_parser('status', help="each task's state and last progress line")
+    t.add_argument('runs')
+    g = sp.add_parser('gather', help='write the record the report reads')
+    g.add_argument('runs')
+    g.add_argument('--record')
+    a = ap.parse_args(argv)
+    try:
+        if a.cmd == 'submit':
+            sub = submit(a.table, a.script, a.runs, a.yade, a.partition, a.account, a.time, a.cpus, a.lines, a.sbatch_arg)
+            print('submitted job %s: %d task(s), table lines %s; status: python3 scripts/cluster.py status %s'
+                  % (sub['jobs'][-1]['id'], len(sub['lines']), ','.join(map(str, sub['lines'])), sub['runs']))
+        elif a.cmd == 'status':
+            for line, desc, state, progress in status(a.runs):
+                print('line %-4d %-28s %-11s %s' % (line, desc[:28], state, progress))
+        else:
+            for p in gather(a.runs, a.record):
+                print('wrote %s' % p)
+    except (ValueError, RuntimeError, OSError) as e:
+        print('cluster.py %s: %s' % (a.cmd, e), file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Every class on both contact families under both loops, under yade.mpy on 3 processes (master + 2 workers) against the serial run
+# of the same scene (tests/mpi/mpy_pour.py): kinetic energy, floor force and the contacts' rolling
+# torques to 1e-10 relative. Usage: test_mpy.sh YADE_EXE
+set -euo pipefail
+yade=$1
+here=$(cd "$(dirname "$0")/../.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_mpi_yield_when_idle=1
+pass=0 fail=0
+for cfg in {A,B,C,D}:{linear,hertz}:{plain,fused}; do
+  IFS=: read -r model family loop <<<"$cfg"
+  t0=$SECONDS
+  if timeout 120 mpiexec --oversubscribe -n 3 "$yade" -n -x "$here/tests/mpi/mpy_pour.py" --model="$model" --family="$family" --loop="$loop" \
+       --out="$work/$model-$family-$loop.json" >"$work/$model-$family-$loop.log" 2>&1; then
+    /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print('ok   %s %s %s: %d spheres, %d contacts, relative differences %s (%d s)' % (r['model'], r['family'], r['loop'], r['spheres'], r['serial']['contacts'], ', '.join('%s %.1e' % kv for kv in sorted(r['relative'].items())), int(sys.argv[2])))" \
+      "$work/$model-$family-$loop.json" $((SECONDS - t0))
+    pass=$((pass + 1))
+  else
+    echo "FAIL $cfg"; grep -a "MPY_RESULT" "$work/$model-$family-$loop.log" || tail -30 "$work/$model-$family-$loop.log"
+    fail=$((fail + 1))
+  fi
+done
+echo "$pass passed, $fail failed"
+[ $fail = 0 ]

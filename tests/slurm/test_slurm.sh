@@ -1,0 +1,165 @@
+#!/usr/bin/env bash
+# A table through a real SLURM (Debian's slurmctld, slurmd and munge, single node, started here in a
+# temporary directory and stopped by their pids): scripts/cluster.py submits a three-line table of tiny
+# checkpointed sandpile jobs as a requeueable array; one task is killed mid-run (scancel --signal=KILL)
+# and requeued (scontrol requeue); every task ends with a record, equal to the one yade-batch writes for
+# the same table: bit for bit for the tasks left alone, and for the killed one bit for bit up to its
+# checkpoint and to round-off just after it (as tests/batch/test_resume.sh checks a resumed job).
+# Usage: test_slurm.sh YADE_EXE
+set -euo pipefail
+yade=$1
+here=$(cd "$(dirname "$0")/../.." && pwd)
+work=$(mktemp -d /tmp/yr-slurm.XXXXXX)
+t0=$SECONDS
+stamp() { printf '[slurm-test %4d s] %s\n' $((SECONDS - t0)) "$*"; }
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
+  sleep 1
+  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  pkill -9 -f "$work/" 2>/dev/null || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+for exe in munged slurmctld slurmd sbatch scontrol squeue scancel; do
+  command -v "$exe" >/dev/null || { echo "missing $exe (scripts/setup_yade.sh installs slurmctld, slurmd, slurm-client, munge)"; echo "0 passed, 1 failed"; exit 1; }
+done
+
+# ---- munge and a one-node cluster, everything under $work --------------------------------------
+mkdir -p "$work"/{munge,state,spool,log}
+dd if=/dev/urandom of="$work/munge/munge.key" bs=1024 count=1 status=none
+chmod 700 "$work/munge"; chmod 400 "$work/munge/munge.key"
+munged --foreground --force --key-file="$work/munge/munge.key" --socket="$work/munge/munge.sock" \
+       --pid-file="$work/munge/munged.pid" --log-file="$work/log/munged.log" --seed-file="$work/munge/munge.seed" &
+pids+=($!)
+for _ in $(seq 50); do [ -S "$work/munge/munge.sock" ] && break; sleep 0.1; done
+[ -S "$work/munge/munge.sock" ] || { cat "$work/log/munged.log"; echo "0 passed, 1 failed"; exit 1; }
+host=$(hostname -s)
+# two ports nobody else uses here, from the test's pid
+port=$((20000 + ($$ % 20000)))
+cat > "$work/slurm.conf" <<EOF
+ClusterName=yrtest
+SlurmctldHost=$host
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+AuthInfo=socket=$work/munge/munge.sock
+CredType=cred/munge
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+MpiDefault=none
+SchedulerType=sched/backfill
+StateSaveLocation=$work/state
+SlurmdSpoolDir=$work/spool
+SlurmctldPidFile=$work/slurmctld.pid
+SlurmdPidFile=$work/slurmd.pid
+SlurmctldLogFile=$work/log/slurmctld.log
+SlurmdLogFile=$work/log/slurmd.log
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/none
+JobRequeue=1
+ReturnToService=2
+MinJobAge=3600
+SlurmctldTimeout=30
+SlurmdTimeout=30
+InactiveLimit=0
+KillWait=2
+NodeName=$host CPUs=$(nproc) State=UNKNOWN
+PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
+EOF
+export SLURM_CONF="$work/slurm.conf"
+slurmctld -D -i -f "$SLURM_CONF" >"$work/log/slurmctld.out" 2>&1 &
+pids+=($!)
+slurmd -D -f "$SLURM_CONF" >"$work/log/slurmd.out" 2>&1 &
+pids+=($!)
+ready=0
+for _ in $(seq 100); do
+  if sinfo -h -o '%t' 2>/dev/null | grep -qE '^(idle|mix|alloc)'; then ready=1; break; fi
+  sleep 0.2
+done
+[ $ready = 1 ] || { tail -20 "$work"/log/*; echo "0 passed, 1 failed"; exit 1; }
+stamp "SLURM up: slurmctld, slurmd, munged (node $host, $(nproc) CPUs)"
+
+# ---- the table, submitted ------------------------------------------------------------------------
+cat > "$work/tiny.table" <<'EOF'
+# three tiny checkpointed sandpiles (scripts/sandpile_full.py)
+model seed discs flowTime checkpointEvery sampleEvery
+'C' 3 40 2.0 0.05 0.005
+'A' 4 40 2.0 0.05 0.005
+'C' 5 40 2.0 0.05 0.005
+EOF
+runs="$work/cluster"
+/usr/bin/python3 "$here/scripts/cluster.py" submit "$work/tiny.table" "$here/scripts/sandpile_full.py" --runs="$runs" --yade="$yade" --cpus=1 \
+  | tee "$work/submit.out"
+job=$(sed -n 's/^submitted job \([0-9]*\):.*/\1/p' "$work/submit.out")
+[ -n "$job" ] || { echo "no job id"; echo "0 passed, 1 failed"; exit 1; }
+stamp "submitted job $job (3 tasks)"
+# task 1 (table line 4) killed once its job has two checkpoints, then requeued
+victim="$runs/jobs/A-seed4-n40-t2"
+for _ in $(seq 1200); do
+  [ "$(ls "$victim"/ckpt-*.json 2>/dev/null | wc -l)" -ge 2 ] && break
+  sleep 0.1
+done
+[ "$(ls "$victim"/ckpt-*.json 2>/dev/null | wc -l)" -ge 2 ] || { /usr/bin/python3 "$here/scripts/cluster.py" status "$runs"; tail -5 "$runs"/logs/*; echo "0 passed, 1 failed"; exit 1; }
+[ ! -f "$victim/record.json" ] || { echo "the task ended before it could be killed"; echo "0 passed, 1 failed"; exit 1; }
+scancel --signal=KILL "${job}_1"
+stamp "killed task ${job}_1 mid-run ($(ls "$victim"/ckpt-*.json | wc -l) checkpoints)"
+for _ in $(seq 200); do
+  state=$(scontrol -o show job "${job}_1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')
+  case "$state" in RUNNING|COMPLETING) sleep 0.2 ;; *) break ;; esac
+done
+stamp "task ${job}_1 is $state"
+scontrol requeue "${job}_1"
+stamp "requeued task ${job}_1"
+/usr/bin/python3 "$here/scripts/cluster.py" status "$runs"
+for _ in $(seq 1800); do
+  [ "$(ls "$runs"/jobs/*/record.json 2>/dev/null | wc -l)" -ge 3 ] && break
+  sleep 0.2
+done
+/usr/bin/python3 "$here/scripts/cluster.py" status "$runs" | tee "$work/status.out"
+[ "$(ls "$runs"/jobs/*/record.json 2>/dev/null | wc -l)" = 3 ] || { tail -5 "$runs"/logs/*; echo "0 passed, 1 failed"; exit 1; }
+grep -q "resumed from" "$runs/logs/line4.log" || { echo "the requeued task did not resume"; cat "$runs/logs/line4.log"; echo "0 passed, 1 failed"; exit 1; }
+stamp "all 3 records written; the requeued task resumed ($(grep -o 'resumed from [^ ]*' "$runs/logs/line4.log"))"
+/usr/bin/python3 "$here/scripts/cluster.py" gather "$runs" --record="$work/gathered"
+# a second submission of the same table while nothing runs: every task only reports its record
+/usr/bin/python3 "$here/scripts/cluster.py" submit "$work/tiny.table" "$here/scripts/sandpile_full.py" --runs="$runs" --yade="$yade" >/dev/null
+for _ in $(seq 600); do [ -z "$(squeue -h)" ] && break; sleep 0.2; done
+stamp "resubmitted: every task reported its record ($(grep -c 'finished\|record' "$runs/logs/line3.log") report lines in line 3's log)"
+
+# ---- the same table under yade-batch, and the records compared -----------------------------------
+mkdir -p "$work/batch"
+(cd "$work/batch" && YADE_ROLLING_RUNS="$work/batch/jobs" "${yade}-batch" --jobs=2 --job-threads=1 --log="$work/batch/@.log" \
+   "$work/tiny.table" "$here/scripts/sandpile_full.py" >"$work/batch/batch.out" 2>&1) || { cat "$work/batch/batch.out"; echo "0 passed, 1 failed"; exit 1; }
+stamp "yade-batch ran the same table"
+/usr/bin/python3 - "$runs/jobs" "$work/batch/jobs" "$runs/logs/line4.log" <<'PY'
+import json, os, re, sys
+slurm, batch, log = sys.argv[1:4]
+series = ('t', 'height', 'kinetic')
+for job in sorted(os.listdir(batch)):
+    a = json.load(open(os.path.join(batch, job, 'record.json')))
+    b = json.load(open(os.path.join(slurm, job, 'record.json')))
+    if job != 'A-seed4-n40-t2':
+        # left alone: the record is yade-batch's, bit for bit (wall times, dates and provenance aside)
+        same = {k: a[k] == b[k] for k in a if k not in ('wall_time', 'started', 'finished', 'sessions', 'provenance')}
+        assert all(same.values()), (job, [k for k, v in same.items() if not v])
+        print('%s: the record is yade-batch\'s, bit for bit (%d samples)' % (job, len(a['t'])))
+        continue
+    t_resume = float(re.search(r'resumed from .* \(t = ([0-9.]+) s\)', open(log).read()).group(1))
+    assert len(a['t']) == len(b['t']) and max(abs(x - y) for x, y in zip(a['t'], b['t'])) < 1e-9
+    before = [i for i, t in enumerate(a['t']) if t <= t_resume + 1e-6]
+    after = [i for i, t in enumerate(a['t']) if t > t_resume + 1e-6]
+    assert before and after, (t_resume, a['t'])
+    for s in series[1:]:
+        assert [a[s][i] for i in before] == [b[s][i] for i in before], s
+    k = after[0]
+    rel = abs(a['kinetic'][k] - b['kinetic'][k]) / abs(a['kinetic'][k])
+    assert rel < 1e-9, rel
+    assert len(b['sessions']) == 2, b['sessions']
+    print('%s (killed, requeued): resumed at t = %.3f s; bit for bit before, kinetic energy %.2g relative at the first sample after' % (job, t_resume, rel))
+PY
+stamp "records compared"
+echo "1 passed, 0 failed"

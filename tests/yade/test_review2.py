@@ -1,0 +1,279 @@
+"""The second review's defects, each pinned by a test that failed before its fix: an error met inside
+the loop leaves nothing behind (no dead integrator, no engine, nothing saved); the Hertz family's
+scene after O.load and its cap on the elastic force; the time-step check without a pass per change of
+O.dt; a non-finite test that no cancellation or zero torque can slip through."""
+import math
+import os
+import tempfile
+import unittest
+
+import yade
+import yade.wrapper as W
+from yade import utils
+
+from yade_rolling.models import Params, functors, fuse_loops, material
+
+O = yade.Omega()
+G = 9.81
+ENGINE_NAMES = ['ForceResetter', 'InsertionSortCollider', 'InteractionLoop', 'NewtonIntegrator']
+
+
+def falling_pair(model='C', fused=False, family='linear'):
+    """Two free spheres in contact (1e-5 m overlap, r = 5 mm) falling together under gravity: the
+    contact forces are internal, so the pair's centre of mass falls at g whatever the contact law."""
+    O.reset()
+    p = Params(young=4e7, mu_s=0.8, mu_r=0.2, eta_r=0.3, family=family)
+    mat = O.materials.append(material(p))
+    r = p.radius
+    O.bodies.append([utils.sphere((0, 0, 0), r, material=mat), utils.sphere((0, 0, 2 * r - 1e-5), r, material=mat)])
+    ip2, law2 = functors(model, p)
+    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
+                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [ip2], [law2]),
+                 W.NewtonIntegrator(damping=0, gravity=(0, 0, -G))]
+    O.dt = 1e-6
+    if fused:
+        fuse_loops()
+    return law2
+
+
+def engine_names():
+    return [type(e).__name__.replace('FusedInteractionLoop', 'InteractionLoop') for e in O.engines]
+
+
+def mean_vz():
+    return 0.5 * (O.bodies[0].state.vel[2] + O.bodies[1].state.vel[2])
+
+
+class NothingLeftBehind(unittest.TestCase):
+    """Review item 1: a checkpoint taken after a non-finite step used to resume as a scene that never
+    moved (NewtonIntegrator left dead, the raiser saved in O.engines)."""
+
+    def clean(self):
+        self.assertEqual(engine_names(), ENGINE_NAMES)
+        self.assertFalse(any(e.dead for e in O.engines))
+        self.assertEqual(O.subStep, -1)
+
+    def bad_step(self, run):
+        O.run(5, True)
+        it, t = O.iter, O.time
+        O.interactions[0, 1].phys.kn = float('inf')
+        if run:
+            try:
+                O.run(1, True)   # raises RuntimeError, unless YADE's wait() misses the worker's error (test_api)
+            except RuntimeError as e:
+                self.assertIn('not finite', str(e))
+        else:
+            with self.assertRaises(ValueError) as ctx:
+                O.step()
+            self.assertIn('not finite', str(ctx.exception))
+        self.assertEqual((O.iter, O.time), (it, t), 'the bad step is not counted')
+        self.clean()
+
+    def falls_at_g(self, steps=200):
+        v0, it = mean_vz(), O.iter
+        O.run(steps, True)
+        self.assertEqual(O.iter, it + steps)
+        dv = mean_vz() - v0
+        # the pair falls freely: dv = -g n dt to round-off (the old code: dv = 0, integrator dead)
+        self.assertAlmostEqual(dv / (-G * steps * O.dt), 1.0, delta=1e-9)
+
+    def test_saved_after_the_bad_step_resumes(self):
+        for fused in (False, True):
+            for run in (True, False):
+                falling_pair('C', fused=fused)
+                self.bad_step(run)
+                f = os.path.join(tempfile.mkdtemp(), 'after_bad_step.yade.gz')
+                O.save(f)
+                O.load(f)
+                self.clean()
+                self.assertEqual(type(O.engines[2]).__name__, 'FusedInteractionLoop' if fused else 'InteractionLoop')
+                self.falls_at_g()
+
+    def test_engines_set_between_the_bad_step_and_the_next(self):
+        for fused in (False, True):
+            law2 = falling_pair('A', fused=fused)
+            self.bad_step(run=False)
+            # the user's new list applies at once (the step is over), with the same integrator object
+            newton = O.engines[3]
+            O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]),
+                         W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [W.Ip2_RollingMat_RollingMat_ConstantTorquePhys()], [law2]),
+                         newton]
+            self.assertIs(O.engines[3], newton)
+            self.clean()
+            self.falls_at_g()
+
+    def test_every_class_under_both_loops(self):
+        for model in ('A', 'B', 'C', 'D'):
+            for fused in (False, True):
+                falling_pair(model, fused=fused)
+                self.bad_step(run=False)
+                self.falls_at_g(50)
+
+
+class HertzSceneAfterLoad(unittest.TestCase):
+    """Review item 5: after O.load, law.hertz read the scene that was current while the law was
+    loaded (freed since): invalid reads under valgrind, and normElastEnergy() returned 0."""
+
+    def test_energy_methods_read_the_loaded_scene(self):
+        law2 = falling_pair('C', family='hertz')
+        O.bodies[1].state.vel = (1, 0, 0)    # the pair slides: Mindlin's isSliding (a saved attribute) is set
+        law2.hertz.calcEnergy = True
+        O.trackEnergy = True
+        O.run(10, True)
+        law = O.engines[2].lawDispatcher.functors[0]
+        self.assertEqual(law.hertz.ratioSlidingContacts(), 1.0)
+        energy = dict(O.energy.items())
+        f = os.path.join(tempfile.mkdtemp(), 'hertz.yade.gz')
+        O.save(f)
+        O.load(f)
+        law = O.engines[2].lawDispatcher.functors[0]
+        # the loaded scene's one sliding contact (before the fix: the scene current while the law was
+        # loaded, freed since, with no contact: 0/0)
+        self.assertEqual(law.hertz.ratioSlidingContacts(), 1.0)
+        self.assertEqual(dict(O.energy.items()), energy)
+        # (normElastEnergy() needs one step: YADE does not save ScGeom.penetrationDepth, NaN until then)
+        O.step()
+        self.assertGreater(law.hertz.normElastEnergy(), 0)
+
+
+class HertzCapOnTheElasticForce(unittest.TestCase):
+    """Review item 3: with Mindlin's dashpot on (betan) the cap followed normalForce, which carries the
+    viscous part; the linear family and the docs use the elastic force."""
+
+    def test_cap_is_mu_r_R_r_k_no_u_1p5(self):
+        for model in ('A', 'C'):
+            for calc_energy in (False, True):   # our own Hertz arithmetic, and Mindlin's go()
+                O.reset()
+                p = Params(young=4e7, poisson=0.3, mu_s=0.8, mu_r=0.2, eta_r=0.3, family='hertz')
+                mat = O.materials.append(material(p))
+                floor = O.bodies.append(utils.wall((0, 0, 0), axis=2, material=mat))
+                s = O.bodies.append(utils.sphere((0, 0, p.radius - 1e-5), p.radius, material=mat))
+                ip2, law2 = functors(model, p)
+                ip2.hertz.betan = 0.5
+                law2.hertz.calcEnergy = calc_energy
+                O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                             W.InteractionLoop([W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]), W.NewtonIntegrator(damping=0)]
+                O.dt = 1e-7
+                # approaching the wall and spinning fast: the dashpot adds to the normal force, and
+                # the rolling torque sits at its cap (C's spring within a few steps)
+                O.bodies[s].state.vel = (0, 0, -0.5)
+                O.bodies[s].state.angVel = (300, 0, 0)
+                for _ in range(3000):
+                    O.step()
+                    I = O.interactions[floor, s]
+                    if I.isReal and (model == 'A' or I.phys.fullyMobilised):
+                        break
+                self.assertTrue(model == 'A' or I.phys.fullyMobilised)
+                ph = I.phys
+                elastic = ph.kno * I.geom.penetrationDepth ** 1.5
+                damped = ph.normalForce.norm()
+                self.assertGreater(abs(damped / elastic - 1), 0.05, 'the dashpot is on')
+                torque = (ph.springTorque if model == 'C' else ph.rollingTorque).norm()
+                cap = ph.rollingFriction * ph.rollingRadius * elastic
+                self.assertAlmostEqual(torque / cap, 1.0, delta=1e-9, msg=(model, calc_energy))
+
+
+class TimeStepCheckWithoutPasses(unittest.TestCase):
+    """Review item 4: under GlobalStiffnessTimeStepper, which changes O.dt at nearly every step, every
+    change made the check pass over every contact (1.6 ms per step at 10,927 contacts)."""
+
+    def test_dt_changing_at_every_step(self):
+        O.reset()
+        p = Params(young=1e7, mu_s=0.5, mu_r=0.2, eta_r=0.3)
+        mat = O.materials.append(material(p))
+        O.bodies.append(utils.wall((0, 0, 0), axis=2, material=mat))
+        def resting(x, y, r):
+            # at the overlap that carries its weight (k_n = E r against a wall): the contact stays
+            m = p.density * 4 / 3.0 * math.pi * r ** 3
+            return utils.sphere((x, y, r - m * G / (p.young * r)), r, material=mat)
+        for i in range(40):
+            O.bodies.append(resting(0.011 * (i % 8), 0.011 * (i // 8), p.radius))
+        ip2, law2 = functors('C', p)
+        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                     W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                     W.NewtonIntegrator(damping=0.3, gravity=(0, 0, -G))]
+        O.dt = 1e-9
+        O.step()
+        O.step()   # the check is added after the first step's loop, and passes over the contacts once
+        check = [c for c in O.engines[2].callbacks if isinstance(c, W.RollingTimeStepCheck)][0]
+        self.assertEqual(check.passes, 1)
+        limit = check.worstStableStep
+        # O.dt changed at every step, as GlobalStiffnessTimeStepper(timeStepUpdateInterval=1) changes
+        # it in a settling packing (it writes the same O.dt), always below the stable step
+        for k in range(200):
+            O.dt = limit * (0.3 + 0.2 * math.sin(k))
+            O.step()
+        self.assertEqual(check.checkedDt, O.dt)
+        self.assertFalse(check.warned)
+        self.assertEqual(check.passes, 1, 'below the bound: answered without a pass over the contacts')
+        self.assertEqual(O.interactions.countReal(), 40)
+        # above the bound: one pass, which finds the worst contact
+        O.dt = 1.5 * limit
+        O.step()
+        self.assertEqual(check.passes, 2)
+        self.assertTrue(check.warned)
+        # a new contact whose stable step is below O.dt (a sphere 10 x smaller: a 10 x smaller step): a pass
+        O.dt = 0.5 * limit
+        O.step()
+        self.assertFalse(check.warned)
+        small = O.bodies.append(resting(0.5, 0.5, 0.0005))
+        O.step()
+        O.step()
+        self.assertEqual(check.passes, 3, "the new contact's step is below O.dt: a pass")
+        self.assertTrue(check.warned)
+        self.assertEqual(tuple(check.worstContact), (0, small))
+
+
+class NonFiniteTestHasNoBlindSpot(unittest.TestCase):
+    """Review item 7: the test summed torque1's components: a huge finite force with no torque (an
+    axis-aligned wall, no shear) or components that cancel passed, and so did the force Mindlin's
+    own go() applies."""
+
+    def wall_contact(self, model, family, fused, calc_energy=False):
+        O.reset()
+        p = Params(young=4e7, mu_s=0.8, mu_r=1000.0, eta_r=0.3, family=family)
+        mat = O.materials.append(material(p))
+        floor = O.bodies.append(utils.wall((0, 0, 0), axis=2, material=mat))
+        s = O.bodies.append(utils.sphere((0, 0, p.radius - 1e-5), p.radius, material=mat))
+        ip2, law2 = functors(model, p)
+        if family == 'hertz':
+            law2.hertz.calcEnergy = calc_energy
+        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                     W.InteractionLoop([W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]), W.NewtonIntegrator(damping=0)]
+        if fused:
+            fuse_loops()
+        O.dt = 1e-7
+        O.step()
+        return floor, s
+
+    def assertCaught(self):
+        state = [tuple(b.state.pos) + tuple(b.state.vel) + tuple(b.state.angVel) for b in O.bodies]
+        with self.assertRaises(ValueError) as ctx:
+            O.step()
+        self.assertIn('not finite', str(ctx.exception))
+        self.assertEqual([tuple(b.state.pos) + tuple(b.state.vel) + tuple(b.state.angVel) for b in O.bodies], state)
+
+    def test_huge_normal_force_with_zero_torque(self):
+        # k_n = 1e200 N/m: F = 1e195 N along the normal through the centre, no torque at all
+        for fused in (False, True):
+            floor, s = self.wall_contact('C', 'linear', fused)
+            O.interactions[floor, s].phys.kn = 1e200
+            self.assertCaught()
+
+    def test_torque_components_that_cancel(self):
+        # type A at its cap mu_r R_r f_n = 5e194 N m about (1, -1, 0)/sqrt 2: components +a, -a, 0
+        for fused in (False, True):
+            floor, s = self.wall_contact('A', 'linear', fused)
+            O.bodies[s].state.angVel = (10, -10, 0)
+            O.interactions[floor, s].phys.kn = 1e200
+            self.assertCaught()
+
+    def test_force_applied_by_mindlins_go(self):
+        for calc_energy in (False, True):
+            floor, s = self.wall_contact('C', 'hertz', False, calc_energy=calc_energy)
+            O.interactions[floor, s].phys.kno = 1e200
+            self.assertCaught()
+
+
+if __name__ == '__main__':
+    unittest.main()
