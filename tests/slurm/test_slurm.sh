@@ -28,9 +28,9 @@ done
 # ---- munge and a one-node cluster, everything under $work --------------------------------------
 mkdir -p "$work"/{munge,state,spool,log}
 dd if=/dev/urandom of="$work/munge/munge.key" bs=1024 count=1 status=none
-chmod 700 "$work/munge"; chmod 400 "$work/munge/munge.key"
+chmod 711 "$work/munge"; chmod 400 "$work/munge/munge.key"
 munged --foreground --force --key-file="$work/munge/munge.key" --socket="$work/munge/munge.sock" \
-       --pid-file="$work/munge/munged.pid" --log-file="$work/log/munged.log" --seed-file="$work/munge/munge.seed" &
+       --pid-file="$work/munge/munged.pid" --log-file="$work/log/munged.log" --seed-file="$work/munge/munge.seed" 2>"$work/log/munged.err" &
 pids+=($!)
 for _ in $(seq 50); do [ -S "$work/munge/munge.sock" ] && break; sleep 0.1; done
 [ -S "$work/munge/munge.sock" ] || { cat "$work/log/munged.log"; echo "0 passed, 1 failed"; exit 1; }
@@ -45,7 +45,8 @@ SlurmdPort=$((port + 1))
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
-AuthInfo=socket=$work/munge/munge.sock
+# cred_expire: also how long a requeued job waits before it may start again (default 120 s)
+AuthInfo=socket=$work/munge/munge.sock,cred_expire=10
 CredType=cred/munge
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
