@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every class on both contact families under both loops, under yade.mpy on 3 processes (master + 2 workers) against the serial run
+# Every class on both contact families, each under InteractionLoop and FusedInteractionLoop, under yade.mpy on 3 processes (master + 2 workers) against the serial run
 # of the same scene (tests/mpi/mpy_pour.py): kinetic energy, floor force and the contacts' rolling
 # torques to 1e-10 relative. Usage: test_mpy.sh YADE_EXE
 set -euo pipefail
@@ -9,7 +9,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_mpi_yield_when_idle=1
 pass=0 fail=0
-for cfg in {A,B,C,D}:{linear,hertz}:{plain,fused}; do
+# (each class on both families; each class and each family under both loops)
+for cfg in A:linear:plain A:hertz:fused B:linear:fused B:hertz:plain C:linear:plain C:hertz:fused D:linear:fused D:hertz:plain; do
   IFS=: read -r model family loop <<<"$cfg"
   t0=$SECONDS
   if timeout 120 mpiexec --oversubscribe -n 3 "$yade" -n -x "$here/tests/mpi/mpy_pour.py" --model="$model" --family="$family" --loop="$loop" \

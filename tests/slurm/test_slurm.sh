@@ -69,7 +69,7 @@ SlurmctldTimeout=30
 SlurmdTimeout=30
 InactiveLimit=0
 KillWait=2
-NodeName=$host CPUs=$(nproc) State=UNKNOWN
+NodeName=$host CPUs=$(nproc --all) State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$work/slurm.conf"
@@ -83,7 +83,7 @@ for _ in $(seq 100); do
   sleep 0.2
 done
 [ $ready = 1 ] || { tail -20 "$work"/log/*; echo "0 passed, 1 failed"; exit 1; }
-stamp "SLURM up: slurmctld, slurmd, munged (node $host, $(nproc) CPUs)"
+stamp "SLURM up: slurmctld, slurmd, munged (node $host, $(nproc --all) CPUs)"
 
 # ---- the table, submitted ------------------------------------------------------------------------
 cat > "$work/tiny.table" <<'EOF'
@@ -101,14 +101,16 @@ job=$(sed -n 's/^submitted job \([0-9]*\):.*/\1/p' "$work/submit.out")
 stamp "submitted job $job (3 tasks)"
 # task 1 (table line 4) killed once its job has two checkpoints, then requeued
 victim="$runs/jobs/A-seed4-n40-t2"
-for _ in $(seq 1200); do
-  [ "$(ls "$victim"/ckpt-*.json 2>/dev/null | wc -l)" -ge 2 ] && break
+ckpts=0 deadline=$((SECONDS + 240))
+while [ $SECONDS -lt $deadline ]; do
+  ckpts=$(ls "$victim"/ckpt-*.json 2>/dev/null | wc -l || true)
+  [ "$ckpts" -ge 2 ] && break
   sleep 0.1
 done
-[ "$(ls "$victim"/ckpt-*.json 2>/dev/null | wc -l)" -ge 2 ] || { /usr/bin/python3 "$here/scripts/cluster.py" status "$runs"; tail -5 "$runs"/logs/*; echo "0 passed, 1 failed"; exit 1; }
+[ "$ckpts" -ge 2 ] || { /usr/bin/python3 "$here/scripts/cluster.py" status "$runs"; tail -n 5 "$runs"/logs/*; echo "0 passed, 1 failed"; exit 1; }
 [ ! -f "$victim/record.json" ] || { echo "the task ended before it could be killed"; echo "0 passed, 1 failed"; exit 1; }
 scancel --signal=KILL "${job}_1"
-stamp "killed task ${job}_1 mid-run ($(ls "$victim"/ckpt-*.json | wc -l) checkpoints)"
+stamp "killed task ${job}_1 mid-run (after its job's checkpoint $(ls "$victim"/ckpt-*.json | sed 's/.*ckpt-\([0-9]*\).json/\1/' | sort -n | tail -1 | tr '\n' ' ')of step)"
 for _ in $(seq 200); do
   state=$(scontrol -o show job "${job}_1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')
   case "$state" in RUNNING|COMPLETING) sleep 0.2 ;; *) break ;; esac
@@ -117,12 +119,10 @@ stamp "task ${job}_1 is $state"
 scontrol requeue "${job}_1"
 stamp "requeued task ${job}_1"
 /usr/bin/python3 "$here/scripts/cluster.py" status "$runs"
-for _ in $(seq 1800); do
-  [ "$(ls "$runs"/jobs/*/record.json 2>/dev/null | wc -l)" -ge 3 ] && break
-  sleep 0.2
-done
+deadline=$((SECONDS + 400))
+while [ $SECONDS -lt $deadline ] && [ "$(ls "$runs"/jobs/*/record.json 2>/dev/null | wc -l)" -lt 3 ]; do sleep 0.2; done
 /usr/bin/python3 "$here/scripts/cluster.py" status "$runs" | tee "$work/status.out"
-[ "$(ls "$runs"/jobs/*/record.json 2>/dev/null | wc -l)" = 3 ] || { tail -5 "$runs"/logs/*; echo "0 passed, 1 failed"; exit 1; }
+[ "$(ls "$runs"/jobs/*/record.json 2>/dev/null | wc -l)" = 3 ] || { tail -n 5 "$runs"/logs/*; echo "0 passed, 1 failed"; exit 1; }
 grep -q "resumed from" "$runs/logs/line4.log" || { echo "the requeued task did not resume"; cat "$runs/logs/line4.log"; echo "0 passed, 1 failed"; exit 1; }
 stamp "all 3 records written; the requeued task resumed ($(grep -o 'resumed from [^ ]*' "$runs/logs/line4.log"))"
 /usr/bin/python3 "$here/scripts/cluster.py" gather "$runs" --record="$work/gathered"

@@ -260,7 +260,8 @@ def _spheres_in_box(model, law2, n=40, spherical=True, energy=False, mu_r=0.0, e
         O.bodies[b].state.vel = (rnd.uniform(-0.2, 0.2), rnd.uniform(-0.2, 0.2), 0)
         O.bodies[b].state.angVel = (rnd.uniform(-20, 20), rnd.uniform(-20, 20), rnd.uniform(-20, 20))
     ip2 = ip2 or functors(model, p)[0]
-    law2.sphericalBodies = spherical
+    if not hasattr(law2, 'hertz'):
+        law2.sphericalBodies = spherical   # (the Hertz family has none: Mindlin's moments come from the contact point)
     O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb(), W.Bo1_Wall_Aabb(), W.Bo1_Facet_Aabb()]),
                  W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom(), W.Ig2_Facet_Sphere_ScGeom()],
                                    [ip2], [law2]),

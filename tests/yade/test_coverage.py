@@ -202,9 +202,9 @@ class DerivedQuantitiesChecked(unittest.TestCase):
             mat = W.RollingMat(**dict(dict(young=1e7, poisson=0.3, frictionAngle=0.5, density=2000), **kw))
             phys = {'Epsd': 'EpsdPhys', 'ConstantTorque': 'ConstantTorquePhys', 'ViscousRolling': 'ViscousRollingPhys'}[law]
             pair(getattr(W, 'Ip2_RollingMat_RollingMat_' + phys)(**ip2kw), getattr(W, 'Law2_ScGeom_%s_%s' % (phys, law))(), mats=[mat], dynamic=True)
-            O.step()
             with self.assertRaises(ValueError) as ctx:
-                O.step()
+                O.step()   # the step that makes the contact raises, before anything moves
+            self.assertEqual(O.iter, 0)
             for w in words + ['#0+#1']:
                 self.assertIn(w, str(ctx.exception), kw)
             for b in O.bodies:

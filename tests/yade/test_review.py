@@ -103,10 +103,9 @@ class MismatchedIp2AndLaw2(unittest.TestCase):
                 ip2, law2 = getattr(W, MODELS[ipk][0])(), getattr(W, MODELS[lawk][1])()
                 _two_spheres(W.Ig2_Sphere_Sphere_ScGeom(), ip2, law2, dynamic=False)
                 _raises(self, ValueError, [MODELS[ipk][0], MODELS[ipk][1]], check_engines, O)
-                # run anyway: the first step meets it, the next raises; the scene is still there
-                O.step()
+                # run anyway: the step that meets it raises, before anything moves; the scene is still there
                 _raises(self, ValueError, [MODELS[ipk][0], MODELS[ipk][1]], O.step)
-                self.assertEqual(len(O.bodies), 2)
+                self.assertEqual((len(O.bodies), O.iter), (2, 0))
         # the right pairs pass both
         for k in ROLLING_MODELS:
             _two_spheres(W.Ig2_Sphere_Sphere_ScGeom(), getattr(W, MODELS[k][0])(), getattr(W, MODELS[k][1])())
@@ -236,12 +235,11 @@ class OnlySphereContacts(unittest.TestCase):
         args = (W.Ip2_RollingMat_RollingMat_EpsdPhys(), W.Law2_ScGeom_EpsdPhys_Epsd())
         _two_spheres(W.Ig2_GridNode_GridNode_GridNodeGeom6D(), *args, shape=W.GridNode)
         _raises(self, ValueError, ['Ig2_GridNode_GridNode_GridNodeGeom6D'], check_engines, O)
-        O.step()
         _raises(self, ValueError, ['GridNode', 'sphere contacts'], O.step)
         # a Sphere-Sphere functor dispatched on grid nodes makes an ScGeom between non-spheres
         _two_spheres(W.Ig2_Sphere_Sphere_ScGeom(), *args, shape=W.GridNode)
-        O.step()
         _raises(self, ValueError, ['GridNode-GridNode'], O.step)
+        self.assertEqual(O.iter, 0)
 
 
 if __name__ == '__main__':
