@@ -156,14 +156,16 @@ def _finished_state(job, index):
 
 
 def last_progress(log):
-    """The last progress line of a task's log (simulated time, ETA, or the job's end), '' if none."""
+    """The last progress line of a task's log, '' if none: the job scripts' own lines start with their
+    tag in brackets ('[sandpile-full ...] t = 1.20 / 50 s ... ETA', '[triaxial ...] axial strain ...'),
+    and an error's traceback ends with the exception."""
     if not os.path.exists(log):
         return ''
     keep = ''
     with open(log, errors='replace') as f:
         for ln in f:
             ln = ln.rstrip()
-            if re.search(r'\bt = |ETA|finished|resumed|record|Error|error', ln):
+            if ln.startswith('[') or re.match(r'^[A-Za-z]*(Error|Exception)\b', ln):
                 keep = ln
     return keep
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# A table through a real SLURM (Debian's slurmctld, slurmd and munge, single node, started here in a
-# temporary directory and stopped by their pids): scripts/cluster.py submits a three-line table of tiny
+# A table through a real SLURM (Debian's slurmctld, slurmd and munge, single node, started in a
+# temporary directory by scripts/slurm_local.sh and stopped by their pids): scripts/cluster.py submits a three-line table of tiny
 # checkpointed sandpile jobs as a requeueable array; one task is killed mid-run (scancel --signal=KILL)
 # and requeued (scontrol requeue); every task ends with a record, equal to the one yade-batch writes for
 # the same table: bit for bit for the tasks left alone, and for the killed one bit for bit up to its
@@ -12,78 +12,17 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d /tmp/yr-slurm.XXXXXX)
 t0=$SECONDS
 stamp() { printf '[slurm-test %4d s] %s\n' $((SECONDS - t0)) "$*"; }
-pids=()
 cleanup() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
+  bash "$here/scripts/slurm_local.sh" stop "$work/slurm" || true
   pkill -9 -f "$work/" 2>/dev/null || true
   rm -rf "$work"
 }
 trap cleanup EXIT
-for exe in munged slurmctld slurmd sbatch scontrol squeue scancel; do
-  command -v "$exe" >/dev/null || { echo "missing $exe (scripts/setup_yade.sh installs slurmctld, slurmd, slurm-client, munge)"; echo "0 passed, 1 failed"; exit 1; }
-done
 
-# ---- munge and a one-node cluster, everything under $work --------------------------------------
-mkdir -p "$work"/{munge,state,spool,log}
-dd if=/dev/urandom of="$work/munge/munge.key" bs=1024 count=1 status=none
-chmod 711 "$work/munge"; chmod 400 "$work/munge/munge.key"
-munged --foreground --force --key-file="$work/munge/munge.key" --socket="$work/munge/munge.sock" \
-       --pid-file="$work/munge/munged.pid" --log-file="$work/log/munged.log" --seed-file="$work/munge/munge.seed" 2>"$work/log/munged.err" &
-pids+=($!)
-for _ in $(seq 50); do [ -S "$work/munge/munge.sock" ] && break; sleep 0.1; done
-[ -S "$work/munge/munge.sock" ] || { cat "$work/log/munged.log"; echo "0 passed, 1 failed"; exit 1; }
-host=$(hostname -s)
-# two ports nobody else uses here, from the test's pid
-port=$((20000 + ($$ % 20000)))
-cat > "$work/slurm.conf" <<EOF
-ClusterName=yrtest
-SlurmctldHost=$host
-SlurmctldPort=$port
-SlurmdPort=$((port + 1))
-SlurmUser=root
-SlurmdUser=root
-AuthType=auth/munge
-# cred_expire: also how long a requeued job waits before it may start again (default 120 s)
-AuthInfo=socket=$work/munge/munge.sock,cred_expire=10
-CredType=cred/munge
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-MpiDefault=none
-SchedulerType=sched/backfill
-StateSaveLocation=$work/state
-SlurmdSpoolDir=$work/spool
-SlurmctldPidFile=$work/slurmctld.pid
-SlurmdPidFile=$work/slurmd.pid
-SlurmctldLogFile=$work/log/slurmctld.log
-SlurmdLogFile=$work/log/slurmd.log
-AccountingStorageType=accounting_storage/none
-JobCompType=jobcomp/none
-JobRequeue=1
-ReturnToService=2
-MinJobAge=3600
-SlurmctldTimeout=30
-SlurmdTimeout=30
-InactiveLimit=0
-KillWait=2
-NodeName=$host CPUs=$(nproc --all) State=UNKNOWN
-PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
-EOF
-export SLURM_CONF="$work/slurm.conf"
-slurmctld -D -i -f "$SLURM_CONF" >"$work/log/slurmctld.out" 2>&1 &
-pids+=($!)
-slurmd -D -f "$SLURM_CONF" >"$work/log/slurmd.out" 2>&1 &
-pids+=($!)
-ready=0
-for _ in $(seq 100); do
-  if sinfo -h -o '%t' 2>/dev/null | grep -qE '^(idle|mix|alloc)'; then ready=1; break; fi
-  sleep 0.2
-done
-[ $ready = 1 ] || { tail -20 "$work"/log/*; echo "0 passed, 1 failed"; exit 1; }
-stamp "SLURM up: slurmctld, slurmd, munged (node $host, $(nproc --all) CPUs)"
+# ---- munge and a one-node cluster, everything under $work/slurm ---------------------------------
+conf=$(bash "$here/scripts/slurm_local.sh" start "$work/slurm") || { echo "0 passed, 1 failed"; exit 1; }
+eval "$conf"
+stamp "SLURM up: slurmctld, slurmd, munged ($(sinfo -h -o '%N, %c CPUs'))"
 
 # ---- the table, submitted ------------------------------------------------------------------------
 cat > "$work/tiny.table" <<'EOF'
@@ -110,7 +49,7 @@ done
 [ "$ckpts" -ge 2 ] || { /usr/bin/python3 "$here/scripts/cluster.py" status "$runs"; tail -n 5 "$runs"/logs/*; echo "0 passed, 1 failed"; exit 1; }
 [ ! -f "$victim/record.json" ] || { echo "the task ended before it could be killed"; echo "0 passed, 1 failed"; exit 1; }
 scancel --signal=KILL "${job}_1"
-stamp "killed task ${job}_1 mid-run (after its job's checkpoint $(ls "$victim"/ckpt-*.json | sed 's/.*ckpt-\([0-9]*\).json/\1/' | sort -n | tail -1 | tr '\n' ' ')of step)"
+stamp "killed task ${job}_1 mid-run (its job's newest checkpoint: step $(ls "$victim"/ckpt-*.json | sed 's/.*ckpt-\([0-9]*\).json/\1/' | sort -n | tail -1))"
 for _ in $(seq 200); do
   state=$(scontrol -o show job "${job}_1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p')
   case "$state" in RUNNING|COMPLETING) sleep 0.2 ;; *) break ;; esac

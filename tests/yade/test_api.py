@@ -224,10 +224,13 @@ class SaveLoadAndThreads(unittest.TestCase):
         # difference can decide a flip the other way, i.e. one chatter kick mu_r R_r f_n dt / I of spin
         # (~0.2 rad/s for the heaviest contacts of the box, ~3e-3 rad/s in the pyramid; measured in the
         # box 0.04 rad/s for D, 2e-7 for A, in the pyramid 4e-4 for A, 4e-5 for D); positions move by
-        # such kicks times r dt per step: under 1e-5 m in the box's 300 steps (measured 1e-9), under 1e-7 m
-        # (a tenth of the pyramid's overlaps) in the pyramid's 4000 (measured 2.2e-9 and 3e-10 m)
-        chatter = {'box A': (1e-5, 1.0), 'box D': (1e-5, 1.0), 'pyramid Hertz A': (1e-7, 0.01), 'pyramid Hertz D': (1e-7, 0.01),
-                   'box fused A': (1e-5, 1.0), 'box fused D': (1e-5, 1.0)}
+        # such kicks times r dt per step. Bounds: spins within one kick of the heaviest contact (0.2 rad/s in
+        # the box, 3e-3 rad/s in the pyramid: a flip decided the other way, never a force lost or counted
+        # twice, which would move a body by a whole contact force); positions within 100 x the measured
+        # (box 1e-9 m -> 1e-7 m, pyramid 2.2e-9 m -> 2e-7 m, a fifth of its overlaps): flips are rare, late
+        # in the run, and far below the kick's 3e-6 m bound over the box's 300 steps
+        chatter = {'box A': (1e-7, 0.2), 'box D': (1e-7, 0.2), 'pyramid Hertz A': (2e-7, 3e-3), 'pyramid Hertz D': (2e-7, 3e-3),
+                   'box fused A': (1e-7, 0.2), 'box fused D': (1e-7, 0.2)}
         for name, w in worst.items():
             if name not in chatter:
                 self.assertLess(w, 1e-12, name)

@@ -80,6 +80,10 @@ class SameTrajectory(unittest.TestCase):
         self.assertEqual(got['state'], ref['state'], msg)
         self.assertEqual(got['contacts'], ref['contacts'], msg)
         self.assertEqual(got['energy'], ref['energy'], msg)
+        if kw.get('energy'):
+            # (with energy off the dicts are both {}: the comparison above means something only here)
+            self.assertIn('rollDissip', ref['energy'], msg)
+            self.assertGreater(len(ref['energy']), 3, msg)
 
     def test_every_class_bit_for_bit(self):
         # the pour: contacts open and close, slide and roll

@@ -81,6 +81,12 @@ class DerivedQuantities(unittest.TestCase):
                 self.assertEqual(O.iter, it)   # the bad step not counted: the O.step() that met it raised
             else:
                 self.assertIsNone(raised, model)
+            if model == 'C':
+                # k_r = 2.25 k_n mu_r^2 R_r^2 at mu_r = 1000: O.dt = 1e-6 s is far above its stable step, warned
+                check = the_check()
+                self.assertTrue(check.warned)
+                self.assertIn('stable step of type C contact #0+#1', check.message)
+                self.assertLess(check.worstStableStep, 1e-7)
             self.assertTrue(all_finite([s]), model)
 
     def test_young_that_overflows_k_n(self):

@@ -173,6 +173,37 @@ class HertzCapOnTheElasticForce(unittest.TestCase):
                 self.assertAlmostEqual(torque / cap, 1.0, delta=1e-9, msg=(model, calc_energy))
 
 
+class HertzRefusals(unittest.TestCase):
+    """Weak spots of the first review's tests: the normal dashpot's refusal on Hertz-Mindlin was never
+    run, and the linear law's attributes the Hertz laws inherited were exposed and did nothing."""
+
+    def test_normal_dashpot_refused_on_hertz(self):
+        falling_pair('C', family='hertz')
+        O.materials[0].normalDamping = 0.3
+        with self.assertRaises(ValueError) as ctx:
+            O.step()
+        for words in ('normalDamping', 'betan', '#0+#1'):
+            self.assertIn(words, str(ctx.exception))
+        self.assertEqual(O.iter, 0)
+
+    def test_linear_attributes_refused_on_hertz(self):
+        for model in ('A', 'B', 'C', 'D'):
+            law2 = functors(model, Params(family='hertz'))[1]
+            with self.assertRaises(ValueError) as ctx:
+                law2.elasticEnergy()
+            self.assertIn('hertz.normElastEnergy()', str(ctx.exception))
+            for attr, instead in (('neverErase', 'hertz.neverErase'), ('traceEnergy', 'hertz.calcEnergy'), ('sphericalBodies', 'contact point')):
+                with self.assertRaises(ValueError) as ctx:
+                    setattr(law2, attr, True)
+                self.assertIn(instead, str(ctx.exception))
+                with self.assertRaises(ValueError):
+                    getattr(law2, attr)
+        # the linear family keeps them
+        law2 = functors('C', Params())[1]
+        law2.neverErase = True
+        self.assertTrue(law2.neverErase)
+
+
 class TimeStepCheckWithoutPasses(unittest.TestCase):
     """Review item 4: under GlobalStiffnessTimeStepper, which changes O.dt at nearly every step, every
     change made the check pass over every contact (1.6 ms per step at 10,927 contacts)."""
