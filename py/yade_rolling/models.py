@@ -158,6 +158,8 @@ def stable_dt(O=None):
     - 'normal': min of 2/w_n, w_n = sqrt(k_n/m_eff);
     - 'pwave': YADE's utils.PWaveTimeStep();
     - 'stable': the smallest of 'rolling', 'rolling_coupled', 'normal' and 'pwave'.
+    Under yade.mpy, once the scene is split, every value is the whole scene's (the smallest over the
+    ranks, on every rank): call it on every rank.
     """
     import yade
     from yade import utils
@@ -188,8 +190,22 @@ def stable_dt(O=None):
         pw = utils.PWaveTimeStep()
     except Exception:
         pw = inf
-    return dict(rolling=dt_roll, rolling_contact_point=dt_roll_cp, rolling_coupled=dt_coupled, normal=dt_norm, pwave=pw,
-                stable=min(dt_roll, dt_coupled, dt_norm, pw))
+    out = dict(rolling=dt_roll, rolling_contact_point=dt_roll_cp, rolling_coupled=dt_coupled, normal=dt_norm, pwave=pw)
+    out = _whole_scene_min(out)
+    out['stable'] = min(out['rolling'], out['rolling_coupled'], out['normal'], out['pwave'])
+    return out
+
+
+def _whole_scene_min(values):
+    """Under yade.mpy (a split scene), each rank holds only its subdomain's contacts: the smallest of
+    every rank's values, on every rank (a collective: every rank must call it, as every rank runs the
+    script). Unchanged in a serial run; yade.mpy is not imported here (importing it starts MPI)."""
+    import sys
+    mp = sys.modules.get('yade.mpy')
+    # (O.splitted is a Python attribute of mpy's own Omega object; a new yade.Omega() has none)
+    if mp is None or mp.comm is None or not (mp.numThreads or 1) > 1 or not getattr(getattr(mp, 'O', None), 'splitted', False):
+        return values
+    return {k: mp.comm.allreduce(v, op=mp.MPI.MIN) for k, v in values.items()}
 
 
 def coupled_stable_dt(O, I):

@@ -1,7 +1,8 @@
 # A pour on a box floor, run serially and then under yade.mpy (master + workers, one subdomain per
 # worker, split along x), with one yade-rolling class: kinetic energy, the floor's force and the
 # contacts' stored rolling torques after the same steps must agree to 1e-10 relative (YADE's own
-# checkMPI.py's tolerance). Run by tests/mpi/test_mpy.sh:
+# checkMPI.py's tolerance), and stable_dt() on the split scene must give every rank the whole
+# scene's answer. Run by tests/mpi/test_mpy.sh:
 #   mpiexec -n 3 yade -n -x tests/mpi/mpy_pour.py --model=C --family=linear --loop=plain [--n=8] [--steps=100] [--out=f.json]
 import json
 import math
@@ -14,7 +15,7 @@ import yade.wrapper as W
 from yade import utils
 from yade import mpy as mp
 
-from yade_rolling.models import Params, functors, fuse_loops, material
+from yade_rolling.models import Params, functors, fuse_loops, material, stable_dt
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
@@ -71,6 +72,7 @@ def observed(floor):
 floor = build(False)
 O.run(steps, True)
 serial = observed(floor)
+serial_dt = stable_dt()
 
 floor = build(True)
 mp.VERBOSE_OUTPUT = False
@@ -78,12 +80,25 @@ mp.NO_OUTPUT = True
 mp.ACCUMULATE_FORCES = True        # the floor's force summed on the master
 mp.MERGE_W_INTERACTIONS = True     # the contacts (and their rolling state) merged back, for the torque sum
 mp.ERASE_REMOTE_MASTER = True
-mp.mpirun(steps, mp.numThreads, True)
+mp.mpirun(steps, mp.numThreads, False)
+# on the split scene: the whole scene's stable steps on every rank (a reduction over the ranks)
+split_dt = stable_dt()
+mp.mergeScene()
 code = 0
+dt_keys = ('rolling_coupled', 'normal', 'stable')
+def dt_rel(k):
+    # (inf for a class without a rolling spring, on both: equal)
+    return 0.0 if split_dt[k] == serial_dt[k] else abs(split_dt[k] - serial_dt[k]) / serial_dt[k]
+
+
+dt_same = all(dt_rel(k) <= 1e-12 for k in dt_keys)
+dt_all = mp.comm.allgather(dt_same)
 if mp.rank == 0:
     par = observed(floor)
     rel = {k: abs(par[k] - serial[k]) / max(abs(serial[k]), 1e-300) for k in ('kinetic', 'floor_force', 'torque_sum')}
-    ok = all(v <= 1e-10 for v in rel.values()) and par['contacts'] == serial['contacts'] and serial['floor_force'] != 0 and serial['torque_sum'] > 0
+    rel.update({'stable_dt_' + k: dt_rel(k) for k in dt_keys})
+    ok = (all(v <= 1e-10 for v in rel.values()) and all(dt_all) and par['contacts'] == serial['contacts'] and serial['floor_force'] != 0
+          and serial['torque_sum'] > 0)
     res = dict(model=model, family=family, loop=loop, ranks=mp.numThreads, spheres=n ** 3, steps=steps, serial=serial, mpy=par,
                relative=rel, ok=ok)
     print('MPY_RESULT ' + json.dumps(res), flush=True)
