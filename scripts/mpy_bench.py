@@ -7,15 +7,14 @@
 # under mpy YADE's own timing of the master's and a worker's engines (mp.YADE_TIMING).
 import json
 import os
-import random
 import sys
 import time
 
 import yade
 import yade.wrapper as W
-from yade import utils
 
 from yade_rolling.models import Params, functors, fuse_loops, material
+from yade_rolling.scenarios import lattice_on_box
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
@@ -33,17 +32,7 @@ def build():
     O.reset()
     p = Params(young=1e7, mu_s=0.5, mu_r=0.2, eta_r=0.3)
     mat = O.materials.append(material(p))
-    floor = O.bodies.append(utils.box((n * R, n * R, -R), (2 * n * R, 2 * n * R, R), fixed=True, material=mat))
-    rng = random.Random(7)
-    step = 1.98 * R
-    for i in range(n):
-        for j in range(n):
-            for k in range(n):
-                b = utils.sphere((R + i * step, R + j * step, R * 0.98 + k * step), R, material=mat)
-                b.state.angVel = tuple(rng.uniform(-5, 5) for _ in range(3))
-                if workers:
-                    b.subdomain = 1 + min(workers - 1, i * workers // n)
-                O.bodies.append(b)
+    floor = lattice_on_box(n, mat, radius=R, spin=5.0, workers=workers)
     ip2, law2 = functors('C', p)
     ip2.timeStepCheck = 'off'
     O.engines = [W.ForceResetter(),

@@ -82,6 +82,14 @@ stop)
     scancel --full --quiet --user=root 2>/dev/null || true
     for _ in $(seq 50); do [ -z "$(squeue -h 2>/dev/null)" ] && break; sleep 0.1; done
   fi
+  # and any job process left behind: one that SLURM started (SLURM_JOB_ID in its environment) from a
+  # submission made with this cluster's SLURM_CONF
+  for env in /proc/[0-9]*/environ; do
+    vars=$(tr '\0' '\n' < "$env" 2>/dev/null || true)
+    if grep -qx "SLURM_CONF=$dir/slurm.conf" <<<"$vars" && grep -q "^SLURM_JOB_ID=" <<<"$vars"; then
+      p=${env#/proc/}; kill -9 "${p%/environ}" 2>/dev/null || true
+    fi
+  done
   pids=$(cat "$dir/pids")
   for p in $pids; do kill "$p" 2>/dev/null || true; done
   for _ in $(seq 30); do

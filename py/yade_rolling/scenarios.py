@@ -280,3 +280,29 @@ def critical_angle(model, p=None, t_hold=0.3, v_roll=1e-3, iterations=10):
                         beta_deg=(math.degrees(beta) if beta is not None else None),
                         resolution_deg=math.degrees(hi - lo))
     return res
+
+
+def lattice_on_box(n, mat, radius=0.005, spin=20.0, speed=0.0, workers=0, seed=7):
+    """n x n x n spheres of `radius` [m] in a cubic lattice that overlaps by 1 % of the diameter,
+    above a fixed box, with seeded random spins (each component within +-spin [rad/s]) and velocities
+    (+-speed [m/s]): every contact loaded from the first step, in shear, rolling and twisting. With
+    workers > 0, each sphere goes to the yade.mpy subdomain of its slab along x (1..workers) and the
+    box stays on the master; without, none is set (a YADE_MPI build run serially computes only the
+    pairs that have a body of the scene's own subdomain). Returns the box's id. The scene of the mpy
+    test (tests/mpi/mpy_pour.py) and benchmark (scripts/mpy_bench.py)."""
+    import random
+    R = radius
+    O = yade.Omega()
+    floor = O.bodies.append(utils.box((n * R, n * R, -R), (2 * n * R, 2 * n * R, R), fixed=True, material=mat))
+    rng = random.Random(seed)
+    pitch = 1.98 * R
+    for i in range(n):
+        for j in range(n):
+            for k in range(n):
+                b = utils.sphere((R + i * pitch, R + j * pitch, R * 0.98 + k * pitch), R, material=mat)
+                b.state.vel = tuple(rng.uniform(-speed, speed) for _ in range(3))
+                b.state.angVel = tuple(rng.uniform(-spin, spin) for _ in range(3))
+                if workers:
+                    b.subdomain = 1 + min(workers - 1, i * workers // n)
+                O.bodies.append(b)
+    return floor

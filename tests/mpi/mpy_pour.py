@@ -5,9 +5,7 @@
 # scene's answer. Run by tests/mpi/test_mpy.sh:
 #   mpiexec -n 3 yade -n -x tests/mpi/mpy_pour.py --model=C --family=linear --loop=plain [--n=8] [--steps=100] [--out=f.json]
 import json
-import math
 import os
-import random
 import sys
 
 import yade
@@ -16,6 +14,7 @@ from yade import utils
 from yade import mpy as mp
 
 from yade_rolling.models import Params, functors, fuse_loops, material, stable_dt
+from yade_rolling.scenarios import lattice_on_box
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
@@ -26,25 +25,12 @@ R = 0.005
 
 
 def build(split):
-    """n x n x n spheres (r = 5 mm) in a slightly overlapping cubic lattice above a fixed box, with
-    random velocities and spins (seeded): every contact loaded from the first step, in shear, rolling
-    and twisting. split: each sphere in the subdomain of its slab along x (1..workers), the floor on the
-    master; else none (a serial YADE_MPI build computes only pairs with a body of the scene's subdomain)."""
+    """The lattice of yade_rolling.scenarios.lattice_on_box (r = 5 mm), random velocities and spins;
+    split: in one subdomain per worker, else none."""
     O.reset()
     p = Params(young=1e7, mu_s=0.5, mu_r=0.2, eta_r=0.3, family=family, twisting=(family == 'linear'), mu_tw=0.1)
     mat = O.materials.append(material(p))
-    floor = O.bodies.append(utils.box((n * R, n * R, -R), (2 * n * R, 2 * n * R, R), fixed=True, material=mat))
-    rng = random.Random(7)
-    step = 1.98 * R
-    for i in range(n):
-        for j in range(n):
-            for k in range(n):
-                b = utils.sphere((R + i * step, R + j * step, R * 0.98 + k * step), R, material=mat)
-                b.state.vel = tuple(rng.uniform(-0.05, 0.05) for _ in range(3))
-                b.state.angVel = tuple(rng.uniform(-20, 20) for _ in range(3))
-                if split:
-                    b.subdomain = 1 + min(workers - 1, i * workers // n)
-                O.bodies.append(b)
+    floor = lattice_on_box(n, mat, radius=R, spin=20.0, speed=0.05, workers=workers if split else 0)
     ip2, law2 = functors(model, p)
     if model == 'C':
         ip2.timeStepCheck = 'off'

@@ -28,9 +28,9 @@ stamp "SLURM up: slurmctld, slurmd, munged ($(sinfo -h -o '%N, %c CPUs'))"
 cat > "$work/tiny.table" <<'EOF'
 # three tiny checkpointed sandpiles (scripts/sandpile_full.py)
 model seed discs flowTime checkpointEvery sampleEvery
-'C' 3 40 2.0 0.05 0.005
-'A' 4 40 2.0 0.05 0.005
-'C' 5 40 2.0 0.05 0.005
+'C' 3 40 1.2 0.05 0.005
+'A' 4 40 1.2 0.05 0.005
+'C' 5 40 1.2 0.05 0.005
 EOF
 runs="$work/cluster"
 /usr/bin/python3 "$here/scripts/cluster.py" submit "$work/tiny.table" "$here/scripts/sandpile_full.py" --runs="$runs" --yade="$yade" --cpus=1 \
@@ -39,7 +39,7 @@ job=$(sed -n 's/^submitted job \([0-9]*\):.*/\1/p' "$work/submit.out")
 [ -n "$job" ] || { echo "no job id"; echo "0 passed, 1 failed"; exit 1; }
 stamp "submitted job $job (3 tasks)"
 # task 1 (table line 4) killed once its job has two checkpoints, then requeued
-victim="$runs/jobs/A-seed4-n40-t2"
+victim="$runs/jobs/A-seed4-n40-t1.2"
 ckpts=0 deadline=$((SECONDS + 240))
 while [ $SECONDS -lt $deadline ]; do
   ckpts=$(ls "$victim"/ckpt-*.json 2>/dev/null | wc -l || true)
@@ -82,7 +82,7 @@ series = ('t', 'height', 'kinetic')
 for job in sorted(os.listdir(batch)):
     a = json.load(open(os.path.join(batch, job, 'record.json')))
     b = json.load(open(os.path.join(slurm, job, 'record.json')))
-    if job != 'A-seed4-n40-t2':
+    if job != 'A-seed4-n40-t1.2':
         # left alone: the record is yade-batch's, bit for bit (wall times, dates and provenance aside)
         same = {k: a[k] == b[k] for k in a if k not in ('wall_time', 'started', 'finished', 'sessions', 'provenance')}
         assert all(same.values()), (job, [k for k, v in same.items() if not v])
