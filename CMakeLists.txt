@@ -86,6 +86,10 @@ set_tests_properties(python.test_analytic PROPERTIES LABELS python)
 add_test(NAME python.test_strength COMMAND /usr/bin/python3 -m unittest -v test_strength
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
 set_tests_properties(python.test_strength PROPERTIES LABELS python)
+# the mu_r calibration's search on synthetic curves, and on the committed triaxial record: no YADE
+add_test(NAME python.test_calibrate COMMAND /usr/bin/python3 -m unittest -v test_calibrate
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
+set_tests_properties(python.test_calibrate PROPERTIES LABELS python)
 
 if(benchmark_FOUND)
   add_executable(kernel_bench bench/kernel_bench.cpp)

@@ -11,6 +11,7 @@
 #   scripts/run.sh peers           set up, install Debian's liggghts and lammps, then Cases 1, 2 and the hold in both beside ours -> results/peers.json
 #   scripts/run.sh cluster ARGS... set up, then a table on SLURM: submit TABLE SCRIPT --runs=DIR [--partition= --account=
 #                                  --time= --cpus= --lines=] | status DIR | gather DIR (scripts/cluster.py; docs/setup.md)
+#   scripts/run.sh calibrate ARGS  set up, then calibrate mu_r of a class to a target phi_cs/phi_peak (scripts/calibrate.py)
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
 # Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
@@ -42,6 +43,9 @@ export YADE_EXE
 
 case "$cmd" in
   setup) ;;
+  calibrate)
+    # mu_r of one class to a target friction angle (scripts/calibrate.py --help)
+    cd "$here" && /usr/bin/python3 scripts/calibrate.py --yade="$YADE_EXE" "$@" ;;
   cluster)
     # a table as a SLURM array job: submit TABLE SCRIPT --runs=DIR [options] | status DIR | gather DIR
     cd "$here" && /usr/bin/python3 scripts/cluster.py "$@" ;;

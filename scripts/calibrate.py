@@ -1,0 +1,140 @@
+# Calibrate mu_r of one class to a target triaxial friction angle (phi_cs or phi_peak), with its
+# uncertainty: brackets and narrows mu_r over batches of scripts/triaxial.py runs (yade-batch on this
+# machine, or the SLURM runner with --runner=slurm), several seeds per point, reusing every run already
+# made (records/triaxial.json, and the job directories under --runs). yade_rolling.calibrate; docs/models.md.
+#   bash scripts/run.sh calibrate --model=C --observable=phi_cs --target=30 --sigma=0.5 [--seeds=1,2]
+#        [--spheres=2000 --strain=0.3] [--mu-lo=0 --mu-hi=0.5 --max-points=8] [--runner=batch|slurm] [--runs=DIR]
+#        [--records=records/triaxial.json] [--out=FILE] [--dry]
+# --dry: from the records alone, running nothing (the interpolation between measured points).
+# The angle-of-repose observable needs the 3D heap test, which is not built yet.
+import argparse
+import datetime
+import json
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, '..'))
+sys.path.insert(0, os.path.join(ROOT, 'py'))
+from yade_rolling import calibrate as cal  # noqa: E402
+from yade_rolling import cluster  # noqa: E402
+from yade_rolling.strength import summary  # noqa: E402
+
+ap = argparse.ArgumentParser(description=__doc__)
+ap.add_argument('--model', required=True, choices=['A', 'B', 'C', 'D', 'cohfrict'])
+ap.add_argument('--observable', default='phi_cs', choices=['phi_cs', 'phi_peak'])
+ap.add_argument('--target', type=float, required=True, help='the laboratory value [deg]')
+ap.add_argument('--sigma', type=float, required=True, help="the laboratory value's standard uncertainty [deg]")
+ap.add_argument('--seeds', default='1,2')
+ap.add_argument('--spheres', type=int, default=2000)
+ap.add_argument('--strain', type=float, default=0.3)
+ap.add_argument('--mu-lo', type=float, default=0.0)
+ap.add_argument('--mu-hi', type=float, default=0.5)
+ap.add_argument('--max-points', type=int, default=8)
+ap.add_argument('--scatter', type=float, default=0.5, help='seed scatter [deg] assumed where a point has one seed')
+ap.add_argument('--runner', default='batch', choices=['batch', 'slurm'])
+ap.add_argument('--runs', default=os.path.join(os.environ.get('YADE_ROLLING_CACHE', '/var/cache/yade-rolling'), 'runs', 'calibrate'))
+ap.add_argument('--records', default=os.path.join(ROOT, 'records', 'triaxial.json'))
+ap.add_argument('--yade', default=os.environ.get('YADE_EXE', 'yade'))
+ap.add_argument('--out')
+ap.add_argument('--dry', action='store_true')
+a = ap.parse_args()
+key = a.observable + '_deg'
+seeds = tuple(int(s) for s in a.seeds.split(','))
+t0 = time.time()
+ran = []   # the jobs this call ran (reused ones are not listed)
+
+
+def job_name(mu, seed):
+    return '%s-mu%g-n%d-e%g-seed%d' % (a.model, mu, a.spheres, a.strain, seed)   # as scripts/triaxial.py names it
+
+
+def same_spec(r):
+    return r['spec'].get('n_spheres') == a.spheres and abs(r['spec'].get('axial_strain', 0) - a.strain) < 1e-12
+
+
+records = []
+if os.path.exists(a.records):
+    with open(a.records) as f:
+        records = [r for r in json.load(f)['runs'] if same_spec(r)]
+
+
+def made(mu, wanted):
+    """{seed: value} of the runs already made: the records, then finished jobs under --runs."""
+    have = cal.records_store(records, a.model, key)(mu, wanted)
+    for s in wanted:
+        rec = os.path.join(a.runs, 'jobs', job_name(mu, s), 'record.json')
+        if s not in have and os.path.exists(rec):
+            with open(rec) as f:
+                d = json.load(f)
+            have[s] = summary(d['rows'])[key]   # as scripts/gather_triaxial.py derives it
+    return have
+
+
+def run_batch(mu, wanted):
+    """The missing runs at mu as one table: yade-batch here, or an array job on SLURM (waited for)."""
+    os.makedirs(a.runs, exist_ok=True)
+    table = os.path.join(a.runs, 'calibrate-%s-mu%g.table' % (a.model, mu))
+    with open(table, 'w') as f:
+        f.write('# calibration points (scripts/calibrate.py)\nmodel mu_r spheres strain seed\n')
+        for s in wanted:
+            f.write("'%s' %r %d %r %d\n" % (a.model, mu, a.spheres, a.strain, s))
+    print('[calibrate] running %s at mu_r = %.4g, seeds %s (%s)' % (a.model, mu, ','.join(map(str, wanted)), a.runner), flush=True)
+    env = dict(os.environ, YADE_ROLLING_RUNS=os.path.join(a.runs, 'jobs'), OMP_NUM_THREADS='1',
+               YADE_ROLLING_COMMAND='scripts/calibrate.py (%s)' % a.runner)
+    if a.runner == 'batch':
+        out = subprocess.run([a.yade + '-batch', '--jobs=2', '--job-threads=1', '--log=%s/@.log' % a.runs, table, os.path.join(HERE, 'triaxial.py')],
+                             env=env, cwd=a.runs, capture_output=True, text=True)
+        if out.returncode != 0:
+            raise RuntimeError('yade-batch failed:\n' + out.stdout[-3000:] + out.stderr[-2000:])
+    else:
+        sub_dir = os.path.join(a.runs, 'slurm-mu%g' % mu)
+        cluster.submit(table, os.path.join(HERE, 'triaxial.py'), sub_dir, a.yade)
+        os.makedirs(os.path.join(a.runs, 'jobs'), exist_ok=True)
+        # the submission's jobs directory is sub_dir/jobs: wait for the records there, then link them where made() looks
+        while True:
+            done = [s for s in wanted if os.path.exists(os.path.join(sub_dir, 'jobs', job_name(mu, s), 'record.json'))]
+            if len(done) == len(wanted):
+                break
+            states = [st for _, _, st, _ in cluster.status(sub_dir)]
+            if any(st in ('FAILED', 'CANCELLED', 'TIMEOUT', 'NODE_FAIL', 'OUT_OF_MEMORY') for st in states):
+                raise RuntimeError('a SLURM task ended without its record: %s (logs in %s)' % (states, os.path.join(sub_dir, 'logs')))
+            time.sleep(5)
+        for s in wanted:
+            dst = os.path.join(a.runs, 'jobs', job_name(mu, s))
+            if not os.path.exists(dst):
+                os.symlink(os.path.join(sub_dir, 'jobs', job_name(mu, s)), dst)
+    ran.extend(job_name(mu, s) for s in wanted)
+
+
+def observe(mu, wanted):
+    have = made(mu, wanted)
+    missing = tuple(s for s in wanted if s not in have)
+    if missing and not a.dry:
+        run_batch(mu, missing)
+        have = made(mu, wanted)
+    return [have[s] for s in wanted if s in have]
+
+
+if a.dry:
+    mus = sorted({r['spec']['mu_r'] for r in records if r['model'] == a.model})
+    pts = [cal.Point(mu, observe(mu, seeds)) for mu in mus]
+    res = cal.interpolate([p for p in pts if p.values], a.target, a.sigma, scatter=a.scatter)
+else:
+    res = cal.calibrate(observe, a.target, a.sigma, seeds=seeds, mu_lo=a.mu_lo, mu_hi=a.mu_hi, max_points=a.max_points, scatter=a.scatter)
+out = dict(res.as_dict(), model=a.model, family='linear', observable=key, spheres=a.spheres, strain=a.strain, seeds=list(seeds),
+           runner='records only' if a.dry else a.runner, runs_made=ran, wall_time=time.time() - t0,
+           command='scripts/calibrate.py ' + ' '.join(sys.argv[1:]), commit=cluster._commit(),
+           date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z')
+print('[calibrate] %s %s = %.4g +- %.4g deg: %s%s; %d point(s), %d run(s) made, %.0f s'
+      % (a.model, a.observable, a.target, a.sigma, res.status,
+         (' mu_r = %.4f in [%.4f, %.4f]' % (res.mu_r, res.interval[0], res.interval[1])) if res.mu_r is not None and res.interval else '',
+         len(res.points), len(ran), out['wall_time']), flush=True)
+if res.message:
+    print('[calibrate] ' + res.message)
+if a.out:
+    with open(a.out, 'w') as f:
+        json.dump(out, f, indent=1)
+sys.exit(0)
