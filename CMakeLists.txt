@@ -131,7 +131,7 @@ if(YADE_BUILD_DIR)
     set_tests_properties("yade.${_name}" PROPERTIES LABELS yade TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()
   # yade-batch and the checkpointed long runs, each YADE a process of its own
-  foreach(_t batch resume)
+  foreach(_t batch resume calibrate)
     add_test(NAME "batch.${_t}" COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/batch/test_${_t}.sh" "${YADE_EXE}")
     set_tests_properties("batch.${_t}" PROPERTIES LABELS yade TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()

@@ -73,15 +73,17 @@ def made(mu, wanted):
     return have
 
 
-def run_batch(mu, wanted):
-    """The missing runs at mu as one table: yade-batch here, or an array job on SLURM (waited for)."""
+def run_batch(jobs):
+    """The missing runs [(mu, seed)] as one table: yade-batch here, or an array job on SLURM (waited for)."""
     os.makedirs(a.runs, exist_ok=True)
-    table = os.path.join(a.runs, 'calibrate-%s-mu%g.table' % (a.model, mu))
+    mus = sorted({mu for mu, _ in jobs})
+    table = os.path.join(a.runs, 'calibrate-%s-mu%s.table' % (a.model, '_'.join('%g' % mu for mu in mus)))
     with open(table, 'w') as f:
         f.write('# calibration points (scripts/calibrate.py)\nmodel mu_r spheres strain seed\n')
-        for s in wanted:
+        for mu, s in jobs:
             f.write("'%s' %r %d %r %d\n" % (a.model, mu, a.spheres, a.strain, s))
-    print('[calibrate] running %s at mu_r = %.4g, seeds %s (%s)' % (a.model, mu, ','.join(map(str, wanted)), a.runner), flush=True)
+    print('[calibrate] running %s at mu_r = %s, seeds %s (%s)' % (a.model, ', '.join('%.4g' % mu for mu in mus),
+                                                                  ','.join(sorted({str(s) for _, s in jobs})), a.runner), flush=True)
     env = dict(os.environ, YADE_ROLLING_RUNS=os.path.join(a.runs, 'jobs'), OMP_NUM_THREADS='1',
                YADE_ROLLING_COMMAND='scripts/calibrate.py (%s)' % a.runner)
     if a.runner == 'batch':
@@ -90,32 +92,42 @@ def run_batch(mu, wanted):
         if out.returncode != 0:
             raise RuntimeError('yade-batch failed:\n' + out.stdout[-3000:] + out.stderr[-2000:])
     else:
-        sub_dir = os.path.join(a.runs, 'slurm-mu%g' % mu)
+        sub_dir = os.path.join(a.runs, 'slurm-' + os.path.splitext(os.path.basename(table))[0])
         cluster.submit(table, os.path.join(HERE, 'triaxial.py'), sub_dir, a.yade)
         os.makedirs(os.path.join(a.runs, 'jobs'), exist_ok=True)
         # the submission's jobs directory is sub_dir/jobs: wait for the records there, then link them where made() looks
         while True:
-            done = [s for s in wanted if os.path.exists(os.path.join(sub_dir, 'jobs', job_name(mu, s), 'record.json'))]
-            if len(done) == len(wanted):
+            done = [j for j in jobs if os.path.exists(os.path.join(sub_dir, 'jobs', job_name(*j), 'record.json'))]
+            if len(done) == len(jobs):
                 break
             states = [st for _, _, st, _ in cluster.status(sub_dir)]
             if any(st in ('FAILED', 'CANCELLED', 'TIMEOUT', 'NODE_FAIL', 'OUT_OF_MEMORY') for st in states):
                 raise RuntimeError('a SLURM task ended without its record: %s (logs in %s)' % (states, os.path.join(sub_dir, 'logs')))
             time.sleep(5)
-        for s in wanted:
-            dst = os.path.join(a.runs, 'jobs', job_name(mu, s))
+        for j in jobs:
+            dst = os.path.join(a.runs, 'jobs', job_name(*j))
             if not os.path.exists(dst):
-                os.symlink(os.path.join(sub_dir, 'jobs', job_name(mu, s)), dst)
-    ran.extend(job_name(mu, s) for s in wanted)
+                os.symlink(os.path.join(sub_dir, 'jobs', job_name(*j)), dst)
+    ran.extend(job_name(*j) for j in jobs)
 
 
 def observe(mu, wanted):
     have = made(mu, wanted)
-    missing = tuple(s for s in wanted if s not in have)
+    missing = [(mu, s) for s in wanted if s not in have]
     if missing and not a.dry:
-        run_batch(mu, missing)
+        run_batch(missing)
         have = made(mu, wanted)
     return [have[s] for s in wanted if s in have]
+
+
+def prefetch(mus, wanted):
+    """Several points' missing runs in one batch (the search's two ends)."""
+    missing = [(mu, s) for mu in mus for s in wanted if s not in made(mu, (s,))]
+    if missing and not a.dry:
+        run_batch(missing)
+
+
+observe.prefetch = prefetch
 
 
 if a.dry:

@@ -10,9 +10,9 @@ SLURM runner of yade_rolling.cluster on a cluster, or a synthetic curve in the t
 - narrows the bracket by regula falsi on the seed means (Illinois' halving of the side that stays, so
   that a curve that bends does not stall the search), until the mean at a point is within the combined
   uncertainty of the target: sqrt(target_sigma^2 + sem^2), sem the seed scatter's standard error;
-- reports mu_r with an interval: the target's and the scatter's uncertainty carried through the local
-  slope of the curve between the bracketing points, every point it used, and whether it converged
-  within `max_points`.
+- reports mu_r (the point that met the target, moved by its residual over the local slope) with an
+  interval: the target's and the scatter's uncertainty carried through that slope (the secant to the
+  other bracketing point), every point it used, and whether it converged within `max_points`.
 """
 import math
 import statistics
@@ -90,11 +90,14 @@ def calibrate(observe, target, target_sigma, seeds=(1, 2), mu_lo=0.0, mu_hi=0.5,
         means = [p.mean for p in points]
         return Result(status, mu, interval, target, target_sigma, max(means), min(means), points, message)
 
+    # the two ends in one batch where the observer can (observe.prefetch: one yade-batch table, one array job)
+    if hasattr(observe, 'prefetch'):
+        observe.prefetch([mu_lo, mu_hi], tuple(seeds))
     lo, hi = measure(mu_lo), measure(mu_hi)
     for p in (lo, hi):
         if abs(p.mean - target) <= tolerance(p):
-            return result('calibrated', p.mu_r, _interval(p, lo if p is hi else hi, target, tolerance(p), mu_lo, mu_hi),
-                          'met at the end of the range')
+            return result('calibrated', *_estimate(p, lo if p is hi else hi, target, tolerance(p), mu_lo, mu_hi),
+                          'met at mu_r = %g, the end of the range' % p.mu_r)
     if hi.mean < lo.mean - tolerance(lo):
         raise ValueError('the observable falls with mu_r (%.4g at %g, %.4g at %g): the search assumes it rises' % (lo.mean, lo.mu_r, hi.mean, hi.mu_r))
     if target > hi.mean:
@@ -113,7 +116,8 @@ def calibrate(observe, target, target_sigma, seeds=(1, 2), mu_lo=0.0, mu_hi=0.5,
         p = measure(mu)
         if abs(p.mean - target) <= tolerance(p):
             other = hi if p.mean < target else lo
-            return result('calibrated', p.mu_r, _interval(p, other, target, tolerance(p), mu_lo, mu_hi))
+            return result('calibrated', *_estimate(p, other, target, tolerance(p), mu_lo, mu_hi),
+                          'met at mu_r = %g (%.4g against %.4g +- %.4g)' % (p.mu_r, p.mean, target, tolerance(p)))
         if p.mean < target:
             lo, wlo = p, p.mean - target
             if side == -1:
@@ -129,15 +133,16 @@ def calibrate(observe, target, target_sigma, seeds=(1, 2), mu_lo=0.0, mu_hi=0.5,
     return result('not-converged', mu, (lo.mu_r, hi.mu_r), 'bracketed in [%g, %g] after %d points' % (lo.mu_r, hi.mu_r, len(points)))
 
 
-def _interval(p, other, target, tol, mu_lo, mu_hi):
-    """mu_r's interval at point p: the tolerance carried through the secant slope to the other
-    bracketing point (a slope of zero or of the wrong sign: the whole range)."""
+def _estimate(p, other, target, tol, mu_lo, mu_hi):
+    """mu_r and its interval from the point p that met the target: p's mu_r moved by the residual over
+    the secant slope to the other bracketing point, +- the tolerance carried through that slope (a
+    slope of zero or of the wrong sign: p's mu_r, and the whole range)."""
     slope = (other.mean - p.mean) / (other.mu_r - p.mu_r) if other.mu_r != p.mu_r else 0.0
     if not slope > 0:
-        return (mu_lo, mu_hi)
+        return p.mu_r, (mu_lo, mu_hi)
     half = tol / slope
-    mu = p.mu_r + (target - p.mean) / slope
-    return (max(mu_lo, mu - half), min(mu_hi, mu + half))
+    mu = min(max(p.mu_r + (target - p.mean) / slope, mu_lo), mu_hi)
+    return mu, (max(mu_lo, mu - half), min(mu_hi, mu + half))
 
 
 def records_store(runs, model, observable='phi_cs_deg'):

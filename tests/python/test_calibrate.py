@@ -35,9 +35,11 @@ class Search(unittest.TestCase):
             r = cal.calibrate(obs, target=30.0, target_sigma=0.5, seeds=(1, 2, 3))
             self.assertEqual(r.status, 'calibrated', r.message)
             self.assertLessEqual(len(r.points), 8)
-            best = r.points[-1] if r.mu_r == r.points[-1].mu_r else [p for p in r.points if p.mu_r == r.mu_r][0]
+            best = r.points[-1]   # the search stops at the point that meets the target
             tol = math.sqrt(0.5 ** 2 + best.sem ** 2)
             self.assertLessEqual(abs(best.mean - 30.0), tol)
+            self.assertLessEqual(r.interval[0], r.mu_r)
+            self.assertLessEqual(r.mu_r, r.interval[1])
             # the interval holds the true mu_r (0.3769) or misses it by less than the tolerance's width
             lo, hi = r.interval
             true = (30.0 - 20.2) / 26.0
