@@ -4,7 +4,7 @@
 #   OMP_NUM_THREADS=1 yade -n -j1 -x scripts/mpy_bench.py --n=37 --mode=serial          (1 thread; -j2: 2 threads)
 #   mpiexec --oversubscribe -n 3 yade -n -x scripts/mpy_bench.py --n=37 --mode=mpy      (master + 2 workers)
 # Prints one JSON line 'BENCH {...}': spheres, contacts, steps, median step time [s] over rounds, and
-# under mpy YADE's own timing of the master's and a worker's engines (mp.YADE_TIMING).
+# YADE's own timing of each rank's engines, seconds per step averaged over all steps run (O.timingEnabled).
 import json
 import os
 import sys
@@ -62,7 +62,7 @@ if mode == 'mpy':
         mp.comm.barrier()
         times.append((time.time() - t1) / steps)
     contacts = mp.comm.allreduce(sum(1 for I in O.interactions if I.isReal) if mp.rank > 0 else 0)
-    engines = {e.__class__.__name__: e.execTime * 1e-9 / max(1, e.execCount) for e in O.engines} if mp.YADE_TIMING else {}
+    engines = {e.__class__.__name__: e.execTime * 1e-9 / max(1, O.iter) for e in O.engines} if mp.YADE_TIMING else {}
     allEngines = mp.comm.gather(engines, root=0)
     if mp.rank == 0:
         times.sort()
@@ -79,7 +79,7 @@ else:
         O.run(steps, True)
         times.append((time.time() - t1) / steps)
     times.sort()
-    engines = {e.__class__.__name__: e.execTime * 1e-9 / max(1, e.execCount) for e in O.engines}
+    engines = {e.__class__.__name__: e.execTime * 1e-9 / max(1, O.iter) for e in O.engines}
     print('BENCH ' + json.dumps(dict(mode='serial', threads=int(os.environ.get('OMP_NUM_THREADS', '0') or 0), spheres=n ** 3,
                                      contacts=O.interactions.countReal(), steps=steps, rounds=rounds, step_s=times[len(times) // 2],
                                      all_step_s=times, build_s=built, engines_s_per_step=engines)), flush=True)
