@@ -1048,9 +1048,43 @@ def triaxial_markdown(record, out, noise=None, jobs=()):
                              'off; C beside YADE\'s moment law.')
     figs.append(name)
     md[2:2] = [figure_md(n) for n in figs]   # under the heading and the source paragraph, before the table
+    md += calibration_markdown(record)
     if noise and noise.get('runs'):
         md += noise_markdown(noise)
     return '\n'.join(md) + '\n', figs
+
+
+CALIBRATION_TARGETS = (('phi_cs_deg', 30.0, 0.5), ('phi_peak_deg', 30.0, 0.5))
+
+
+def calibration_markdown(record):
+    """What mu_r each class needs for the example targets, from the record's measured points alone
+    (yade_rolling.calibrate.interpolate; scripts/calibrate.py runs further points where a user needs them)."""
+    from . import calibrate as cal
+    runs = record['runs']
+    models = [m for m in ('A', 'B', 'C', 'D', 'cohfrict') if any(r['model'] == m for r in runs)]
+    md = ['\n### Calibrating μ_r to a friction angle\n',
+          'μ_r each class needs for an example laboratory value, from the points above alone (`bash scripts/run.sh calibrate '
+          '--model=X --target=30 --sigma=0.5 --dry`; without `--dry` it runs the points it lacks, docs/models.md): the crossing of the '
+          'measured curve, with the target\'s 0.5° and a 0.5° seed scatter carried through its slope; "unreachable" where the class stays '
+          'below the target over μ_r = 0…0.5, with the most it gives. The angle-of-repose target needs the 3D heap test, not built yet.\n',
+          '| class | ' + ' | '.join('%s = %g° ± %g°' % (k.replace('_deg', '').replace('phi_', 'φ_'), t, sd) for k, t, sd in CALIBRATION_TARGETS) + ' |',
+          '|---|' + '---|' * len(CALIBRATION_TARGETS)]
+    for m in models:
+        cells = []
+        for key, target, sd in CALIBRATION_TARGETS:
+            store = cal.records_store(runs, m, key)
+            mus = sorted({r['spec']['mu_r'] for r in runs if r['model'] == m})
+            pts = [cal.Point(mu, list(store(mu, tuple(range(1, 10))).values())) for mu in mus]
+            res = cal.interpolate([p for p in pts if p.values], target, sd, scatter=0.5)
+            if res.status == 'interpolated':
+                cells.append('μ_r = %.3f [%.3f, %.3f]' % (res.mu_r, res.interval[0], res.interval[1]))
+            elif res.status == 'unreachable-above':
+                cells.append('unreachable (at most %.1f°)' % res.highest)
+            else:
+                cells.append(res.status)
+        md.append('| %s | %s |' % (TRIAXIAL_NAMES.get(m, m), ' | '.join(cells)))
+    return md
 
 
 def noise_facts(noise):
