@@ -4,7 +4,7 @@
 #   OMP_NUM_THREADS=1 yade -n -j1 -x scripts/mpy_bench.py --n=37 --mode=serial          (1 thread; -j2: 2 threads)
 #   mpiexec --oversubscribe -n 3 yade -n -x scripts/mpy_bench.py --n=37 --mode=mpy      (master + 2 workers)
 # Prints one JSON line 'BENCH {...}': spheres, contacts, steps, median step time [s] over rounds, and
-# YADE's own timing of each rank's engines, seconds per step averaged over all steps run (O.timingEnabled).
+# YADE's own timing of each rank's engines over the timed rounds, seconds per step (O.timingEnabled).
 import json
 import os
 import sys
@@ -12,6 +12,7 @@ import time
 
 import yade
 import yade.wrapper as W
+from yade import timing
 
 from yade_rolling.models import Params, functors, fuse_loops, material
 from yade_rolling.scenarios import lattice_on_box
@@ -55,6 +56,7 @@ if mode == 'mpy':
     t1 = time.time()
     mp.mpirun(warm, mp.numThreads, False)   # the split, the first collision, the exchanges set up
     split = time.time() - t1
+    timing.reset()                           # the engines' times from here on: the timed rounds only
     for _ in range(rounds):
         mp.comm.barrier()
         t1 = time.time()
@@ -62,7 +64,7 @@ if mode == 'mpy':
         mp.comm.barrier()
         times.append((time.time() - t1) / steps)
     contacts = mp.comm.allreduce(sum(1 for I in O.interactions if I.isReal) if mp.rank > 0 else 0)
-    engines = {e.__class__.__name__: e.execTime * 1e-9 / max(1, O.iter) for e in O.engines} if mp.YADE_TIMING else {}
+    engines = {e.__class__.__name__: e.execTime * 1e-9 / (rounds * steps) for e in O.engines} if mp.YADE_TIMING else {}
     allEngines = mp.comm.gather(engines, root=0)
     if mp.rank == 0:
         times.sort()
@@ -74,12 +76,13 @@ if mode == 'mpy':
 else:
     O.timingEnabled = True
     O.run(warm, True)
+    timing.reset()
     for _ in range(rounds):
         t1 = time.time()
         O.run(steps, True)
         times.append((time.time() - t1) / steps)
     times.sort()
-    engines = {e.__class__.__name__: e.execTime * 1e-9 / max(1, O.iter) for e in O.engines}
+    engines = {e.__class__.__name__: e.execTime * 1e-9 / (rounds * steps) for e in O.engines}
     print('BENCH ' + json.dumps(dict(mode='serial', threads=int(os.environ.get('OMP_NUM_THREADS', '0') or 0), spheres=n ** 3,
                                      contacts=O.interactions.countReal(), steps=steps, rounds=rounds, step_s=times[len(times) // 2],
                                      all_step_s=times, build_s=built, engines_s_per_step=engines)), flush=True)

@@ -2,12 +2,12 @@
 # The step time of one large scene serially (1 and 2 OpenMP threads) and under yade.mpy (master + 2
 # workers), at each lattice size n (n^3 spheres): scripts/mpy_bench.py per configuration, the BENCH
 # lines gathered into records/mpy_bench.json with command, commit and date. A benchmark: run it on a
-# quiet machine (about 15 min for 50k, 100k and 200k spheres).
-#   source the env file of scripts/setup_yade.sh; bash scripts/mpy_bench.sh [n ...]   (default 37 46 58)
+# quiet machine (about 17 min for 8k to 195k spheres).
+#   source the env file of scripts/setup_yade.sh; bash scripts/mpy_bench.sh [n ...]   (default 20 28 37 46 58: 8k to 195k)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 : "${YADE_EXE:?source the env file printed by scripts/setup_yade.sh}"
-sizes=("$@"); [ ${#sizes[@]} -gt 0 ] || sizes=(37 46 58)
+sizes=("$@"); [ ${#sizes[@]} -gt 0 ] || sizes=(20 28 37 46 58)
 out=$(mktemp)
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 for n in "${sizes[@]}"; do
