@@ -85,7 +85,7 @@ stop)
   # and any job process left behind: one that SLURM started (SLURM_JOB_ID in its environment) from a
   # submission made with this cluster's SLURM_CONF
   for env in /proc/[0-9]*/environ; do
-    vars=$(tr '\0' '\n' < "$env" 2>/dev/null || true)
+    vars=$( { tr '\0' '\n' < "$env"; } 2>/dev/null || true)
     if grep -qx "SLURM_CONF=$dir/slurm.conf" <<<"$vars" && grep -q "^SLURM_JOB_ID=" <<<"$vars"; then
       p=${env#/proc/}; kill -9 "${p%/environ}" 2>/dev/null || true
     fi
