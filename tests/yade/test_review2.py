@@ -255,6 +255,100 @@ class TimeStepCheckWithoutPasses(unittest.TestCase):
         self.assertEqual(tuple(check.worstContact), (0, small))
 
 
+def small_pour(model='C', clumps=False):
+    """A few spheres (and, with clumps, two-sphere clumps) falling into a box of walls, spinning: the
+    scene the loop comparisons below continue under both loops."""
+    import random
+    O.reset()
+    p = Params(young=1e7, mu_s=0.5, mu_r=0.2, eta_r=0.3)
+    mat = O.materials.append(material(p))
+    for ax, sense, pos in ((2, 1, 0.0), (0, 1, 0.0), (0, -1, 0.05), (1, 1, 0.0), (1, -1, 0.05)):
+        O.bodies.append(utils.wall(pos, axis=ax, sense=sense, material=mat))
+    rng = random.Random(3)
+    for i in range(24):
+        # neighbours overlapping by 5 um (r = 4 mm), the lowest layer on the floor
+        c = (0.006 + 0.007995 * (i % 4), 0.006 + 0.007995 * ((i // 4) % 3), 0.003999 + 0.007995 * (i // 12))
+        if clumps and i % 3 == 0:
+            cid, _ = O.bodies.appendClumped([utils.sphere((c[0] - 0.001, c[1], c[2] - 0.001), 0.003, material=mat),
+                                             utils.sphere((c[0] + 0.001, c[1], c[2] - 0.001), 0.003, material=mat)])
+            O.bodies[cid].state.angVel = (rng.uniform(-2, 2), rng.uniform(-2, 2), 0)
+        else:
+            b = O.bodies.append(utils.sphere(c, 0.004, material=mat))
+            O.bodies[b].state.angVel = (rng.uniform(-20, 20), rng.uniform(-20, 20), rng.uniform(-20, 20))
+    ip2, law2 = functors(model, p)
+    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]),
+                 W.NewtonIntegrator(damping=0.2, gravity=(0, 0, -G))]
+    O.dt = 1e-5
+
+
+def scene_state():
+    return ([tuple(b.state.pos) + tuple(b.state.vel) + tuple(b.state.angVel) for b in O.bodies if b is not None],
+            sorted((I.id1, I.id2) + tuple(I.phys.normalForce) + tuple(getattr(I.phys, 'rollingTorque', (0, 0, 0)))
+                   for I in O.interactions if I.isReal))
+
+
+class FusedLoopAlignedWithInteractionLoop(unittest.TestCase):
+    """Review item 8: what YADE's InteractionLoop does between steps and on odd input, the fused loop
+    must do the same, bit for bit with one thread."""
+
+    def same(self, story, **kw):
+        runs = []
+        for fused in (False, True):
+            small_pour(**kw)
+            if fused:
+                fuse_loops()
+            O.run(3000, True)   # settled onto the floor and each other (the overlaps of the start pushed them apart)
+            story()
+            runs.append(scene_state())
+        self.assertGreater(len(runs[0][1]), 4, 'contacts to compare')
+        self.assertEqual(runs[1], runs[0])
+
+    def test_erased_bodies(self):
+        def story():
+            O.run(1500, True)
+            for i in (7, 12, 20):
+                O.bodies.erase(i)
+            O.run(500, True)
+        self.same(story)
+
+    def test_interaction_created_from_python(self):
+        def story():
+            O.run(1000, True)
+            # two spheres apart: utils.createInteraction makes the pair real through the loop's functors
+            far = [b.id for b in O.bodies if isinstance(b.shape, W.Sphere)][:2]
+            if not O.interactions.has(*far) or not O.interactions[far[0], far[1]].isReal:
+                utils.createInteraction(*far)
+            O.run(500, True)
+        self.same(story)
+
+    def test_change_of_thread_count(self):
+        def story():
+            O.run(800, True)
+            O.engines[2].ompThreads = 2
+            O.run(400, True)
+            O.engines[2].ompThreads = 1
+            O.run(400, True)
+        self.same(story)
+
+    def test_refused_contact_that_reforms(self):
+        def story():
+            O.run(800, True)
+            # the material made unusable: the next new contact is refused, and the step raises
+            O.materials[0].young = 1e308
+            for I in list(O.interactions):
+                O.interactions.erase(I.id1, I.id2)
+            with self.assertRaises(ValueError):
+                O.step()
+            # fixed by the user: the contacts form again from the materials, and the run goes on
+            O.materials[0].young = 1e7
+            O.run(600, True)
+        self.same(story)
+
+    def test_clumps(self):
+        self.same(lambda: O.run(3000, True), clumps=True)
+
+
 class NonFiniteTestHasNoBlindSpot(unittest.TestCase):
     """Review item 7: the test summed torque1's components: a huge finite force with no torque (an
     axis-aligned wall, no shear) or components that cancel passed, and so did the force Mindlin's
