@@ -243,11 +243,12 @@ CREATE_LOGGER(RollingTimeStepCheck);
 
 Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I)
 {
-	const auto* phys = dynamic_cast<const EpsdPhys*>(I.phys.get());
-	return phys ? stableStep(scene, I, *phys) : inf;
+	if (const auto* phys = dynamic_cast<const EpsdPhys*>(I.phys.get())) return stableStep(scene, I, *phys);
+	if (const auto* phys = dynamic_cast<const EpsdMindlinPhys*>(I.phys.get())) return stableStep(scene, I, *phys);
+	return inf;
 }
 
-Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I, const EpsdPhys& phys)
+template <class PhysT> Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I, const PhysT& phys)
 {
 	if (!(phys.kr > 0)) return inf;
 	// Explicit limit of the contact's tangential oscillator: rolling spring on the relative rotation
@@ -273,9 +274,11 @@ Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I, 
 
 IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
 {
-	if (scene->dt == checkedDt && !recheck) return nullptr;
+	// on Hertz-Mindlin the contacts' stable steps fall as their overlaps grow: a pass every so often
+	const bool due = followingContacts && scene->iter - lastPass >= followingContactsEvery;
+	if (scene->dt == checkedDt && !recheck && !due) return nullptr;
 	// O.dt changed, but not above any stable step known: passes without looking at the contacts
-	if (!recheck && scene->dt <= knownBound) {
+	if (!recheck && !due && scene->dt <= knownBound) {
 		checkedDt = scene->dt;
 		warned    = false;
 		return nullptr;
@@ -292,7 +295,8 @@ IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
 				for (const auto& f : loop->physDispatcher->functors)
 					if (!ip2) ip2 = dynamic_cast<const Ip2_RollingMat_RollingMat_EpsdPhys*>(f.get());
 		}
-	checkedDt = scene->dt;
+	checkedDt         = scene->dt;
+	followingContacts = dynamic_cast<const Ip2_RollingMat_RollingMat_EpsdMindlinPhys*>(ip2) != nullptr;
 	if (!ip2 || ip2->timeStepCheck == "off") return nullptr;
 	worstStableStep = inf;
 	worstContact    = Vector2i(-1, -1);
@@ -307,12 +311,15 @@ IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
 		}
 	}
 	++passes;
+	lastPass   = scene->iter;
 	knownBound = worstStableStep;
 	if (!(scene->dt > worstStableStep)) {
 		warned = false;
 		return nullptr;
 	}
-	const auto& p   = static_cast<const EpsdPhys&>(*worst->phys);
+	const auto& p   = static_cast<const RotStiffFrictPhys&>(*worst->phys);
+	const Real  Cr  = dynamic_cast<const EpsdPhys*>(worst->phys.get()) ? static_cast<const EpsdPhys&>(*worst->phys).dampingCoefficient
+	                                                                    : static_cast<const EpsdMindlinPhys&>(*worst->phys).dampingCoefficient;
 	auto        num = [](Real v) {
                 std::ostringstream o;
                 o << static_cast<double>(v);
@@ -320,7 +327,7 @@ IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
 	};
 	message = "O.dt = " + num(scene->dt) + " s is " + num(scene->dt / worstStableStep) + " times the stable step of type C contact #"
 	        + std::to_string(worstContact[0]) + "+#" + std::to_string(worstContact[1]) + ", " + num(worstStableStep) + " s (k_r = " + num(p.kr)
-	        + " N m/rad, k_s = " + num(p.ks) + " N/m, C_r = " + num(p.dampingCoefficient)
+	        + " N m/rad, k_s = " + num(p.ks) + " N/m, C_r = " + num(Cr)
 	        + " N m s/rad): above it the rolling spring cannot come to rest and chatters at its cap, like type A. Lower O.dt below "
 	        + num(worstStableStep) + " s (yade_rolling.models.stable_dt()['stable']), or k_r (rollingFriction, Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule), or set "
 	          "Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck = 'off'.";
@@ -488,7 +495,13 @@ template <class PhysT> void Ip2_RollingMat_RollingMat_RollingPhys::fillRolling(P
 		const Body& body = rigid(b);
 		if (r <= 0 || !body.isDynamic()) return inf;
 		if (!b.isClumpMember()) return kr::inertiaAboutContact<Real>(b.state->inertia.maxCoeff(), b.state->mass, r);
-		return body.state->inertia.maxCoeff() + body.state->mass * arm(b, r, side).squaredNorm();
+		// about an axis through the contact point in the tangent plane, the arm's part perpendicular to
+		// the axis counts: all of its normal part, and of its tangential part half, the mean over the
+		// plane's directions (the rolling axis turns with the motion; for a lone sphere the arm is
+		// normal and this is I + m r^2)
+		const Vector3r a  = arm(b, r, side);
+		const Real     an = a.dot(geom->normal);
+		return body.state->inertia.maxCoeff() + body.state->mass * (an * an + 0.5 * (a.squaredNorm() - an * an));
 	};
 	phys.rollingInertia = inSeries(contactInertia(b1, phys.radius1, 1), contactInertia(b2, phys.radius2, -1));
 	if (std::isinf(static_cast<double>(phys.rollingInertia))) phys.rollingInertia = 0; // two fixed bodies: nothing rolls
@@ -703,7 +716,7 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::checkTimeStep(const Interaction& I) con
 		}
 		if (!c) return; // not run by an InteractionLoop
 	}
-	c->contactMade(scene->dt, RollingTimeStepCheck::stableStep(*scene, I, static_cast<const EpsdPhys&>(*I.phys)));
+	c->contactMade(scene->dt, RollingTimeStepCheck::stableStep(*scene, I));
 }
 
 void Ip2_RollingMat_RollingMat_EpsdPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
@@ -757,6 +770,7 @@ void Ip2_RollingMat_RollingMat_EpsdMindlinPhys::createPhys(const RollingMat& m1,
 	        { { "k_r/k_n", phys->krPerKn, "m^2/rad", "rollingFriction, stiffnessRule, R_r" },
 	          { "k_r/k_s", phys->krPerKs, "m^2/rad", "stiffnessRule, R_r" },
 	          { "k_r", phys->kr, "N m/rad", "rollingStiffness" } });
+	if (I.phys == phys) checkTimeStep(I);
 }
 
 void Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const

@@ -1076,7 +1076,11 @@ def calibration_markdown(record):
             store = cal.records_store(runs, m, key)
             mus = sorted({r['spec']['mu_r'] for r in runs if r['model'] == m})
             pts = [cal.Point(mu, list(store(mu, tuple(range(1, 10))).values())) for mu in mus]
-            res = cal.interpolate([p for p in pts if p.values], target, sd, scatter=0.5)
+            pts = [p for p in pts if p.values]
+            if len(pts) < 2:
+                cells.append('%d point measured' % len(pts))
+                continue
+            res = cal.interpolate(pts, target, sd, scatter=0.5)
             if res.status == 'interpolated':
                 cells.append('μ_r = %.3f [%.3f, %.3f]' % (res.mu_r, res.interval[0], res.interval[1]))
             elif res.status == 'unreachable-above':

@@ -132,8 +132,10 @@ class Clumps(unittest.TestCase):
         O.step()
         m = rho * 4 / 3 * math.pi * r ** 3
         # by hand: the clump's largest centroidal inertia 2 (2/5 m r^2 + m a^2), about y or z, plus the
-        # clump's mass 2m times the squared distance from its centre to the contact point, a^2 + r^2
-        I_r = 2 * (0.4 * m * r * r + m * a * a) + 2 * m * (a * a + r * r)
+        # clump's mass 2m times the squared arm from its centre to the contact point perpendicular to a
+        # rolling axis in the floor's plane: its normal part r^2 whole, its tangential part a^2 half (the
+        # mean over the plane's directions: a^2 + r^2 rolling about y, r^2 about x); before, a^2 + r^2
+        I_r = 2 * (0.4 * m * r * r + m * a * a) + 2 * m * (r * r + 0.5 * a * a)
         members = [i.phys for i in O.interactions if i.isReal]
         self.assertEqual(len(members), 2)
         for ph in members:

@@ -11,7 +11,7 @@ import yade
 import yade.wrapper as W
 from yade import utils
 
-from yade_rolling.models import Params, functors, fuse_loops, material
+from yade_rolling.models import Params, functors, fuse_loops, material, stable_dt
 
 O = yade.Omega()
 G = 9.81
@@ -171,6 +171,49 @@ class HertzCapOnTheElasticForce(unittest.TestCase):
                 torque = (ph.springTorque if model == 'C' else ph.rollingTorque).norm()
                 cap = ph.rollingFriction * ph.rollingRadius * elastic
                 self.assertAlmostEqual(torque / cap, 1.0, delta=1e-9, msg=(model, calc_energy))
+
+
+class TimeStepCheckOnHertz(unittest.TestCase):
+    """Review item 4: timeStepCheck was settable on the Hertz family's type C and never checked."""
+
+    def scene(self, mode, mu_r):
+        O.reset()
+        p = Params(young=4e7, mu_s=0.8, mu_r=mu_r, eta_r=0.3, family='hertz')
+        mat = O.materials.append(material(p))
+        O.bodies.append(utils.wall((0, 0, 0), axis=2, material=mat))
+        O.bodies.append(utils.sphere((0, 0, p.radius - 2e-6), p.radius, material=mat))
+        ip2, law2 = functors('C', p)
+        ip2.timeStepCheck = mode
+        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Wall_Aabb()]),
+                     W.InteractionLoop([W.Ig2_Wall_Sphere_ScGeom()], [ip2], [law2]), W.NewtonIntegrator(damping=0.3, gravity=(0, 0, -G))]
+        O.dt = 1e-7
+        O.bodies[1].state.angVel = (50, 0, 0)
+
+    def check(self):
+        return [c for c in O.engines[2].callbacks if isinstance(c, W.RollingTimeStepCheck)][0]
+
+    def test_warns_and_raises_on_hertz(self):
+        # mu_r = 10 (a typo for 0.1): k_r = 2.25 mu_r^2 R^2 k_n with the Hertz tangent k_n of this small overlap
+        self.scene('warn', 10.0)
+        O.run(150, True)
+        c = self.check()
+        self.assertGreaterEqual(c.passes, 2, 'a pass every 100 steps: k_r follows the Hertz stiffness')
+        limit = c.worstStableStep
+        self.assertTrue(10 * O.dt < limit < 1e-3, limit)
+        # the scene's own stable_dt agrees with the C++ check
+        self.assertAlmostEqual(stable_dt()['rolling_coupled'] / limit, 1.0, delta=0.05)
+        self.assertFalse(c.warned, (O.dt, limit))
+        O.dt = 1.5 * limit
+        O.step()
+        self.assertTrue(c.warned)
+        self.assertIn('stable step of type C contact #0+#1', c.message)
+        self.scene('raise', 10.0)
+        O.run(150, True)
+        O.dt = 1.5 * self.check().worstStableStep
+        it = O.iter
+        with self.assertRaises(ValueError):
+            O.step()
+        self.assertEqual(O.iter, it)
 
 
 class HertzRefusals(unittest.TestCase):
