@@ -898,12 +898,14 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::finish(const Interac
 		torque2 += c.moment2;
 	// the normal dashpot acts through the centres: in the force, not in the moments
 	const Vector3r force1 = Options ? Vector3r(c.force - c.normalDampingForce * geom.normal) : c.force, force2 = -force1;
-	// One test per contact for a result that is not finite or absurdly large: the squared norms of
-	// the force and of both torques, summed (no term can cancel another, as components of one vector
-	// can). The bound is not the largest double but 1e100 (N, N m): a finite torque of 1e296 turns into
-	// a spin whose square overflows NewtonIntegrator's rotation, which is past this point; no physical
-	// contact comes within 80 orders of magnitude of it (a square beyond 1e308 is inf: caught too).
-	const Real sum = force1.squaredNorm() + torque1.squaredNorm() + torque2.squaredNorm();
+	// One test per contact for a result that is not finite or absurdly large: squared norms summed (no
+	// term can cancel another, as the components of one vector can) of the force and the torque on 1,
+	// and of D's own torque on 2 (for A, B, C the torque on 2 is the force's moment about 2 minus the
+	// same rolling torque, bounded by the two). The bound is not the largest double but 1e100 (N, N m):
+	// a finite torque of 1e296 turns into a spin whose square overflows NewtonIntegrator's rotation,
+	// which is past this point; no physical contact comes within 80 orders of magnitude of it (a square
+	// beyond 1e308 is inf: caught too).
+	const Real sum = force1.squaredNorm() + torque1.squaredNorm() + (Pair ? Real(0) : c.moment2.squaredNorm());
 	if (nonFiniteSum(sum)) return nonFinite(I, phys, geom, c.fn);
 	// The sink takes references: handing it copies keeps c itself out of memory (were its
 	// address to escape, every member written above would be stored to the stack first).
@@ -1148,7 +1150,7 @@ template <class Sink> struct MindlinFamily {
 		// leaves the sum non-finite
 		// (Mindlin's go() applied its force itself: its normalForce and shearForce are that force)
 		const Vector3r force = c.forceApplied ? Vector3r(phys.normalForce + phys.shearForce) : c.force;
-		const Real     sum   = force.squaredNorm() + torque1.squaredNorm() + torque2.squaredNorm();
+		const Real     sum   = force.squaredNorm() + torque1.squaredNorm() + (Pair ? Real(0) : c.moment2.squaredNorm());
 		if (nonFiniteSum(sum)) return law.nonFinite(I, phys, geom, c.fn);
 		if (c.forceApplied) { // Mindlin's go() has applied the force and its moments: only the rolling torques
 			law.scene->forces.addTorque(I->getId1(), torque1);
