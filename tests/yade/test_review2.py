@@ -358,10 +358,12 @@ class FusedLoopAlignedWithInteractionLoop(unittest.TestCase):
     def test_interaction_created_from_python(self):
         def story():
             O.run(1000, True)
-            # two spheres apart: utils.createInteraction makes the pair real through the loop's functors
-            far = [b.id for b in O.bodies if isinstance(b.shape, W.Sphere)][:2]
-            if not O.interactions.has(*far) or not O.interactions[far[0], far[1]].isReal:
-                utils.createInteraction(*far)
+            # the first and the last sphere, apart: utils.createInteraction makes the pair real through the
+            # loop's functors (a contact at a distance, which the law then lets go)
+            spheres = [b.id for b in O.bodies if isinstance(b.shape, W.Sphere)]
+            self.assertFalse(O.interactions.has(spheres[0], spheres[-1]))
+            utils.createInteraction(spheres[0], spheres[-1])
+            self.assertTrue(O.interactions[spheres[0], spheres[-1]].isReal)
             O.run(500, True)
         self.same(story)
 
