@@ -216,6 +216,23 @@ class TimeStepCheckOnHertz(unittest.TestCase):
         self.assertEqual(O.iter, it)
 
 
+class HoldNearTheCriticalSlope(unittest.TestCase):
+    """Review item 2: on Hertz-Mindlin, type C at eta_r = 0.3 slipped by a large fraction of a millimetre
+    just below arctan mu_r (the rolling spring, 60 x softer there than on the linear contact, overshoots
+    its cap while the load comes on). Measured (records/hold_threshold.json): it comes to rest at every
+    eta_r 0.05 and 0.01 deg below; how far it slips first falls with eta_r, to the spring's own
+    deflection (3.9 um on Hertz, 0.08 um linear) from eta_r = 1."""
+
+    def test_rests_and_slips_as_measured(self):
+        from yade_rolling.scenarios import hold_below_critical
+        for family, eta, below, slip in (('hertz', 0.3, 0.05, (100, 170)), ('hertz', 0.7, 0.01, (10, 35)), ('hertz', 1.0, 0.01, (3, 5)),
+                                         ('linear', 0.3, 0.05, (2.5, 4.5)), ('linear', 1.0, 0.01, (0.05, 0.12))):
+            r = hold_below_critical(family, eta, below)
+            self.assertTrue(r['at_rest'], r)
+            # bounds around the measured slip (131, 21.1, 3.88, 3.48, 0.08 um): the property, and a change of it
+            self.assertTrue(slip[0] < r['slip_um'] < slip[1], r)
+
+
 class HertzRefusals(unittest.TestCase):
     """Weak spots of the first review's tests: the normal dashpot's refusal on Hertz-Mindlin was never
     run, and the linear law's attributes the Hertz laws inherited were exposed and did nothing."""
