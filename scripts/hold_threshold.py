@@ -3,7 +3,7 @@
 # equilibrium overlap on a wall, gravity tilted by alpha = arctan(mu_r) - d (d = 0.05 and 0.01 deg), and
 # runs 0.8 s at dt = 1e-5 s; per family and eta_r, how far it slipped while the load came on and whether
 # it came to rest. -> records/hold_threshold.json
-#   yade -n -x scripts/hold_threshold.py [--out=records/hold_threshold.json]
+#   yade -n -x scripts/hold_threshold.py [--out=records/hold_threshold.json]   (from the checkout's root)
 import datetime
 import json
 import os
@@ -15,8 +15,8 @@ from yade_rolling import scenarios
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
-here = os.path.dirname(os.path.abspath(__file__))
-dst = opt.get('out', os.path.join(here, '..', 'records', 'hold_threshold.json'))
+# (under yade -x, __file__ names yade itself: paths from the working directory, the checkout's root)
+dst = opt.get('out', os.path.join('records', 'hold_threshold.json'))
 
 
 if __name__ == '__main__':
@@ -24,7 +24,7 @@ if __name__ == '__main__':
     for r in runs:
         print('[hold] %-6s eta_r %.1f, %.2f deg below: slipped %8.2f um, %s (v = %.1e m/s)'
               % (r['family'], r['eta_r'], r['below_deg'], r['slip_um'], 'at rest' if r['at_rest'] else 'MOVING', r['v_end']))
-    commit = subprocess.run(['git', '-C', here, 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
+    commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
     with open(dst, 'w') as f:
         json.dump(dict(command='yade -n -x scripts/hold_threshold.py', commit=commit,
                        date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs), f, indent=1)
