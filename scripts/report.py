@@ -90,6 +90,9 @@ if os.path.exists(triaxial_path):   # written by scripts/run.sh triaxial
                                                 report.batch_jobs('scripts/triaxial.table'))
     extra_md += tri_md
     extra_figs += tri_figs
+hold_path = os.path.join(args.records, 'hold_threshold.json')
+if os.path.exists(hold_path):    # written by scripts/hold_threshold.py
+    extra_md += report.hold_markdown(json.load(open(hold_path)))
 peers_path = os.path.join(args.out, 'peers.json')
 if os.path.exists(peers_path):   # written by scripts/run.sh peers
     extra_md += report.peers_markdown(json.load(open(peers_path)))

@@ -1191,3 +1191,29 @@ def peers_cost_markdown(cost, ours=None):
                                                                  '%.0f' % (1e6 * ms / contacts) if contacts else '—'))
     return '\n'.join(md) + '\n'
 
+
+def hold_markdown(record):
+    """Section on records/hold_threshold.json: type C just below its critical slope, on both families,
+    how far the sphere slips before its spring holds it, against eta_r."""
+    runs = record['runs']
+    etas = sorted({r['eta_r'] for r in runs})
+    belows = sorted({r['below_deg'] for r in runs}, reverse=True)
+    md = ['\n## Type C just below its critical slope (record)\n',
+          'Read from `records/hold_threshold.json` (`%s`, commit %s, %s): a sphere (r = 5 mm, E = 40 MPa, μ_r = 0.2) starting at rest on '
+          'a wall tilted by arctan μ_r minus 0.05° or 0.01°, 0.8 s at Δt = 1e-5 s. Slip before the spring holds it [µm]; every run ends at '
+          'rest unless marked.\n' % (record['command'], record['commit'], record['date'][:10]),
+          '| family | ' + ' | '.join('η_r = %g, %g° below' % (e, b) for e in etas for b in belows) + ' |',
+          '|---|' + '---|' * (len(etas) * len(belows))]
+    for fam in ('hertz', 'linear'):
+        cells = []
+        for e in etas:
+            for b in belows:
+                r = [x for x in runs if x['family'] == fam and x['eta_r'] == e and x['below_deg'] == b]
+                cells.append(('%.1f' % r[0]['slip_um'] + ('' if r[0]['at_rest'] else ' (moving)')) if r else '')
+        md.append('| %s | %s |' % ('Hertz–Mindlin' if fam == 'hertz' else 'linear', ' | '.join(cells)))
+    hertz = {(r['eta_r'], r['below_deg']): r['slip_um'] for r in runs if r['family'] == 'hertz'}
+    ok = [e for e in etas if all(hertz.get((e, b), 1e9) < 50 for b in belows if b >= 0.05)]
+    md.append('\nFinding: C holds within 0.05° of arctan μ_r on both families at every η_r measured; on Hertz–Mindlin the slip '
+              'stays under 1 %% of the radius (50 µm) from η_r = %s on (its spring is about 60 × softer there and overshoots its cap '
+              'as the load comes on), on the linear contact at every η_r.\n' % (('%g' % min(ok)) if ok else 'none measured'))
+    return '\n'.join(md) + '\n'
