@@ -138,7 +138,7 @@ else:
     res = cal.calibrate(observe, a.target, a.sigma, seeds=seeds, mu_lo=a.mu_lo, mu_hi=a.mu_hi, max_points=a.max_points, scatter=a.scatter)
 out = dict(res.as_dict(), model=a.model, family='linear', observable=key, spheres=a.spheres, strain=a.strain, seeds=list(seeds),
            runner='records only' if a.dry else a.runner, runs_made=ran, wall_time=time.time() - t0,
-           command='scripts/calibrate.py ' + ' '.join(sys.argv[1:]), commit=cluster._commit(),
+           command='scripts/calibrate.py ' + ' '.join(sys.argv[1:]), commit=cluster.current_commit(),
            date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z')
 print('[calibrate] %s %s = %.4g +- %.4g deg: %s%s; %d point(s), %d run(s) made, %.0f s'
       % (a.model, a.observable, a.target, a.sigma, res.status,

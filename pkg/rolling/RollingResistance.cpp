@@ -234,18 +234,26 @@ void RollingInputError::action()
 	}
 	std::string text = message;
 	if (moreContacts > 0) text += " (" + std::to_string(moreContacts) + " more contact(s) of the same step were non-finite too.)";
-	if (nextStep) throw std::invalid_argument("yade-rolling: " + text);
+	// (at the front of a step, nextStep, only that step's prologue has run: undone the same way)
 	abandonStep(scene, text);
 }
 
 // ------------------------------------------------------------------------------------------------
 CREATE_LOGGER(RollingTimeStepCheck);
 
+namespace {
+	// f(phys) for a type C phys of either family, `otherwise` for any other phys
+	template <class F> Real onEpsdPhys(const IPhys* phys, F f, Real otherwise)
+	{
+		if (const auto* p = dynamic_cast<const EpsdPhys*>(phys)) return f(*p);
+		if (const auto* p = dynamic_cast<const EpsdMindlinPhys*>(phys)) return f(*p);
+		return otherwise;
+	}
+} // namespace
+
 Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I)
 {
-	if (const auto* phys = dynamic_cast<const EpsdPhys*>(I.phys.get())) return stableStep(scene, I, *phys);
-	if (const auto* phys = dynamic_cast<const EpsdMindlinPhys*>(I.phys.get())) return stableStep(scene, I, *phys);
-	return inf;
+	return onEpsdPhys(I.phys.get(), [&](const auto& phys) { return stableStep(scene, I, phys); }, inf);
 }
 
 template <class PhysT> Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I, const PhysT& phys)
@@ -318,8 +326,7 @@ IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
 		return nullptr;
 	}
 	const auto& p   = static_cast<const RotStiffFrictPhys&>(*worst->phys);
-	const Real  Cr  = dynamic_cast<const EpsdPhys*>(worst->phys.get()) ? static_cast<const EpsdPhys&>(*worst->phys).dampingCoefficient
-	                                                                    : static_cast<const EpsdMindlinPhys&>(*worst->phys).dampingCoefficient;
+	const Real  Cr  = onEpsdPhys(worst->phys.get(), [](const auto& phys) { return phys.dampingCoefficient; }, std::numeric_limits<Real>::quiet_NaN());
 	auto        num = [](Real v) {
                 std::ostringstream o;
                 o << static_cast<double>(v);

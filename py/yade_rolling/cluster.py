@@ -40,7 +40,7 @@ exec {yade} -n -j$threads -x {script} >> "$log" 2>&1
 '''
 
 
-def _commit():
+def current_commit():
     try:
         return subprocess.run(['git', '-C', ROOT, 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
@@ -100,7 +100,7 @@ def submit(table, script, runs, yade, partition=None, account=None, time_limit=N
     previous = json.load(open(path)) if os.path.exists(path) else None
     if previous and (previous['table'], previous['script']) != (table, script):
         raise ValueError('%s holds a submission of %s with %s; use another --runs directory' % (runs, previous['table'], previous['script']))
-    commit = _commit()
+    commit = current_commit()
     with open(os.path.join(runs, 'lines'), 'w') as f:
         f.write(''.join('%d\n' % l for l in chosen))
     command = 'scripts/cluster.py submit %s %s (SLURM array, YADE_BATCH=table:line)' % (os.path.relpath(table, ROOT), os.path.relpath(script, ROOT))

@@ -102,6 +102,26 @@ class NothingLeftBehind(unittest.TestCase):
             self.clean()
             self.falls_at_g()
 
+    def test_loop_last_in_the_engines(self):
+        # nothing after the loop to take the place of: raised at the front of the next step, whose
+        # prologue is undone the same way; nothing left behind either
+        falling_pair('C')
+        O.engines = O.engines[3:] + O.engines[:3]   # NewtonIntegrator first, the loop last
+        names = [type(e).__name__ for e in O.engines]
+        O.run(5, True)
+        O.interactions[0, 1].phys.kn = float('inf')
+        O.step()                                     # the loop meets it; no engine after it in this step
+        it = O.iter
+        with self.assertRaises(ValueError) as ctx:
+            O.step()
+        self.assertIn('not finite', str(ctx.exception))
+        self.assertEqual(O.iter, it)
+        self.assertEqual([type(e).__name__ for e in O.engines], names)
+        self.assertFalse(any(e.dead for e in O.engines))
+        self.assertEqual(O.subStep, -1)
+        O.step()
+        self.assertEqual(O.iter, it + 1)
+
     def test_every_class_under_both_loops(self):
         for model in ('A', 'B', 'C', 'D'):
             for fused in (False, True):
@@ -200,8 +220,9 @@ class TimeStepCheckOnHertz(unittest.TestCase):
         self.assertGreaterEqual(c.passes, 2, 'a pass every 100 steps: k_r follows the Hertz stiffness')
         limit = c.worstStableStep
         self.assertTrue(10 * O.dt < limit < 1e-3, limit)
-        # the scene's own stable_dt agrees with the C++ check
-        self.assertAlmostEqual(stable_dt()['rolling_coupled'] / limit, 1.0, delta=0.05)
+        # the scene's own stable_dt agrees with the C++ check: the same formula, on a k_r that has moved
+        # with the overlap since the pass 49 steps ago (measured 1.2e-5 relative)
+        self.assertAlmostEqual(stable_dt()['rolling_coupled'] / limit, 1.0, delta=1e-4)
         self.assertFalse(c.warned, (O.dt, limit))
         O.dt = 1.5 * limit
         O.step()
