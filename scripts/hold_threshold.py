@@ -1,7 +1,7 @@
 # Type C holding a sphere just below its critical slope (the second review's near-critical hold): a
 # sphere (r = 5 mm, rho = 1056, E = 4e7, nu = 0.3, mu_s = 0.8, mu_r = 0.2) starts at rest in its
 # equilibrium overlap on a wall, gravity tilted by alpha = arctan(mu_r) - d (d = 0.05 and 0.01 deg), and
-# runs 0.8 s at dt = 1e-5 s; per family and eta_r, how far it slipped while the load came on and whether
+# runs 0.8 s at dt = 1e-5 s; per family, k_r rule and eta_r, how far it slipped while the load came on and whether
 # it came to rest. -> records/hold_threshold.json
 #   yade -n -x scripts/hold_threshold.py [--out=records/hold_threshold.json]   (from the checkout's root)
 import datetime
@@ -20,10 +20,17 @@ dst = opt.get('out', os.path.join('records', 'hold_threshold.json'))
 
 
 if __name__ == '__main__':
-    runs = [scenarios.hold_below_critical(f, e, d) for f in ('hertz', 'linear') for e in (0.3, 0.5, 0.7, 1.0, 1.5) for d in (0.05, 0.01)]
-    for r in runs:
-        print('[hold] %-6s eta_r %.1f, %.2f deg below: slipped %8.2f um, %s (v = %.1e m/s)'
-              % (r['family'], r['eta_r'], r['below_deg'], r['slip_um'], 'at rest' if r['at_rest'] else 'MOVING', r['v_end']))
+    # the k_r rules of a 3D scene: 'auto' (aigner3D, 2.25 k_n mu_r^2 R^2), 'ai2D' (3 k_n mu_r^2 R^2), 'shear' (k_s R^2)
+    runs = []
+    for rule in ('auto', 'ai2D', 'shear'):
+        for f in ('hertz', 'linear'):
+            for e in (0.3, 0.5, 0.7, 1.0, 1.5):
+                for d in (0.05, 0.01):
+                    r = scenarios.hold_below_critical(f, e, d, rule=rule)
+                    runs.append(r)
+                    print('[hold] %-6s %-5s eta_r %.1f, %.2f deg below: slipped %8.2f um, %s (v = %.1e m/s)'
+                          % (r['family'], rule, r['eta_r'], r['below_deg'], r['slip_um'], 'at rest' if r['at_rest'] else 'MOVING', r['v_end']),
+                          flush=True)
     commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
     with open(dst, 'w') as f:
         json.dump(dict(command='yade -n -x scripts/hold_threshold.py', commit=commit,

@@ -1,6 +1,6 @@
 # Cases 1 and 2 and the hold just below arctan mu_r, one sphere on a flat wall, in LIGGGHTS beside our
 # classes and the analytic answers -> results/peers.json (the report tables it).
-#   bash scripts/run.sh peers          (installs Debian's liggghts first)
+#   bash scripts/run.sh peers
 #   yade -n -x scripts/peers.py [--out=results/peers.json] [--quick]
 import json
 import math
@@ -95,7 +95,7 @@ if peers.lammps_exe():
     rows.append(dict(case='hold', liggghts='LAMMPS rolling sds', ours='C', ip2=dict(stiffnessRule='aigner3D'), eta_r=0.3, dt=p.dt,
                      slope_deg=math.degrees(beta), yade_rolling=hold_metrics(*th), liggghts_result=hold_metrics(tl, xl, vl, wl)))
 else:
-    print('[peers] lmp not installed: LAMMPS skipped (bash scripts/run.sh peers installs Debian\'s lammps)', flush=True)
+    print('[peers] lmp not installed: LAMMPS skipped (scripts/setup_yade.sh installs Debian\'s lammps)', flush=True)
 os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
 version = 'LIGGGHTS-PUBLIC 3.8.0 (Debian liggghts); LAMMPS 2022 (Debian lammps, GRANULAR)'
 with open(out, 'w') as f:

@@ -93,6 +93,9 @@ if os.path.exists(triaxial_path):   # written by scripts/run.sh triaxial
 hold_path = os.path.join(args.records, 'hold_threshold.json')
 if os.path.exists(hold_path):    # written by scripts/hold_threshold.py
     extra_md += report.hold_markdown(json.load(open(hold_path)))
+peers_hertz_path = os.path.join(args.records, 'peers_hertz.json')
+if os.path.exists(peers_hertz_path):   # written by scripts/peers_hertz.py (scripts/run.sh peers)
+    extra_md += report.peers_hertz_markdown(json.load(open(peers_hertz_path)))
 peers_path = os.path.join(args.out, 'peers.json')
 if os.path.exists(peers_path):   # written by scripts/run.sh peers
     extra_md += report.peers_markdown(json.load(open(peers_path)))

@@ -8,7 +8,7 @@
 #   scripts/run.sh triaxial        set up, then the periodic triaxial tests over classes and mu_r (yade-batch, checkpointed, hours;
 #                                  resumable) -> records/triaxial.json (the finished jobs so far); --table=scripts/triaxial_seeds.table
 #                                  (first argument) runs further seeds into the same record
-#   scripts/run.sh peers           set up, install Debian's liggghts and lammps, then Cases 1, 2 and the hold in both beside ours -> results/peers.json
+#   scripts/run.sh peers           set up, then Cases 1, 2 and the holds in LIGGGHTS and LAMMPS beside ours -> results/peers.json
 #   scripts/run.sh cluster ARGS... set up, then a table on SLURM: submit TABLE SCRIPT --runs=DIR [--partition= --account=
 #                                  --time= --cpus= --lines=] | status DIR | gather DIR (scripts/cluster.py; docs/setup.md)
 #   scripts/run.sh calibrate ARGS  set up, then calibrate mu_r of a class to a target phi_cs/phi_peak (scripts/calibrate.py)
@@ -101,12 +101,10 @@ case "$cmd" in
         "$table" scripts/triaxial.py || echo "[triaxial] some jobs did not finish (see the logs); run again to resume" >&2
     /usr/bin/python3 "$here/scripts/gather_triaxial.py" "$runs" "$here/records/triaxial.json" "$YADE_ROLLING_COMMIT" ;;
   peers)
-    # optional (about 240 MB of Debian packages): the other codes, then the cross-code cases
-    if ! command -v liggghts >/dev/null || ! command -v lmp >/dev/null; then
-      sudo=""; [ "$(id -u)" -ne 0 ] && sudo=sudo
-      $sudo apt-get update -qq && DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends liggghts lammps >/dev/null
-    fi
+    # the other codes (Debian's liggghts and lammps) come with the setup
     cd "$here" && mkdir -p results && "$YADE_EXE" -n -x scripts/peers.py --out=results/peers.json "$@"
+    # the Hertz-Mindlin family beside LIGGGHTS's model hertz -> records/peers_hertz.json (commit it)
+    "$YADE_EXE" -n -x scripts/peers_hertz.py --out=records/peers_hertz.json
     # the whole-step cost: bench_step.py's settled packing timed in YADE (our laws), then in both codes
     pos=$(mktemp -d)/positions_{n}.json
     OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x scripts/bench_step.py --n=3000 --positions="$pos" --variants=none,A,C --rounds=12 \

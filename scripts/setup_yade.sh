@@ -52,6 +52,8 @@ APT_BUILD_DEPS=(
   # yade.mpy (Open MPI + mpi4py) and the SLURM runner's local test cluster
   openmpi-bin libopenmpi-dev python3-mpi4py
   slurmctld slurmd slurm-client munge
+  # the cross-code checks in the test command (LIGGGHTS 3.8.0 rolling models, LAMMPS GRANULAR)
+  liggghts lammps
 )
 
 log() { printf '[setup %s] %s\n' "$(date +%H:%M:%S)" "$*" >&2; }

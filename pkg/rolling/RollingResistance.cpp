@@ -256,6 +256,13 @@ Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I)
 	return onEpsdPhys(I.phys.get(), [&](const auto& phys) { return stableStep(scene, I, phys); }, inf);
 }
 
+Real RollingTimeStepCheck::pyContactStableStep(const shared_ptr<Interaction>& I)
+{
+	if (!I) throw std::invalid_argument("RollingTimeStepCheck.contactStableStep: interaction is None");
+	if (!I->isReal()) return inf;
+	return stableStep(*Omega::instance().getScene(), *I);
+}
+
 template <class PhysT> Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I, const PhysT& phys)
 {
 	if (!(phys.kr > 0)) return inf;
@@ -519,7 +526,6 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 {
 	const Body& b1      = *Body::byId(I.getId1(), scene);
 	const Body& b2      = *Body::byId(I.getId2(), scene);
-	auto        contact = [&I] { return "contact #" + std::to_string(I.getId1()) + "+#" + std::to_string(I.getId2()); };
 	const std::string wrong = checkGeometry(I);
 	if (!wrong.empty()) return wrong;
 	const ScGeom* geom = static_cast<const ScGeom*>(I.geom.get());
@@ -814,11 +820,12 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom
 		phys.shearForce  = Vector3r::Zero();
 		phys.normalForce = Vector3r::Zero();
 	}
-	const Real un    = math::max(geom.penetrationDepth, Real(0));
-	c.fn             = phys.kn * un; // = |F_n|
-	phys.normalForce = c.fn * geom.normal;
-
-	Vector3r& shearForce = sink.rotate(geom, phys.shearForce);
+	// turned first, while no value is held in a register across ScGeom::rotate's call (it clobbers
+	// them all); the same operations as after the normal force, so the same bits
+	Vector3r&  shearForce = sink.rotate(geom, phys.shearForce);
+	const Real un         = math::max(geom.penetrationDepth, Real(0));
+	c.fn                  = phys.kn * un; // = |F_n|
+	phys.normalForce      = c.fn * geom.normal;
 	shearForce -= phys.ks * geom.shearIncrement();
 	const Real maxFs = phys.normalForce.squaredNorm() * math::pow(phys.tangensOfFrictionAngle, 2);
 	if (shearForce.squaredNorm() > maxFs) {
@@ -912,7 +919,8 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::finish(const Interac
 	// a finite torque of 1e296 turns into a spin whose square overflows NewtonIntegrator's rotation,
 	// which is past this point; no physical contact comes within 80 orders of magnitude of it (a square
 	// beyond 1e308 is inf: caught too).
-	const Real sum = force1.squaredNorm() + torque1.squaredNorm() + (Pair ? Real(0) : c.moment2.squaredNorm());
+	Real sum = force1.squaredNorm() + torque1.squaredNorm();
+	if constexpr (!Pair) sum += c.moment2.squaredNorm(); // (adding a constant +0 is not free: -0 + 0 is +0)
 	if (nonFiniteSum(sum)) return nonFinite(I, phys, geom, c.fn);
 	// The sink takes references: handing it copies keeps c itself out of memory (were its
 	// address to escape, every member written above would be stored to the stack first).
@@ -1179,11 +1187,6 @@ template <class Sink> struct MindlinFamily {
 	}
 };
 
-// A Hertz-Mindlin law's two entry points, InteractionLoop's and FusedInteractionLoop's: one pass each
-#define YADE_ROLLING_HERTZ_LAW2_ENTRIES(Name) \
-	bool Name::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return hertzGo(SceneForces { scene->forces }, ig, ip, I); } \
-	bool Name::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return hertzGo(sink, ig, ip, I); }
-
 // Type A ------------------------------------------------------------------------------------------
 template <class Family, class PhysT, bool Options>
 ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(Family family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
@@ -1235,7 +1238,11 @@ template <class Sink> bool Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueM
 	const F family { hertz.get(), sink };
 	return (limitToStep || scene->trackEnergy) ? goImpl<F, P, true>(family, ig, ip, I) : goImpl<F, P, false>(family, ig, ip, I);
 }
-YADE_ROLLING_HERTZ_LAW2_ENTRIES(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin)
+bool Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return hertzGo(SceneForces { scene->forces }, ig, ip, I); }
+bool Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return hertzGo(sink, ig, ip, I);
+}
 
 // Type B ------------------------------------------------------------------------------------------
 void Law2_ScGeom_ViscousRollingPhys_ViscousRolling::postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&)
@@ -1295,31 +1302,35 @@ template <class Sink> bool Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingM
 	if (scene->trackEnergy) return objective ? goImpl<F, P, true, true>(f, ig, ip, I) : goImpl<F, P, true, false>(f, ig, ip, I);
 	return objective ? goImpl<F, P, false, true>(f, ig, ip, I) : goImpl<F, P, false, false>(f, ig, ip, I);
 }
-YADE_ROLLING_HERTZ_LAW2_ENTRIES(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin)
+bool Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return hertzGo(SceneForces { scene->forces }, ig, ip, I); }
+bool Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return hertzGo(sink, ig, ip, I);
+}
 
 // Type C ------------------------------------------------------------------------------------------
 template <class Family, class PhysT, bool Options, bool Dashpot>
 ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(Family family, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
-	auto&   geom = static_cast<ScGeom&>(*ig);
-	auto&   phys = static_cast<PhysT&>(*ip);
-	Contact c;
-	if (!family.template contact<Options>(*this, ig, ip, geom, phys, I, c)) {
-		// the spring's energy is released, and the dashpot's last torque did its work
-		if (Options && scene->trackEnergy)
-			releaseOnOpening(phys, geom, I, kr::springEnergy<Real>(phys.springTorque, phys.kr), phys.rollingTorque - phys.springTorque);
-		return false;
-	}
-	splitRelativeRotation(geom, c);
+	auto&      geom   = static_cast<ScGeom&>(*ig);
+	auto&      phys   = static_cast<PhysT&>(*ip);
 	const bool energy = Options && scene->trackEnergy;
 	Vector3r   lastDamping; // last step's dashpot torque: what was applied minus its spring part (energy only)
 	if (energy) lastDamping = phys.rollingTorque - phys.springTorque;
-	const Real cap  = phys.rollingFriction * phys.rollingRadius * c.fn;
 	// M^k turned with the contact (YADE's rotation of this step, as for the shear force) and back in
-	// the tangent plane with its magnitude, then incremented
+	// the tangent plane with its magnitude; first, while no value is held in a register across
+	// ScGeom::rotate's call (it clobbers them all: 16 spills and reloads when it came later)
 	const Real magnitude2 = phys.springTorque.squaredNorm();
 	family.rotate(geom, phys.springTorque);
 	kr::backToTangentPlane<Real>(phys.springTorque, geom.normal, magnitude2);
+	Contact c;
+	if (!family.template contact<Options>(*this, ig, ip, geom, phys, I, c)) {
+		// the spring's energy is released, and the dashpot's last torque did its work
+		if (energy) releaseOnOpening(phys, geom, I, kr::springEnergy<Real>(phys.springTorque, phys.kr), lastDamping);
+		return false;
+	}
+	splitRelativeRotation(geom, c);
+	const Real cap  = phys.rollingFriction * phys.rollingRadius * c.fn;
 	const Real kr_  = Family::rollingStiffness(phys);
 	const auto step = kr::epsdUpdate<Real, Dashpot>(phys.springTorque, c.rel.omegaRolling, kr_, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
@@ -1368,7 +1379,11 @@ template <class Sink> bool Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin::hertzGo(cons
 	// (the dashpot coefficient changes with k_r at every step: tested inside)
 	return scene->trackEnergy ? goImpl<F, P, true, true>(f, ig, ip, I) : goImpl<F, P, false, true>(f, ig, ip, I);
 }
-YADE_ROLLING_HERTZ_LAW2_ENTRIES(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin)
+bool Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return hertzGo(SceneForces { scene->forces }, ig, ip, I); }
+bool Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return hertzGo(sink, ig, ip, I);
+}
 
 // Type D ------------------------------------------------------------------------------------------
 template <class Family, class PhysT, bool Options>
@@ -1418,6 +1433,10 @@ template <class Sink> bool Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueM
 	const F f = { hertz.get(), sink };
 	return scene->trackEnergy ? goImpl<F, P, true>(f, ig, ip, I) : goImpl<F, P, false>(f, ig, ip, I);
 }
-YADE_ROLLING_HERTZ_LAW2_ENTRIES(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin)
+bool Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I) { return hertzGo(SceneForces { scene->forces }, ig, ip, I); }
+bool Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+{
+	return hertzGo(sink, ig, ip, I);
+}
 
 } // namespace yade

@@ -168,21 +168,63 @@ REGISTER_SERIALIZABLE(ParticleTorquePhys);
 		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m].")) \
 		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]; the cap is $\\mu_rR_rf_n$ with $f_n$ the elastic Hertz normal force $k_{no}u_n^{3/2}$ (without the viscous part of ``betan``/``en`` and without adhesion, as on the linear family; 0 while the particles are apart).")) \
 		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
-#define YADE_ROLLING_MINDLIN_PHYS(Name, doc, own, cold) \
-	class Name : public MindlinPhys { \
-	public: \
-		virtual ~Name() = default; \
-		YADE_CLASS_BASE_DOC_ATTRS_CTOR(Name,MindlinPhys,doc, YADE_ROLLING_MINDLIN_COMMON_ATTRS own YADE_ROLLING_PHYS_COLD_ATTRS cold, createIndex();); \
-		REGISTER_CLASS_INDEX(Name,MindlinPhys); \
-	}; \
-	REGISTER_SERIALIZABLE(Name);
+class ConstantTorqueMindlinPhys : public MindlinPhys {
+public:
+	virtual ~ConstantTorqueMindlinPhys() = default;
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ConstantTorqueMindlinPhys,MindlinPhys,"Type A (directional constant torque) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ConstantTorquePhys`; see :yref:`Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin`.",
+		YADE_ROLLING_MINDLIN_COMMON_ATTRS
+		YADE_ROLLING_PHYS_COLD_ATTRS
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(ConstantTorqueMindlinPhys,MindlinPhys);
+};
+REGISTER_SERIALIZABLE(ConstantTorqueMindlinPhys);
 
-YADE_ROLLING_MINDLIN_PHYS(ConstantTorqueMindlinPhys,"Type A (directional constant torque) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ConstantTorquePhys`; see :yref:`Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin`.",,)
-YADE_ROLLING_MINDLIN_PHYS(ViscousRollingMindlinPhys,"Type B (viscous) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ViscousRollingPhys`; see :yref:`Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin`.",YADE_ROLLING_VISCOUS_ATTRS,)
-YADE_ROLLING_MINDLIN_PHYS(EpsdMindlinPhys,"Type C (EPSD) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`EpsdPhys`. The rolling stiffness follows the contact's current stiffness: at every step $k_r$ = ``kr_per_kn`` $k_n$ + ``kr_per_ks`` $k_s$ with the tangent stiffnesses of that step (as LIGGGHTS's epsd models on Hertz), unless the rule is ``'given'``, and $C_r=\\eta_r2\\sqrt{I_rk_r}$ with it; see :yref:`Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin`.",YADE_ROLLING_EPSD_ATTRS
+class ViscousRollingMindlinPhys : public MindlinPhys {
+public:
+	virtual ~ViscousRollingMindlinPhys() = default;
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ViscousRollingMindlinPhys,MindlinPhys,"Type B (viscous) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ViscousRollingPhys`; see :yref:`Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin`.",
+		YADE_ROLLING_MINDLIN_COMMON_ATTRS
+		YADE_ROLLING_VISCOUS_ATTRS
+		YADE_ROLLING_PHYS_COLD_ATTRS
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(ViscousRollingMindlinPhys,MindlinPhys);
+};
+REGISTER_SERIALIZABLE(ViscousRollingMindlinPhys);
+
+class EpsdMindlinPhys : public MindlinPhys {
+public:
+	virtual ~EpsdMindlinPhys() = default;
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(EpsdMindlinPhys,MindlinPhys,"Type C (EPSD) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`EpsdPhys`. The rolling stiffness follows the contact's current stiffness: at every step $k_r$ = ``krPerKn`` $k_n$ + ``krPerKs`` $k_s$ with the tangent stiffnesses of that step (as LIGGGHTS's epsd models on Hertz), unless the rule is ``'given'``, and $C_r=\\eta_r2\\sqrt{I_rk_r}$ with it; see :yref:`Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin`.",
+		YADE_ROLLING_MINDLIN_COMMON_ATTRS
+		YADE_ROLLING_EPSD_ATTRS
 		((Real,krPerKn,0,,"$k_r/k_n$ of the stiffness rule [m²/rad] ($c\\mu_r^2R_r^2$), 0 for the ``'shear'`` and ``'given'`` rules."))
-		((Real,krPerKs,0,,"$k_r/k_s$ of the stiffness rule [m²/rad] ($R_r^2$ for ``'shear'``), 0 otherwise.")),YADE_ROLLING_EPSD_COLD_ATTRS)
-YADE_ROLLING_MINDLIN_PHYS(ParticleTorqueMindlinPhys,"Type D (contact-independent, reconstructed) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ParticleTorquePhys`; see :yref:`Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin`.",YADE_ROLLING_PARTICLE_ATTRS,)
+		((Real,krPerKs,0,,"$k_r/k_s$ of the stiffness rule [m²/rad] ($R_r^2$ for ``'shear'``), 0 otherwise."))
+		YADE_ROLLING_PHYS_COLD_ATTRS
+		YADE_ROLLING_EPSD_COLD_ATTRS
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(EpsdMindlinPhys,MindlinPhys);
+};
+REGISTER_SERIALIZABLE(EpsdMindlinPhys);
+
+class ParticleTorqueMindlinPhys : public MindlinPhys {
+public:
+	virtual ~ParticleTorqueMindlinPhys() = default;
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParticleTorqueMindlinPhys,MindlinPhys,"Type D (contact-independent, reconstructed) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ParticleTorquePhys`; see :yref:`Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin`.",
+		YADE_ROLLING_MINDLIN_COMMON_ATTRS
+		YADE_ROLLING_PARTICLE_ATTRS
+		YADE_ROLLING_PHYS_COLD_ATTRS
+		,
+		createIndex();
+	);
+	REGISTER_CLASS_INDEX(ParticleTorqueMindlinPhys,MindlinPhys);
+};
+REGISTER_SERIALIZABLE(ParticleTorqueMindlinPhys);
 
 // The optional state of a contact (the member optional of every phys class above), created at its
 // first use: by the Ip2 for a contact with twisting, by a law at its first step tracing energy (or
@@ -252,7 +294,9 @@ public:
 	template <class PhysT> static Real stableStep(const Scene& scene, const Interaction& I, const PhysT& phys);
 	// on Hertz-Mindlin k_r follows the contact's overlap: a pass at least this often [steps]
 	static constexpr long followingContactsEvery = 100;
-	YADE_CLASS_BASE_DOC_ATTRS(RollingTimeStepCheck,IntrCallback,"Checks ``O.dt`` against the stable step of the type C contacts (:yref:`Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck`, on both contact families): added to the :yref:`InteractionLoop`'s callbacks by the Ip2 when it makes its first contact. On Hertz-Mindlin, where $k_r$ follows the contact's tangent stiffness and so its overlap, it also passes over the contacts every 100 steps. At the start of a step's loop it compares ``O.dt`` with the smallest stable step known (that of the last pass over the contacts, lowered by every contact made since); only when ``O.dt`` is above it, or a contact was made above its limit, does it pass over the contacts, find the one with the smallest stable step and warn (once, until a check passes again) or raise. So a :yref:`GlobalStiffnessTimeStepper` that changes ``O.dt`` at every step costs one comparison per step while ``O.dt`` stays below the bound. A contact's stiffness or a body's mass changed from Python after the contact was made is seen at the next pass. It adds nothing per contact (its per-interaction function is not activated).",
+	// stableStep of a contact of the current scene (Python's models.stable_dt reads it: one formula)
+	static Real pyContactStableStep(const shared_ptr<Interaction>& I);
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(RollingTimeStepCheck,IntrCallback,"Checks ``O.dt`` against the stable step of the type C contacts (:yref:`Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck`, on both contact families): added to the :yref:`InteractionLoop`'s callbacks by the Ip2 when it makes its first contact. On Hertz-Mindlin, where $k_r$ follows the contact's tangent stiffness and so its overlap, it also passes over the contacts every 100 steps. At the start of a step's loop it compares ``O.dt`` with the smallest stable step known (that of the last pass over the contacts, lowered by every contact made since); only when ``O.dt`` is above it, or a contact was made above its limit, does it pass over the contacts, find the one with the smallest stable step and warn (once, until a check passes again) or raise. So a :yref:`GlobalStiffnessTimeStepper` that changes ``O.dt`` at every step costs one comparison per step while ``O.dt`` stays below the bound. A contact's stiffness or a body's mass changed from Python after the contact was made is seen at the next pass. It adds nothing per contact (its per-interaction function is not activated).",
 		((Real,checkedDt,NaN,(Attr::readonly|Attr::noSave),"O.dt of the last check [s]."))
 		((Real,worstStableStep,NaN,(Attr::readonly|Attr::noSave),"Smallest stable step found at the last pass over the contacts [s] (inf: no type C contact)."))
 		((Vector2i,worstContact,Vector2i(-1,-1),(Attr::readonly|Attr::noSave),"Bodies of the contact with that stable step."))
@@ -260,6 +304,10 @@ public:
 		((string,message,"",(Attr::readonly|Attr::noSave),"The last warning or error given (empty: none)."))
 		((long,passes,0,(Attr::readonly|Attr::noSave),"Passes over the contacts made so far (a check answered by the bound makes none)."))
 		((long,lastPass,-1,(Attr::readonly|Attr::noSave),"O.iter of the last pass over the contacts."))
+		, /* ctor */
+		, /* py */
+		.def("contactStableStep", &RollingTimeStepCheck::pyContactStableStep, (boost::python::arg("interaction")), "contactStableStep(interaction): the stable step [s] of one contact of the current scene, the limit this check compares ``O.dt`` with (the rolling spring with the shear spring's coupling, docs/models.md); inf for a contact that is not type C or has no rolling spring. ``yade_rolling.models.stable_dt()['rolling_coupled']`` is its smallest value over the contacts.")
+		.staticmethod("contactStableStep")
 	);
 };
 REGISTER_SERIALIZABLE(RollingTimeStepCheck);
@@ -321,12 +369,15 @@ public:
 	};
 	static const std::vector<AcceptedGeometry>& acceptedGeometries();
 	static std::vector<std::string>             acceptedGeometryFunctors();
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(Ip2_RollingMat_RollingMat_RollingPhys,IPhysFunctor,"Base of the yade-rolling Ip2 functors; not usable by itself (use one of Ip2_RollingMat_RollingMat_ConstantTorquePhys, _ViscousRollingPhys, _EpsdPhys, _ParticleTorquePhys). Normal and shear stiffness and friction as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` (harmonic average of $E_iR_i$, of $E_i\\nu_iR_i$, minimum friction angle). A contact is refused (no force; ``ValueError`` from the next ``O.step()``) when its geometry is not one of :yref:`geometryFunctors<Ip2_RollingMat_RollingMat_RollingPhys.geometryFunctors>`, when the loop has no Law2 of the same class for the phys made, or when a derived quantity is out of range. Clump members take the clump's mass and inertia.",
+	std::string                                 pyLawClass() const { return lawName(); }
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ip2_RollingMat_RollingMat_RollingPhys,IPhysFunctor,"Base of the yade-rolling Ip2 functors; not usable by itself (use one of Ip2_RollingMat_RollingMat_ConstantTorquePhys, _ViscousRollingPhys, _EpsdPhys, _ParticleTorquePhys). Normal and shear stiffness and friction as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` (harmonic average of $E_iR_i$, of $E_i\\nu_iR_i$, minimum friction angle). A contact is refused (no force; ``ValueError`` from the next ``O.step()``) when its geometry is not one of :yref:`geometryFunctors<Ip2_RollingMat_RollingMat_RollingPhys.geometryFunctors>`, when the loop has no Law2 of the same class for the phys made, or when a derived quantity is out of range. Clump members take the clump's mass and inertia.",
 		((bool,twisting,false,,"Add the optional twisting resistance (3D; not part of [Ai2011]_): elastic-plastic spring about the normal with $k_{tw}$ = :yref:`twistStiffnessFactor<Ip2_RollingMat_RollingMat_RollingPhys.twistStiffnessFactor>` $k_sR_r^2$, cap $\\mu_{tw}R_rf_n$ and damping ratio :yref:`RollingMat::twistingDamping`. Off by default: a sphere spinning about the contact normal is then not slowed at all."))
 		((Real,twistStiffnessFactor,0.5,Attr::triggerPostLoad,"Factor $c_{tw}$ [-] in $k_{tw}=c_{tw}k_sR_r^2$ (used only with twisting). Must be > 0."))
 		((vector<string>,geometryFunctors,,(Attr::readonly|Attr::noSave),"The Ig2 functors whose contacts the yade-rolling laws accept (sphere against sphere, facet, box or wall, ScGeom or ScGeom6D; not grid or PFacet geometries, which derive from ScGeom but are not sphere contacts)."))
-		,
+		, /* ctor */
 		geometryFunctors = acceptedGeometryFunctors();
+		, /* py */
+		.add_property("lawClass", &Ip2_RollingMat_RollingMat_RollingPhys::pyLawClass, "The name of the Law2 class that handles this Ip2's phys (the only pairing: ``yade_rolling.models`` and the loop's check when a contact is made read it).")
 	);
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_RollingPhys);
@@ -397,22 +448,56 @@ REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ParticleTorquePhys);
 // The Hertz-Mindlin family's Ip2s: each is its class's Ip2 (same rolling attributes and checks) with
 // the normal and shear part made by YADE's own Ip2_FrictMat_FrictMat_MindlinPhys, held in `hertz`
 // (its attributes: betan, betas, en, es, gamma...), so that the stiffnesses are exactly YADE's.
-#define YADE_ROLLING_HERTZ_IP2_ATTRS(cls) \
+#define YADE_ROLLING_HERTZ_IP2_ATTRS \
 		((shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>,hertz,shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>(new Ip2_FrictMat_FrictMat_MindlinPhys),,"YADE's Hertz-Mindlin Ip2 that computes the normal and shear part of the phys (set its damping, ``betan``/``en``..., there). Its rolling-moment attributes (``krot``, ``eta``) must stay 0: the rolling resistance is this class's."))
-#define YADE_ROLLING_HERTZ_IP2(Name, LinearIp2, PhysName, LawName, doc) \
-	class Name : public LinearIp2 { \
-		const char* lawName() const override { return LawName; } \
-		void        createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override; \
-	public: \
-		FUNCTOR2D(RollingMat,RollingMat); \
-		YADE_CLASS_BASE_DOC_ATTRS(Name,LinearIp2,doc,YADE_ROLLING_HERTZ_IP2_ATTRS(Name)); \
-	}; \
-	REGISTER_SERIALIZABLE(Name);
 
-YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys,Ip2_RollingMat_RollingMat_ConstantTorquePhys,ConstantTorqueMindlinPhys,"Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin","Create a :yref:`ConstantTorqueMindlinPhys` (type A on Hertz-Mindlin) from two :yref:`RollingMat`: the Hertz-Mindlin part by :yref:`hertz<Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys.hertz>` (YADE's :yref:`Ip2_FrictMat_FrictMat_MindlinPhys`, where ``poisson`` is Poisson's ratio), the rolling part as :yref:`Ip2_RollingMat_RollingMat_ConstantTorquePhys`. Twisting and ``RollingMat.normalDamping`` are not available on this family (Hertz-Mindlin has its own damping).")
-YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys,Ip2_RollingMat_RollingMat_ViscousRollingPhys,ViscousRollingMindlinPhys,"Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin","Create a :yref:`ViscousRollingMindlinPhys` (type B on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part.")
-YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_EpsdMindlinPhys,Ip2_RollingMat_RollingMat_EpsdPhys,EpsdMindlinPhys,"Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin","Create an :yref:`EpsdMindlinPhys` (type C on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part. The stiffness rules (:yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>`) use the contact's current tangent stiffnesses, updated at every step by the law.")
-YADE_ROLLING_HERTZ_IP2(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys,Ip2_RollingMat_RollingMat_ParticleTorquePhys,ParticleTorqueMindlinPhys,"Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin","Create a :yref:`ParticleTorqueMindlinPhys` (type D on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part.")
+class Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys : public Ip2_RollingMat_RollingMat_ConstantTorquePhys {
+	const char* lawName() const override { return "Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin"; }
+	void        createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
+
+public:
+	FUNCTOR2D(RollingMat,RollingMat);
+	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys,Ip2_RollingMat_RollingMat_ConstantTorquePhys,"Create a :yref:`ConstantTorqueMindlinPhys` (type A on Hertz-Mindlin) from two :yref:`RollingMat`: the Hertz-Mindlin part by :yref:`hertz<Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys.hertz>` (YADE's :yref:`Ip2_FrictMat_FrictMat_MindlinPhys`, where ``poisson`` is Poisson's ratio), the rolling part as :yref:`Ip2_RollingMat_RollingMat_ConstantTorquePhys`. Twisting and ``RollingMat.normalDamping`` are not available on this family (Hertz-Mindlin has its own damping).",
+		YADE_ROLLING_HERTZ_IP2_ATTRS
+	);
+};
+REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys);
+
+class Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys : public Ip2_RollingMat_RollingMat_ViscousRollingPhys {
+	const char* lawName() const override { return "Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin"; }
+	void        createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
+
+public:
+	FUNCTOR2D(RollingMat,RollingMat);
+	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys,Ip2_RollingMat_RollingMat_ViscousRollingPhys,"Create a :yref:`ViscousRollingMindlinPhys` (type B on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part.",
+		YADE_ROLLING_HERTZ_IP2_ATTRS
+	);
+};
+REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys);
+
+class Ip2_RollingMat_RollingMat_EpsdMindlinPhys : public Ip2_RollingMat_RollingMat_EpsdPhys {
+	const char* lawName() const override { return "Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin"; }
+	void        createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
+
+public:
+	FUNCTOR2D(RollingMat,RollingMat);
+	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_EpsdMindlinPhys,Ip2_RollingMat_RollingMat_EpsdPhys,"Create an :yref:`EpsdMindlinPhys` (type C on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part. The stiffness rules (:yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>`) use the contact's current tangent stiffnesses, updated at every step by the law.",
+		YADE_ROLLING_HERTZ_IP2_ATTRS
+	);
+};
+REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_EpsdMindlinPhys);
+
+class Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys : public Ip2_RollingMat_RollingMat_ParticleTorquePhys {
+	const char* lawName() const override { return "Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin"; }
+	void        createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const override;
+
+public:
+	FUNCTOR2D(RollingMat,RollingMat);
+	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys,Ip2_RollingMat_RollingMat_ParticleTorquePhys,"Create a :yref:`ParticleTorqueMindlinPhys` (type D on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part.",
+		YADE_ROLLING_HERTZ_IP2_ATTRS
+	);
+};
+REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys);
 
 // ------------------------------------------------------------------------------------------------
 // Law2: the base computes the linear law's normal and shear forces (the arithmetic of
@@ -678,31 +763,86 @@ inline void pyHertzSetTraceEnergy(Law2_ScGeom_RollingPhys_Rolling&, bool) { refu
 inline bool pyHertzSphericalBodies(const Law2_ScGeom_RollingPhys_Rolling&) { refuseOnHertz("sphericalBodies", "is the linear law's; Mindlin's moments are taken from the contact point"); }
 inline void pyHertzSetSphericalBodies(Law2_ScGeom_RollingPhys_Rolling&, bool) { refuseOnHertz("sphericalBodies", "is the linear law's; Mindlin's moments are taken from the contact point"); }
 #define YADE_ROLLING_HERTZ_DOC "YADE's Hertz-Mindlin law whose normal and shear forces this law applies, with its options (set ``neverErase``, ``calcEnergy``, ``includeAdhesion`` there; its energy methods, e.g. ``hertz.normElastEnergy()``, read the current scene). Without adhesion, ``calcEnergy`` and ``includeMoment`` this law computes those forces itself, with Mindlin's arithmetic in its order (the same numbers, viscous damping included) and applied with the rolling torque; with any of them it calls this law's ``go()``, then adds the rolling torque. Its ``includeMoment`` must stay False: the rolling resistance is this class's."
-#define YADE_ROLLING_HERTZ_LAW2(Name, LinearLaw, PhysName, doc) \
-	class Name : public LinearLaw { \
-	public: \
-		bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override; \
-		bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override; \
-		/* one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces) */ \
-		template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*); \
-		bool turnsWithTheLoop() const override { return false; } \
-		FUNCTOR2D(ScGeom,PhysName); \
-		YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Name,LinearLaw,doc, \
-			((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,YADE_ROLLING_HERTZ_DOC)) \
-			, /* ctor */ adoptCurrentScene(hertz.get()); \
-			, /* py */ .add_property("hertz", &pyHertz<Name>, &pySetHertz<Name>, YADE_ROLLING_HERTZ_DOC) \
-			.def("elasticEnergy", &pyHertzElasticEnergy, "Not on Hertz-Mindlin (ValueError): use ``hertz.normElastEnergy()`` + ``hertz.shearEnergy``.") \
-			.add_property("neverErase", &pyHertzNeverErase, &pyHertzSetNeverErase, "Not on Hertz-Mindlin (ValueError): set ``hertz.neverErase``.") \
-			.add_property("traceEnergy", &pyHertzTraceEnergy, &pyHertzSetTraceEnergy, "Not on Hertz-Mindlin (ValueError): set ``hertz.calcEnergy``.") \
-			.add_property("sphericalBodies", &pyHertzSphericalBodies, &pyHertzSetSphericalBodies, "Not on Hertz-Mindlin (ValueError): Mindlin takes the moments from the contact point.") \
-		); \
-	}; \
-	REGISTER_SERIALIZABLE(Name);
+// the Hertz-Mindlin laws' own attribute (their `hertz`, shown to Python by the property below)
+#define YADE_ROLLING_HERTZ_LAW2_ATTRS \
+		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,YADE_ROLLING_HERTZ_DOC))
+// what Python sees of a Hertz-Mindlin law beyond its attributes: `hertz` with its scene set, and the
+// linear family's attributes that do not apply, refused
+#define YADE_ROLLING_HERTZ_LAW2_PY(Name) \
+		.add_property("hertz", &pyHertz<Name>, &pySetHertz<Name>, YADE_ROLLING_HERTZ_DOC) \
+		.def("elasticEnergy", &pyHertzElasticEnergy, "Not on Hertz-Mindlin (ValueError): use ``hertz.normElastEnergy()`` + ``hertz.shearEnergy``.") \
+		.add_property("neverErase", &pyHertzNeverErase, &pyHertzSetNeverErase, "Not on Hertz-Mindlin (ValueError): set ``hertz.neverErase``.") \
+		.add_property("traceEnergy", &pyHertzTraceEnergy, &pyHertzSetTraceEnergy, "Not on Hertz-Mindlin (ValueError): set ``hertz.calcEnergy``.") \
+		.add_property("sphericalBodies", &pyHertzSphericalBodies, &pyHertzSetSphericalBodies, "Not on Hertz-Mindlin (ValueError): Mindlin takes the moments from the contact point.")
 
-YADE_ROLLING_HERTZ_LAW2(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,ConstantTorqueMindlinPhys,"Type A of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`'s torque, with $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin.hertz>`).")
-YADE_ROLLING_HERTZ_LAW2(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin,Law2_ScGeom_ViscousRollingPhys_ViscousRolling,ViscousRollingMindlinPhys,"Type B of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`'s torque added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin.hertz>`).")
-YADE_ROLLING_HERTZ_LAW2(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin,Law2_ScGeom_EpsdPhys_Epsd,EpsdMindlinPhys,"Type C of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_EpsdPhys_Epsd`'s spring-dashpot, with $k_r$ and $C_r$ from the contact's current tangent stiffnesses (:yref:`EpsdMindlinPhys`) and $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin.hertz>`).")
-YADE_ROLLING_HERTZ_LAW2(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin,Law2_ScGeom_ParticleTorquePhys_ParticleTorque,ParticleTorqueMindlinPhys,"Type D (reconstructed) on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`'s torques added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin.hertz>`).")
+class Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin : public Law2_ScGeom_ConstantTorquePhys_ConstantTorque {
+	// one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces)
+	template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+
+public:
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool turnsWithTheLoop() const override { return false; }
+	FUNCTOR2D(ScGeom,ConstantTorqueMindlinPhys);
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,"Type A of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`'s torque, with $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin.hertz>`).",
+		YADE_ROLLING_HERTZ_LAW2_ATTRS
+		, /* ctor */ adoptCurrentScene(hertz.get());
+		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin)
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin);
+
+class Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin : public Law2_ScGeom_ViscousRollingPhys_ViscousRolling {
+	// one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces)
+	template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+
+public:
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool turnsWithTheLoop() const override { return false; }
+	FUNCTOR2D(ScGeom,ViscousRollingMindlinPhys);
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin,Law2_ScGeom_ViscousRollingPhys_ViscousRolling,"Type B of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`'s torque added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin.hertz>`).",
+		YADE_ROLLING_HERTZ_LAW2_ATTRS
+		, /* ctor */ adoptCurrentScene(hertz.get());
+		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin)
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin);
+
+class Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin : public Law2_ScGeom_EpsdPhys_Epsd {
+	// one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces)
+	template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+
+public:
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool turnsWithTheLoop() const override { return false; }
+	FUNCTOR2D(ScGeom,EpsdMindlinPhys);
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin,Law2_ScGeom_EpsdPhys_Epsd,"Type C of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_EpsdPhys_Epsd`'s spring-dashpot, with $k_r$ and $C_r$ from the contact's current tangent stiffnesses (:yref:`EpsdMindlinPhys`) and $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin.hertz>`).",
+		YADE_ROLLING_HERTZ_LAW2_ATTRS
+		, /* ctor */ adoptCurrentScene(hertz.get());
+		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin)
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin);
+
+class Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin : public Law2_ScGeom_ParticleTorquePhys_ParticleTorque {
+	// one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces)
+	template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+
+public:
+	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
+	bool turnsWithTheLoop() const override { return false; }
+	FUNCTOR2D(ScGeom,ParticleTorqueMindlinPhys);
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin,Law2_ScGeom_ParticleTorquePhys_ParticleTorque,"Type D (reconstructed) on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`'s torques added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin.hertz>`).",
+		YADE_ROLLING_HERTZ_LAW2_ATTRS
+		, /* ctor */ adoptCurrentScene(hertz.get());
+		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin)
+	);
+};
+REGISTER_SERIALIZABLE(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin);
+
 // clang-format on
 
 } // namespace yade

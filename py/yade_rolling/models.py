@@ -8,15 +8,16 @@ from dataclasses import dataclass, field, asdict
 
 import yade.wrapper as W
 
+def _paired(ip2name, label):
+    """(Ip2, its Law2, label): the pairing is the C++ Ip2's own (lawClass), not a second list here."""
+    return ip2name, getattr(W, ip2name)().lawClass, label
+
+
 MODELS = {
-    'A': ('Ip2_RollingMat_RollingMat_ConstantTorquePhys', 'Law2_ScGeom_ConstantTorquePhys_ConstantTorque',
-          'A: directional constant torque'),
-    'B': ('Ip2_RollingMat_RollingMat_ViscousRollingPhys', 'Law2_ScGeom_ViscousRollingPhys_ViscousRolling',
-          'B: viscous'),
-    'C': ('Ip2_RollingMat_RollingMat_EpsdPhys', 'Law2_ScGeom_EpsdPhys_Epsd',
-          'C: elastic-plastic spring-dashpot (EPSD)'),
-    'D': ('Ip2_RollingMat_RollingMat_ParticleTorquePhys', 'Law2_ScGeom_ParticleTorquePhys_ParticleTorque',
-          'D: contact-independent (reconstructed)'),
+    'A': _paired('Ip2_RollingMat_RollingMat_ConstantTorquePhys', 'A: directional constant torque'),
+    'B': _paired('Ip2_RollingMat_RollingMat_ViscousRollingPhys', 'B: viscous'),
+    'C': _paired('Ip2_RollingMat_RollingMat_EpsdPhys', 'C: elastic-plastic spring-dashpot (EPSD)'),
+    'D': _paired('Ip2_RollingMat_RollingMat_ParticleTorquePhys', 'D: contact-independent (reconstructed)'),
     # YADE's own laws, for cost and behaviour comparisons
     'none': ('Ip2_FrictMat_FrictMat_FrictPhys', 'Law2_ScGeom_FrictPhys_CundallStrack',
              'no rolling resistance (Law2_ScGeom_FrictPhys_CundallStrack)'),
@@ -26,13 +27,10 @@ ROLLING_MODELS = ('A', 'B', 'C', 'D')
 # The same classes on Hertz-Mindlin contacts (the contact family is a choice of its own: Params.family),
 # with YADE's Hertz-Mindlin law alone as the anchor
 HERTZ_MODELS = {
-    'A': ('Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys', 'Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin',
-          'A on Hertz-Mindlin'),
-    'B': ('Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys', 'Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin',
-          'B on Hertz-Mindlin'),
-    'C': ('Ip2_RollingMat_RollingMat_EpsdMindlinPhys', 'Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin', 'C on Hertz-Mindlin'),
-    'D': ('Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys', 'Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin',
-          'D on Hertz-Mindlin'),
+    'A': _paired('Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys', 'A on Hertz-Mindlin'),
+    'B': _paired('Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys', 'B on Hertz-Mindlin'),
+    'C': _paired('Ip2_RollingMat_RollingMat_EpsdMindlinPhys', 'C on Hertz-Mindlin'),
+    'D': _paired('Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys', 'D on Hertz-Mindlin'),
     'none': ('Ip2_FrictMat_FrictMat_MindlinPhys', 'Law2_ScGeom_MindlinPhys_Mindlin', 'no rolling resistance (Law2_ScGeom_MindlinPhys_Mindlin)'),
     # YADE's built-in rolling resistance, the report's anchor: an elastic-plastic spring without dashpot
     'moment': ('Ip2_FrictMat_FrictMat_MindlinPhys', 'Law2_ScGeom_MindlinPhys_Mindlin',
@@ -148,8 +146,8 @@ def stable_dt(O=None):
       smaller than the reference's contact-point estimate, which is returned too:
     - 'rolling_contact_point': the same with I_r (series of I + m r^2) and eta_r, the reference's
       formula (2/w_r)(sqrt(1+eta_r^2)-eta_r), w_r = sqrt(k_r/I_r);
-    - 'rolling_coupled': the limit the Ip2's time-step check uses (RollingTimeStepCheck, the same
-      formula in C++): the rolling spring with the shear spring's coupling, w^2 = k_r sum(1/I_c) +
+    - 'rolling_coupled': the limit the Ip2's time-step check uses (read from RollingTimeStepCheck, the
+      one implementation): the rolling spring with the shear spring's coupling, w^2 = k_r sum(1/I_c) +
       k_s sum(1/m + r^2/I_c) (the trace of M^-1 K of the contact's tangential oscillator, an upper
       bound of its largest eigenvalue), damping rate C_r sum(1/I_c), eta = rate/(2w), limit
       (2/w)(sqrt(1+eta^2)-eta). Measured single contacts become unstable within 0-3 % above it
@@ -181,7 +179,7 @@ def stable_dt(O=None):
                 eta_c = getattr(ph, 'dampingCoefficient', 0.0) / (2 * math.sqrt(Ic * kr))
                 dt_roll = min(dt_roll, rolling_stable_dt(kr, Ic, eta_c))
             dt_roll_cp = min(dt_roll_cp, rolling_stable_dt(kr, Ir, getattr(ph, 'rollingDamping', 0.0)))
-            dt_coupled = min(dt_coupled, coupled_stable_dt(O, I))
+            dt_coupled = min(dt_coupled, coupled_stable_dt(I))
         if dyn and ph.kn > 0:
             masses = [b.state.mass for b in dyn]
             meff = masses[0] if len(masses) == 1 else masses[0] * masses[1] / (masses[0] + masses[1])
@@ -208,30 +206,10 @@ def _whole_scene_min(values):
     return {k: mp.comm.allreduce(v, op=mp.MPI.MIN) for k, v in values.items()}
 
 
-def coupled_stable_dt(O, I):
-    """Stable step of one type C contact with the shear spring's coupling [s] (see stable_dt)."""
-    ph = I.phys
-    kr = getattr(ph, 'kr', 0.0)
-    if not kr > 0 or not hasattr(ph, 'dampingCoefficient'):
-        return float('inf')
-    inv_i = inv_m = arms = 0.0
-    for b in (O.bodies[I.id1], O.bodies[I.id2]):
-        body = O.bodies[b.clumpId] if b.isClumpMember else b
-        if not body.dynamic:
-            continue
-        ic = max(body.state.inertia)
-        if b.isClumpMember:
-            ic += body.state.mass * (b.state.pos - body.state.pos).squaredNorm()
-        r = b.shape.radius if isinstance(b.shape, W.Sphere) else 0.0
-        inv_i += 1.0 / ic
-        inv_m += 1.0 / body.state.mass
-        arms += r * r / ic
-    w2 = kr * inv_i + ph.ks * (inv_m + arms)
-    if not w2 > 0:
-        return float('inf')
-    w = math.sqrt(w2)
-    eta = ph.dampingCoefficient * inv_i / (2 * w)
-    return 2.0 / w * (math.sqrt(1 + eta * eta) - eta)
+def coupled_stable_dt(I):
+    """Stable step of one type C contact with the shear spring's coupling [s] (see stable_dt): the C++
+    time-step check's own formula (RollingTimeStepCheck.contactStableStep), in the current scene."""
+    return W.RollingTimeStepCheck.contactStableStep(I)
 
 
 def rolling_stable_dt(kr, Ir, eta):

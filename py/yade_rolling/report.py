@@ -1192,28 +1192,63 @@ def peers_cost_markdown(cost, ours=None):
     return '\n'.join(md) + '\n'
 
 
+def peers_hertz_markdown(record):
+    """Section on records/peers_hertz.json: the Hertz-Mindlin family beside LIGGGHTS's `model hertz`
+    (cdt: our A, epsd: our C), the cases and the near-critical holds."""
+    rows = record['rows']
+    md = ['\n## The Hertz–Mindlin family in LIGGGHTS (record)\n',
+          'Read from `records/peers_hertz.json` (`%s`, commit %s, %s): one sphere on a flat wall (r = 5 mm, E = 40 MPa, ν = 0.3, '
+          'μ_s = 0.8, μ_r = 0.2, no dashpots), our Hertz–Mindlin laws beside %s, the same time step. LIGGGHTS takes the wall as flat '
+          '(R* = r) where YADE\'s Mindlin takes R* = r/2: its E is ours / √2, which makes both forces the same.\n'
+          % (record['command'], record['commit'], record['date'][:10], record['liggghts']),
+          '| case | LIGGGHTS model | ours | distance [m]: ours / theirs | at rest from [s]: ours / theirs |', '|---|---|---|---|---|']
+    for r in rows:
+        if r['case'] == 'hold':
+            continue
+        a, b = r['yade_rolling'], r['liggghts_result']
+        md.append('| %s | %s | %s | %.5f / %.5f | %s / %s |' % (r['case'], r['liggghts'], r['ours'], a['distance'], b['distance'],
+                                                               _fmt(a['t_rest'], 4), _fmt(b['t_rest'], 4)))
+    holds = [r for r in rows if r['case'] == 'hold']
+    if holds:
+        md += ['', '| C at rest below arctan μ_r (0.8 s, Δt = 1e-5 s) | slip [µm]: ours / LIGGGHTS epsd |', '|---|---|']
+        mark = lambda x: '%.1f%s' % (x['slip_um'], '' if x['at_rest'] else ' (moving)')   # noqa: E731
+        for r in holds:
+            md.append('| η_r = %g, %g° below | %s / %s |' % (r['eta_r'], r['below_deg'], mark(r['yade_rolling']), mark(r['liggghts_result'])))
+        md.append('\nBoth codes show the same near-critical behaviour on Hertz: at η_r = 0.3 the sphere slips hundreds of µm before '
+                  'the spring holds it, at η_r = 1 a few µm (the spring\'s own deflection).')
+    return '\n'.join(md) + '\n'
+
+
 def hold_markdown(record):
-    """Section on records/hold_threshold.json: type C just below its critical slope, on both families,
-    how far the sphere slips before its spring holds it, against eta_r."""
+    """Section on records/hold_threshold.json: type C just below its critical slope, on both families
+    and for each k_r rule, how far the sphere slips before its spring holds it, against eta_r."""
     runs = record['runs']
     etas = sorted({r['eta_r'] for r in runs})
     belows = sorted({r['below_deg'] for r in runs}, reverse=True)
+    rules = list(dict.fromkeys(r.get('rule', 'auto') for r in runs))
     md = ['\n## Type C just below its critical slope (record)\n',
           'Read from `records/hold_threshold.json` (`%s`, commit %s, %s): a sphere (r = 5 mm, E = 40 MPa, μ_r = 0.2) starting at rest on '
-          'a wall tilted by arctan μ_r minus 0.05° or 0.01°, 0.8 s at Δt = 1e-5 s. Slip before the spring holds it [µm]; every run ends at '
-          'rest unless marked.\n' % (record['command'], record['commit'], record['date'][:10]),
-          '| family | ' + ' | '.join('η_r = %g, %g° below' % (e, b) for e in etas for b in belows) + ' |',
+          'a wall tilted by arctan μ_r minus 0.05° or 0.01°, 0.8 s at Δt = 1e-5 s, for the k_r rules %s (`auto` is `aigner3D`, '
+          '2.25 k_n μ_r² R²; `ai2D` 3 k_n μ_r² R²; `shear` k_s R²). Slip before the spring holds it [µm]; every run ends at rest unless '
+          'marked.\n' % (record['command'], record['commit'], record['date'][:10], ', '.join('`%s`' % r for r in rules)),
+          '| family, k_r rule | ' + ' | '.join('η_r = %g, %g° below' % (e, b) for e in etas for b in belows) + ' |',
           '|---|' + '---|' * (len(etas) * len(belows))]
-    for fam in ('hertz', 'linear'):
-        cells = []
-        for e in etas:
-            for b in belows:
-                r = [x for x in runs if x['family'] == fam and x['eta_r'] == e and x['below_deg'] == b]
-                cells.append(('%.1f' % r[0]['slip_um'] + ('' if r[0]['at_rest'] else ' (moving)')) if r else '')
-        md.append('| %s | %s |' % ('Hertz–Mindlin' if fam == 'hertz' else 'linear', ' | '.join(cells)))
-    hertz = {(r['eta_r'], r['below_deg']): r['slip_um'] for r in runs if r['family'] == 'hertz'}
-    ok = [e for e in etas if all(hertz.get((e, b), 1e9) < 50 for b in belows if b >= 0.05)]
-    md.append('\nFinding: C holds within 0.05° of arctan μ_r on both families at every η_r measured; on Hertz–Mindlin the slip '
-              'stays under 1 %% of the radius (50 µm) from η_r = %s on (its spring is about 60 × softer there and overshoots its cap '
-              'as the load comes on), on the linear contact at every η_r.\n' % (('%g' % min(ok)) if ok else 'none measured'))
+    findings = []
+    for rule in rules:
+        for fam in ('hertz', 'linear'):
+            mine = [x for x in runs if x['family'] == fam and x.get('rule', 'auto') == rule]
+            cells = []
+            for e in etas:
+                for b in belows:
+                    r = [x for x in mine if x['eta_r'] == e and x['below_deg'] == b]
+                    cells.append(('%.1f' % r[0]['slip_um'] + ('' if r[0]['at_rest'] else ' (moving)')) if r else '')
+            name = 'Hertz–Mindlin' if fam == 'hertz' else 'linear'
+            md.append('| %s, `%s` | %s |' % (name, rule, ' | '.join(cells)))
+            # the smallest eta_r from which the holds 0.05 deg below end at rest with a slip under 1 % of the radius (50 um)
+            ok = [e for e in etas if [x for x in mine if x['eta_r'] == e and x['below_deg'] >= 0.05]
+                  and all(x['slip_um'] < 50 and x['at_rest'] for x in mine if x['eta_r'] == e and x['below_deg'] >= 0.05)]
+            findings.append('%s with `%s` from η_r = %s' % (name, rule, ('%g' % min(ok)) if ok else 'none measured'))
+    md.append('\nFinding: C comes to rest just below arctan μ_r on both families; its slip 0.05° below stays under 1 %% of the radius '
+              '(50 µm) on %s. On Hertz–Mindlin the spring is about 60 × softer at this small overlap and overshoots its cap as the '
+              'load comes on.\n' % '; '.join(findings))
     return '\n'.join(md) + '\n'

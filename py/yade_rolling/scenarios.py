@@ -308,16 +308,18 @@ def lattice_on_box(n, mat, radius=0.005, spin=20.0, speed=0.0, workers=0, seed=7
     return floor
 
 
-def hold_below_critical(family, eta_r, below_deg, t=0.8, dt=1e-5, mu_r=0.2):
+def hold_below_critical(family, eta_r, below_deg, t=0.8, dt=1e-5, mu_r=0.2, rule='auto'):
     """Type C holding a sphere just below its critical slope: the second review's sphere (r = 5 mm,
     rho = 1056, E = 4e7, nu = 0.3, mu_s = 0.8) starts at rest in its equilibrium overlap on a wall,
-    gravity tilted by arctan(mu_r) - below_deg, and runs `t` s at `dt`. Returns how far it slipped
-    while the load came on [um] and its final speed [m/s] (scripts/hold_threshold.py, docs/models.md)."""
-    p = Params(radius=0.005, density=1056, young=4e7, poisson=0.3, mu_s=0.8, mu_r=mu_r, eta_r=eta_r, family=family)
+    gravity tilted by arctan(mu_r) - below_deg, and runs `t` s at `dt` with the k_r rule `rule`
+    (Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule). Returns how far it slipped while the load came
+    on [um] and its final speed [m/s] (scripts/hold_threshold.py, docs/models.md)."""
+    p = Params(radius=0.005, density=1056, young=4e7, poisson=0.3, mu_s=0.8, mu_r=mu_r, eta_r=eta_r, family=family, stiffness_rule=rule)
     _, pid = particle_on_wall('C', p, math.atan(p.mu_r) - math.radians(below_deg))
     O = yade.Omega()
     O.dt = dt
     x0 = O.bodies[pid].state.pos[0]
     O.run(int(round(t / dt)), True)
     s = O.bodies[pid].state
-    return dict(family=family, eta_r=eta_r, below_deg=below_deg, slip_um=abs(s.pos[0] - x0) * 1e6, v_end=s.vel.norm(), at_rest=s.vel.norm() < 1e-9)
+    return dict(family=family, rule=rule, eta_r=eta_r, below_deg=below_deg, slip_um=abs(s.pos[0] - x0) * 1e6, v_end=s.vel.norm(),
+                at_rest=s.vel.norm() < 1e-9)

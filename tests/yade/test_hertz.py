@@ -10,7 +10,7 @@ import yade
 import yade.wrapper as W
 from yade import utils
 
-from yade_rolling import scenarios
+from yade_rolling import energy_audit, scenarios
 from yade_rolling.models import HERTZ_MODELS, Params, ROLLING_MODELS, check_engines, functors, material
 
 O = yade.Omega()
@@ -284,33 +284,42 @@ class HertzStability(unittest.TestCase):
             self.assertLess(O.bodies[b].state.vel[0], 0.99, model)   # it did slip and slow down
 
     def test_high_speed_impact_with_spin(self):
-        """20 m/s impact at 2000 rad/s, about 20 steps of contact. Without sliding friction Mindlin alone
-        closes to 7e-5, and A, B and D the same while their rolling torque dissipates 9 % of the energy.
-        C ends 0.4 % high: its k_r follows the Hertz tangent k_n, which changes by tens of times within
-        the impact, and an incremental spring whose stiffness falls while it unloads gives back more than
-        it took (the spring is not rescaled when k_r falls, as LAMMPS's mindlin_rescale does for the
-        shear spring; docs/models.md); bounded at ENERGY_TOL. With sliding friction Mindlin's own shear
-        books are off by themselves (alone: +2.1 %: its sliding dissipation misses the energy the
-        shrinking cap takes from the shear spring), and the rolling torque changes the slip history they
-        book (measured A and D -2.7 %, B -0.2 %, C +0.5 %): bounded at 3 x ENERGY_TOL."""
+        """20 m/s impact at 2000 rad/s, about 20 steps of contact, audited ledger by ledger (energy_audit:
+        each ledger against the work its force did). Without sliding friction every ledger but C's closes
+        (Mindlin alone: 6e-5, the normal ledger's); C's rolling ledger gains 0.4 %: its k_r follows the
+        Hertz tangent k_n, which changes by tens of times within the impact, and an incremental spring
+        whose stiffness falls while it unloads gives back more than it took (not rescaled when k_r
+        falls, as LAMMPS's mindlin_rescale does for the shear spring; docs/models.md). With friction,
+        Mindlin's own shear ledger is off by itself (alone +2.1 %: its sliding dissipation misses the
+        energy the shrinking cap takes from the shear spring), and the rolling torque changes the slip
+        it books (A and D -2.7 %, B and C -0.2 %): the audit puts every per cent of that difference in
+        Mindlin's shear ledger, and none in the rolling ledger except C's 0.7 %."""
         def impact(model, mu_s):
             b = self.sphere(model, Params(family='hertz', v0=0.0, eta_r=1.0, mu_s=mu_s), omega0=2000.0, lift=0.002)
             O.bodies[b].state.vel = (3.0, 0, -20.0)
             O.dt = 0.2 * utils.PWaveTimeStep()
-            _, _, end, _ = self.books(b, 40, 100)
+            O.trackEnergy = True
+            O.run(3, True)
+            a = energy_audit.run(4000)
             self.assertGreater(O.bodies[b].state.vel[2], 0, model)   # it bounced off the wall
-            return end, dict(O.energy.items()).get('rollDissip', 0.0)
+            self.assertLess(abs(a['kinetic_closure']), 1e-10 * a['start'], model)   # the audit counted every force
+            return a
         for mu_s in (0.0, 0.8):
-            base, _ = impact('none', mu_s)
+            base = impact('none', mu_s)
+            e0 = base['start']
             for model in ROLLING_MODELS:
-                end, rolled = impact(model, mu_s)
-                print('hertz impact mu_s=%g %s: books at the end %+.5f (Mindlin alone %+.5f), rolling dissipated %.3g J' % (mu_s, model, end, base, rolled))
-                if mu_s == 0:
-                    self.assertLess(abs(end - base), ENERGY_TOL if model == 'C' else 1e-4, model)
-                else:
-                    self.assertLess(abs(end), 3 * ENERGY_TOL, model)
+                a = impact(model, mu_s)
+                err = {k: v / e0 for k, v in a['errors'].items()}
+                print('hertz impact mu_s=%g %s: drift %+.5f (Mindlin alone %+.5f); ledger errors normal %+.5f, shear %+.5f, rolling %+.6f'
+                      % (mu_s, model, a['drift'] / e0, base['drift'] / e0, err['normal'], err['shear'], err['rolling']))
+                # ours: exact for A, B, D (measured 0); C's falling-stiffness spring (measured +0.41 %, +0.67 %)
+                self.assertLess(abs(err['rolling']), 1e-2 if model == 'C' else 1e-6, model)
+                self.assertAlmostEqual(err['normal'], base['errors']['normal'] / e0, delta=1e-5, msg=model)
+                # the rest of the difference from Mindlin alone is in Mindlin's shear ledger
+                rest = (a['drift'] - base['drift']) - (a['errors']['shear'] - base['errors']['shear']) - a['errors']['rolling']
+                self.assertLess(abs(rest) / e0, 1e-4, model)
                 if model != 'B':
-                    self.assertGreater(rolled, 0, model)
+                    self.assertGreater(a['ledgers']['rolling'], 0, model)
 
     def test_contact_opening_and_closing(self):
         # bouncing with spin: the contact opens and closes many times (C's spring reset each time);

@@ -1,6 +1,6 @@
-"""The cross-code benchmarks' plumbing (issue 16): the LIGGGHTS input states our parameters, and a tiny
-run goes through when LIGGGHTS is installed (`bash scripts/run.sh peers` installs it; skipped, with the
-reason, when it is not)."""
+"""The cross-code benchmarks' plumbing: the LIGGGHTS and LAMMPS inputs state our parameters, tiny runs go
+through both codes, and reduced cases of the Hertz-Mindlin comparison agree with LIGGGHTS. The codes are
+Debian's liggghts and lammps, installed by scripts/setup_yade.sh: never skipped (a missing code fails)."""
 import importlib.util
 import math
 import os
@@ -34,7 +34,6 @@ class LiggghtsInput(unittest.TestCase):
         self.assertIn('rolling sds %r %r 0.2' % (kr / 0.005 ** 2, cr / 0.005 ** 2), text)
         self.assertIn('hooke 50000.0 0.0 tangential linear_history 15000.0 0.0 0.8', text)
 
-    @unittest.skipUnless(peers.lammps_exe(), 'lmp is not installed: bash scripts/run.sh peers installs it')
     def test_tiny_lammps_run(self):
         p = Params(dim='3D')
         kr, cr = peers.epsd_rolling(p)
@@ -43,13 +42,56 @@ class LiggghtsInput(unittest.TestCase):
         self.assertAlmostEqual(x[-1] - x[0], 0.01, delta=0.001)
         self.assertLess(v[-1], v[0])
 
-    @unittest.skipUnless(peers.liggghts_exe(), 'liggghts is not installed: bash scripts/run.sh peers installs it')
     def test_tiny_run(self):
         t, x, v, w = peers.run_liggghts('cdt', Params(dim='3D'), 0.0, 0.01, 5e-6, 9, tempfile.mkdtemp())
         self.assertGreater(len(t), 200)
         self.assertAlmostEqual(v[0], 1.0, delta=0.01)            # launched at v0 = 1 m/s along x
         self.assertAlmostEqual(x[-1] - x[0], 0.01, delta=0.001)   # and moving along x for 0.01 s
         self.assertLess(v[-1], v[0])                              # slowed by friction and rolling resistance
+
+
+class HertzInLiggghts(unittest.TestCase):
+    """The Hertz-Mindlin family beside LIGGGHTS's `model hertz` (reduced scripts/peers_hertz.py,
+    records/peers_hertz.json): the review's sphere, no dashpots."""
+    base = dict(radius=0.005, density=1056, young=4e7, poisson=0.3, mu_s=0.8, mu_r=0.2, family='hertz')
+
+    def test_input_is_hertz_with_the_wall_corrected(self):
+        p = Params(eta_r=0.3, **self.base)
+        text = peers.liggghts_input('epsd', p, 11.0, 0.01, 1e-5, 9, 'o.txt', rest=True)
+        self.assertIn('model hertz tangential history rolling_friction epsd', text)
+        # LIGGGHTS's wall has R* = r, YADE's Mindlin R* = r/2: E / sqrt(2) gives the same k_no
+        self.assertIn('youngsModulus peratomtype %r' % (4e7 / math.sqrt(2)), text)
+        self.assertIn('coefficientRestitution peratomtypepair 1 1.0', text)
+        self.assertNotIn('kn peratomtypepair', text)
+        spin = peers.liggghts_input('cdt', p, 0.0, 0.01, 1e-5, 9, tempfile.mktemp(), omega0=200.0)
+        self.assertIn('read_data', spin)
+        self.assertNotIn('create_atoms', spin)
+
+    def test_type_A_rolls_as_far_as_cdt(self):
+        # measured 0.18824 m (ours) and 0.18828 m (LIGGGHTS): 2e-4 apart; the bound is 5 x that, the
+        # sampling (every 9 steps) and the codes' different integrators being the rest
+        from yade_rolling import scenarios
+        p = Params(eta_r=0.3, v0=1.0, **self.base)
+        r = scenarios.rolling_on_wall('A', p, slope_deg=0.0, t_end=0.6)
+        p.dt = r.params['dt_used']
+        t, x, v, w = peers.run_liggghts('cdt', p, 0.0, 0.6, p.dt, 9, tempfile.mkdtemp())
+        ours, theirs = r.series['x'][-1] - r.series['x'][0], x[-1] - x[0]
+        self.assertAlmostEqual(ours / theirs, 1.0, delta=1e-3)
+        self.assertAlmostEqual(ours, 0.188, delta=0.002)
+
+    def test_type_C_holds_near_critical_as_epsd(self):
+        # 0.05 deg below arctan mu_r at eta_r = 1: both come to rest after a few um (measured 3.9 ours,
+        # 4.9 LIGGGHTS: the spring's own deflection), far from the hundreds at eta_r = 0.3
+        from yade_rolling import scenarios
+        mine = scenarios.hold_below_critical('hertz', 1.0, 0.05)
+        p = Params(eta_r=1.0, ip2=dict(stiffnessRule='aigner3D'), **self.base)
+        t, x, v, w = peers.run_liggghts('epsd', p, math.degrees(math.atan(0.2)) - 0.05, 0.8, 1e-5, 99, tempfile.mkdtemp(), rest=True)
+        theirs = abs(x[-1] - x[0]) * 1e6
+        self.assertTrue(mine['at_rest'])
+        self.assertLess(abs(v[-1]), 1e-9)
+        for slip in (mine['slip_um'], theirs):
+            self.assertGreater(slip, 2.0)
+            self.assertLess(slip, 10.0)
 
 
 def peers_cost():
@@ -85,12 +127,9 @@ class CostInputs(unittest.TestCase):
         pc = peers_cost()
         pts = [(0.0, 0.0, 0.005, 0.005), (0.00999, 0.0, 0.005, 0.005)]
         work = tempfile.mkdtemp()
-        ran = 0
         for code, exe, make, model in (('LIGGGHTS', peers.liggghts_exe(), pc.liggghts_input, 'epsd'),
                                        ('LAMMPS', peers.lammps_exe(), pc.lammps_input, 'sds')):
-            if exe is None:
-                print('%s is not installed: its tiny run is skipped (bash scripts/run.sh peers installs it)' % code)
-                continue
+            self.assertIsNotNone(exe, '%s is not installed (scripts/setup_yade.sh installs it)' % code)
             data = os.path.join(work, code + '.data')
             lo, hi = pc.data_file(pts, data, code)
             inp = os.path.join(work, code + '.in')
@@ -99,9 +138,6 @@ class CostInputs(unittest.TestCase):
             per_step = pc.loop_time(exe, inp, 1, work)
             self.assertGreater(per_step, 0)
             self.assertLess(per_step, 0.1)
-            ran += 1
-        if not ran:
-            self.skipTest('neither liggghts nor lmp is installed: bash scripts/run.sh peers installs them')
 
 
 if __name__ == '__main__':

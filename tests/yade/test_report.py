@@ -160,6 +160,31 @@ class Report(unittest.TestCase):
         self.assertEqual(row[4], '-0.138 % / -0.134 %')
         self.assertEqual(table_rows(md)['epsd'][0][2], '-6.68e-07 / -6.7e-07')
 
+    def test_peers_hertz_table(self):
+        # the shape scripts/peers_hertz.py writes
+        mv = lambda d, t: dict(distance=d, t_rest=t, v_end=0.0, spin_end=0.0)   # noqa: E731
+        rec = dict(command='yade -n -x scripts/peers_hertz.py', commit='abc1234', date='2026-12-18T03:00:00Z', liggghts='LIGGGHTS 3.8.0',
+                   rows=[dict(case='flat', liggghts='cdt', ours='A', yade_rolling=mv(0.18824, 0.5102), liggghts_result=mv(0.18828, 0.5107)),
+                         dict(case='hold', liggghts='epsd', ours='C', eta_r=0.3, below_deg=0.01, yade_rolling=dict(slip_um=473.7, at_rest=True),
+                              liggghts_result=dict(slip_um=767.1, at_rest=False))])
+        md = report.peers_hertz_markdown(rec)
+        rows = table_rows(md)
+        self.assertEqual(rows['flat'][0][1:], ['cdt', 'A', '0.18824 / 0.18828', '0.5102 / 0.5107'])
+        self.assertEqual(rows['η_r = 0.3, 0.01° below'][0][1], '473.7 / 767.1 (moving)')
+        self.assertIn('commit abc1234, 2026-12-18', md)
+
+    def test_hold_table_per_rule(self):
+        run = lambda fam, rule, eta, below, slip, rest=True: dict(family=fam, rule=rule, eta_r=eta, below_deg=below, slip_um=slip, at_rest=rest)   # noqa: E731
+        runs = [run('hertz', 'auto', 0.3, 0.05, 131.3), run('hertz', 'auto', 1.0, 0.05, 3.9), run('linear', 'auto', 0.3, 0.05, 3.5),
+                run('linear', 'auto', 1.0, 0.05, 0.1), run('hertz', 'shear', 0.3, 0.05, 60.0), run('hertz', 'shear', 1.0, 0.05, 40.0, False),
+                run('linear', 'shear', 0.3, 0.05, 1.0), run('linear', 'shear', 1.0, 0.05, 0.2)]
+        md = report.hold_markdown(dict(command='yade -n -x scripts/hold_threshold.py', commit='abc', date='2026-12-18', runs=runs))
+        rows = table_rows(md)
+        self.assertEqual(rows['Hertz–Mindlin, `auto`'][0][1:], ['131.3', '3.9'])
+        self.assertEqual(rows['Hertz–Mindlin, `shear`'][0][1:], ['60.0', '40.0 (moving)'])
+        # from which eta_r every hold 0.05 deg below rests with a slip under 50 um: none for shear on Hertz (one moving)
+        self.assertIn('Hertz–Mindlin with `auto` from η_r = 1; linear with `auto` from η_r = 0.3; Hertz–Mindlin with `shear` from η_r = none measured', md)
+
     def test_peers_cost_table(self):
         cost = dict(command='bash scripts/run.sh peers', date='2026-12-16', spheres=3000, dt=1.5e-5, steps=500, rounds=5,
                     codes={'LIGGGHTS': {'1': dict(ms_per_step={'none': 2.0, 'epsd': 2.5}, ratio_to_none={'none': 1.0, 'epsd': 1.25})}})

@@ -13,7 +13,7 @@ import yade
 import yade.wrapper as W
 from yade import utils
 
-from yade_rolling import scenarios
+from yade_rolling import energy_audit, scenarios
 from yade_rolling.models import Params, functors, material, stable_dt, ROLLING_MODELS
 
 O = yade.Omega()
@@ -120,14 +120,15 @@ class ExtremeParameters(unittest.TestCase):
             self.check(model, Params(young=1e10), t_end=0.01)
 
     def test_high_speed_impact_with_spin(self):
-        """20 m/s impact at 2000 rad/s, about 20 steps of contact. The leapfrog's bookkeeping of so fast an
-        impact is itself off (measured with YADE's linear law alone on the same scene: the total swings by
-        a few % during the contact and ends 0.07 % low without friction, 0.14 % with it). Without sliding
-        friction the rolling classes' own terms must close as exactly as that (measured: the same 0.07 %
-        while the rolling torque dissipates 9 % of the energy). With friction they end ~1.1-1.4 % lower
-        than the linear law alone (measured A 1.5 %, C 1.2 %, against 0.14 %): the rolling torque changes
-        the slip history, and YADE's shear-force bookkeeping (plastDissip, elastPotential, which our laws
-        compute exactly as CundallStrack does) is what loses it; bounded at 2 % above the baseline."""
+        """20 m/s impact at 2000 rad/s, about 20 steps of contact. The total energy ends 0.07 % low
+        without friction for every law (YADE's linear law alone too): the leapfrog's bookkeeping of so
+        fast a normal oscillation. With friction the rolling classes end about 1.2-1.5 % low, the linear
+        law alone 0.14 %. The audit (energy_audit: each ledger against the work its force did, as the
+        leapfrog integrates it) shows where: all of the extra loss is in the shear ledger (plastDissip
+        and the shear spring's elastPotential, YADE's arithmetic, which our laws share with
+        Law2_ScGeom_FrictPhys_CundallStrack bit for bit): the rolling torque lengthens the slip, whose
+        booking loses it. The rolling ledger closes on the work the rolling torque did (measured: 0 for
+        A, B, D, 1.3e-4 of the energy for C's dashpot); the normal ledger's error is the linear law's."""
         def impact(model, mu_s):
             p = Params(v0=0.0, eta_r=1.0, mu_s=mu_s)
             b = sphere_on_wall(model, p, omega0=2000.0, lift=0.002)
@@ -135,23 +136,28 @@ class ExtremeParameters(unittest.TestCase):
             O.dt = 0.2 * utils.PWaveTimeStep()
             O.trackEnergy = True
             O.run(3, True)
-            e0 = O.energy.total()
-            peak = trough = e0
-            for _ in range(40):
-                O.run(100, True)
-                peak, trough = max(peak, O.energy.total()), min(trough, O.energy.total())
+            a = energy_audit.run(4000)
             s = O.bodies[b].state
             self.assertTrue(all(math.isfinite(v) for v in tuple(s.vel) + tuple(s.angVel)), model)
-            return (O.energy.total() - e0) / e0, dict(O.energy.items()).get('rollDissip', 0.0) / e0
-        for mu_s, tol in ((0.0, 1e-3), (0.8, 0.02)):
-            base, _ = impact('none', mu_s)
+            # the audit accounts for every force: the kinetic energy's change is the work it counted
+            self.assertLess(abs(a['kinetic_closure']), 1e-10 * a['start'], model)
+            return a
+        for mu_s in (0.0, 0.8):
+            base = impact('none', mu_s)
+            e0 = base['start']
             for model in ROLLING_MODELS:
-                end, rolled = impact(model, mu_s)
-                print('impact mu_s=%g %s: total energy at the end %+.5f of its start, rolling dissipated %.4f (linear law alone %+.5f)'
-                      % (mu_s, model, end, rolled, base))
-                self.assertLess(abs(end - base), tol, '%s mu_s=%g: %s' % (model, mu_s, dict(O.energy.items())))
+                a = impact(model, mu_s)
+                err = {k: v / e0 for k, v in a['errors'].items()}
+                print('impact mu_s=%g %s: drift %+.5f (linear law alone %+.5f); ledger errors normal %+.5f, shear %+.5f, rolling %+.6f'
+                      % (mu_s, model, a['drift'] / e0, base['drift'] / e0, err['normal'], err['shear'], err['rolling']))
+                self.assertLess(abs(err['rolling']), 5e-4, model)                                        # ours
+                self.assertAlmostEqual(err['normal'], base['errors']['normal'] / e0, delta=1e-5, msg=model)  # the leapfrog's
+                # what the total lost beyond the linear law alone is the shear ledger's (to what ours is, and round-off)
+                self.assertLess(abs((a['drift'] - base['drift']) - (a['errors']['shear'] - base['errors']['shear'])) / e0, 1e-3, model)
+                if mu_s == 0:
+                    self.assertLess(abs(err['shear']), 1e-9, model)          # no slip, no shear ledger
                 if model != 'B':
-                    self.assertGreater(rolled, 0.01, model)   # the rolling torque did work: the check is not empty
+                    self.assertGreater(a['ledgers']['rolling'] / e0, 0.01, model)   # the rolling torque did work: the check is not empty
 
     def test_contact_opening_and_closing(self):
         """Bouncing on the wall with spin: the normal force goes to zero and back many times; C's
@@ -205,8 +211,12 @@ class ExtremeParameters(unittest.TestCase):
             O.trackEnergy = True
             O.run(3, True)
             e0, peak, trough, scale = O.energy.total(), -1e300, 1e300, 0.0
+            errors, kinetic = dict(normal=0.0, shear=0.0, rolling=0.0), 0.0
             for _ in range(50):
-                O.run(400, True)
+                a = energy_audit.run(400)
+                for k in errors:
+                    errors[k] += a['errors'][k]
+                kinetic = max(kinetic, abs(a['kinetic_closure']))
                 peak, trough = max(peak, O.energy.total()), min(trough, O.energy.total())
                 scale = max(scale, abs(O.energy['gravWork']))
             for i in (big, small):
@@ -214,13 +224,20 @@ class ExtremeParameters(unittest.TestCase):
                 self.assertTrue(all(math.isfinite(v) for v in tuple(s.pos) + tuple(s.angVel)), model)
             # relative to the energy exchanged (work of gravity on the small sphere rolling off)
             self.assertGreater(scale, 0)
-            changes[model] = ((peak - e0) / scale, (e0 - trough) / scale)
-            print('size ratio %s: energy rise %.4f, fall %.4f of the energy exchanged' % ((model,) + changes[model]))
-        # as in the impact, with sliding friction the rolling classes' slip history moves YADE's shear-force
-        # bookkeeping: measured falls of 1.1 % (A, D) and 0.7 % (C) against 0.03 % for the linear law alone
+            self.assertLess(kinetic / scale, 1e-10, model)   # the audit counted the work of every force
+            changes[model] = ((peak - e0) / scale, (e0 - trough) / scale, (O.energy.total() - e0) / scale,
+                              {k: v / scale for k, v in errors.items()})
+            print('size ratio %s: energy rise %.4f, fall %.4f, drift %+.4f of the energy exchanged; ledger errors %s'
+                  % ((model,) + changes[model][:3] + (changes[model][3],)))
+        # as in the impact: the rolling classes' falls (measured 1.1 % for A and D, 0.7 % for C, against 0.03 %
+        # for the linear law alone) are in the shear ledger, YADE's arithmetic, which the slip of a sphere
+        # rolling off another books short; the rolling ledger closes (measured below 6e-4, C's dashpot)
+        base = changes['none']
         for model in ROLLING_MODELS:
-            self.assertLess(changes[model][0], max(changes['none'][0], 0) + ENERGY_TOL, (model, changes))
-            self.assertLess(changes[model][1], max(changes['none'][1], 0) + 2 * ENERGY_TOL, (model, changes))
+            rise, fall, drift, err = changes[model]
+            self.assertLess(rise, max(base[0], 0) + ENERGY_TOL, (model, changes))
+            self.assertLess(abs(err['rolling']), 1.5e-3, (model, err))
+            self.assertLess(abs((drift - base[2]) - (err['shear'] - base[3]['shear'])), 2e-3, (model, changes))
 
 
 class HeapSettling(unittest.TestCase):
