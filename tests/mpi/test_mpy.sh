@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every class on both contact families, each under InteractionLoop and FusedInteractionLoop, under yade.mpy on 3 processes (master + 2 workers) against the serial run
 # of the same scene (tests/mpi/mpy_pour.py): kinetic energy, floor force and the contacts' rolling
-# torques to 1e-10 relative. Usage: test_mpy.sh YADE_EXE
+# torques to 1e-10 relative; and type C's contact history carried by migration (mpy_migrate.py). Usage: test_mpy.sh YADE_EXE
 set -euo pipefail
 yade=$1
 here=$(cd "$(dirname "$0")/../.." && pwd)
@@ -20,6 +20,20 @@ for cfg in A:linear:plain A:hertz:fused B:linear:fused B:hertz:plain C:linear:pl
     pass=$((pass + 1))
   else
     echo "FAIL $cfg"; grep -a "MPY_RESULT" "$work/$model-$family-$loop.log" || tail -30 "$work/$model-$family-$loop.log"
+    fail=$((fail + 1))
+  fi
+done
+# contact history carried by migration: type C at rest below its critical slope, the spheres either side
+# of the boundary moved to the other worker midway (tests/mpi/mpy_migrate.py), on both families
+for family in linear hertz; do
+  t0=$SECONDS
+  if timeout 120 mpiexec --oversubscribe -n 3 "$yade" -n -x "$here/tests/mpi/mpy_migrate.py" --family="$family" \
+       --out="$work/migrate-$family.json" >"$work/migrate-$family.log" 2>&1; then
+    /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print('ok   migration C %s: bodies %s moved to workers %s; spring torques against serial %.1e, positions %.1e m; held within %.1e m (%d s)' % (r['family'], r['moved'], r['owners_after'], r['spring_torque_rel'], r['position_diff_m'], r['drift_from_start_m'], int(sys.argv[2])))" \
+      "$work/migrate-$family.json" $((SECONDS - t0))
+    pass=$((pass + 1))
+  else
+    echo "FAIL migration $family"; grep -a "MPY_RESULT" "$work/migrate-$family.log" || tail -30 "$work/migrate-$family.log"
     fail=$((fail + 1))
   fi
 done
