@@ -5,6 +5,9 @@
 #include <core/Omega.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
+#ifdef YADE_MPI
+#include <core/Subdomain.hpp>
+#endif
 #include <pkg/dem/NewtonIntegrator.hpp>
 #include <pkg/common/Box.hpp>
 #include <pkg/common/Facet.hpp>
@@ -12,6 +15,7 @@
 #include <pkg/common/Wall.hpp>
 
 #include <cmath>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -199,6 +203,27 @@ void RollingInputError::abandonStep(Scene* scene, const std::string& message)
 	// outside the engine loop again: O.engines set by the user applies at once, and the next step
 	// starts with its prologue (a subStep left at 0 would make YADE skip it)
 	scene->subStep = -1;
+#ifdef YADE_MPI
+	// A scene split over yade.mpy's ranks: the other ranks would wait for this one at the next exchange
+	// of states until mpy's timeout, and the job would end as a hang. End every rank now, the message
+	// printed first (what LAMMPS's error->one does for an error met on one rank).
+	if (auto* sub = dynamic_cast<Subdomain*>(scene->subD.get())) {
+		int initialised = 0, finalised = 0;
+		MPI_Initialized(&initialised);
+		MPI_Finalized(&finalised);
+		if (initialised && !finalised) {
+			const MPI_Comm comm = sub->selfComm();
+			int            size = 1, rank = 0;
+			MPI_Comm_size(comm, &size);
+			MPI_Comm_rank(comm, &rank);
+			if (size > 1) {
+				std::cerr << "yade-rolling, rank " << rank << " of " << size << ": " << message
+				          << " [yade.mpy: the error of one rank ends every rank (MPI_Abort, error code 2)]" << std::endl;
+				MPI_Abort(comm, 2);
+			}
+		}
+	}
+#endif
 	throw std::invalid_argument("yade-rolling: " + message);
 }
 
@@ -837,12 +862,12 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom
 			const Real dissip = ((1 / phys.ks) * (trial - shearForce)).dot(shearForce); // plastic slip times the force
 			if (traceEnergy) plasticDissipation += dissip;
 			else if (dissip > 0)
-				addEnergy(dissip, "plastDissip", plastDissipIx, /*reset*/ false);
+				addEnergy(I, dissip, "plastDissip", plastDissipIx, /*reset*/ false);
 		} else
 			shearForce *= ratio;
 	}
 	if ((Options && scene->trackEnergy) || traceEnergy) // as the linear law does
-		addEnergy(
+		addEnergy(I, 
 		        0.5 * (phys.normalForce.squaredNorm() / phys.kn + shearForce.squaredNorm() / phys.ks), "elastPotential", elastPotentialIx, /*reset*/ true);
 
 	// the body vector read directly: Body::byId is an out-of-line call into libyade (two per contact)
@@ -862,7 +887,7 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom
 			if (scene->isPeriodic) relVel += scene->cell->intrShiftVel(I->cellDist);
 			const Real vn        = relVel.dot(geom.normal);
 			c.normalDampingForce = math::max(-phys.normalDampingCoefficient * vn, -c.fn);
-			if (scene->trackEnergy) addEnergy(-c.normalDampingForce * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
+			if (scene->trackEnergy) addEnergy(I, -c.normalDampingForce * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
 		}
 	}
 	return true;
@@ -892,8 +917,8 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::finish(const Interac
 		if (!Pair) c.moment2 -= torque;
 		if (scene->trackEnergy) {
 			const Real dissip = step.plasticWork - step.dampingTorque * c.rel.twistRate * scene->dt;
-			if (dissip != 0) addEnergy(dissip, "twistDissip", twistDissipIx, false);
-			addEnergy(state.twistTorque * state.twistTorque / (2 * phys.ktw), "twistElastic", twistElasticIx, /*reset*/ true);
+			if (dissip != 0) addEnergy(I, dissip, "twistDissip", twistDissipIx, false);
+			addEnergy(I, state.twistTorque * state.twistTorque / (2 * phys.ktw), "twistElastic", twistElasticIx, /*reset*/ true);
 		}
 	}
 	// The moments of the contact force, as Law2_ScGeom_FrictPhys_CundallStrack computes them, taken
@@ -948,17 +973,30 @@ __attribute__((noinline, cold)) bool Law2_ScGeom_RollingPhys_Rolling::nonFinite(
 	return false;
 }
 
-void Law2_ScGeom_RollingPhys_Rolling::addEnergy(Real value, const char* name, int& index, bool reset)
+void Law2_ScGeom_RollingPhys_Rolling::addEnergy(const Interaction* I, Real value, const char* name, int& index, bool reset)
 {
+#ifdef YADE_MPI
+	// Split over yade.mpy's workers (scene->subdomain > 0), a contact whose bodies two workers own is
+	// computed on both: its energy counts on the rank of its first body (on the rank of its second if
+	// the first is the master's, a floor say, which only that worker computes), so that the ranks'
+	// sums add up to the whole scene's, each contact once (yade_rolling.models.merged_energy).
+	if (scene->subdomain > 0) {
+		const auto& bodies = scene->bodies->body;
+		const int   d1     = bodies[I->getId1()]->subdomain;
+		if (d1 != scene->subdomain && !(d1 == 0 && bodies[I->getId2()]->subdomain == scene->subdomain)) return;
+	}
+#else
+	(void)I;
+#endif
 	// EnergyTracker::add takes the name as a std::string, built at every call; it is needed only to
 	// find the index, the first time
 	if (index < 0) scene->energy->findId(name, index, reset);
 	scene->energy->energies.add(index, value);
 }
 
-void Law2_ScGeom_RollingPhys_Rolling::addRollingDissipation(Real work)
+void Law2_ScGeom_RollingPhys_Rolling::addRollingDissipation(const Interaction* I, Real work)
 {
-	if (work != 0) addEnergy(work, "rollDissip", rollDissipIx, /*reset*/ false);
+	if (work != 0) addEnergy(I, work, "rollDissip", rollDissipIx, /*reset*/ false);
 }
 
 Real Law2_ScGeom_RollingPhys_Rolling::lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const
@@ -969,9 +1007,10 @@ Real Law2_ScGeom_RollingPhys_Rolling::lastStepWork(const Vector3r& lastTorque, V
 	return w;
 }
 
-template <class PhysT> void Law2_ScGeom_RollingPhys_Rolling::addPairRollingWork(PhysT& phys, const Vector3r& lastTorque, const Vector3r& omegaNow, Real alsoDissipated)
+template <class PhysT>
+void Law2_ScGeom_RollingPhys_Rolling::addPairRollingWork(const Interaction* I, PhysT& phys, const Vector3r& lastTorque, const Vector3r& omegaNow, Real alsoDissipated)
 {
-	addRollingDissipation(alsoDissipated + lastStepWork(lastTorque, optionalState(phys).omegaPrev, omegaNow));
+	addRollingDissipation(I, alsoDissipated + lastStepWork(lastTorque, optionalState(phys).omegaPrev, omegaNow));
 }
 
 template <class PhysT>
@@ -990,10 +1029,10 @@ void Law2_ScGeom_RollingPhys_Rolling::releaseOnOpening(
 			work += lastStepWork(lastDissipativeTorque, optional->omegaPrev, kr::tangentialPart<Real>(w1 - w2, geom.normal));
 		if (phys.ktw > 0) {
 			const Real t = optional->twistTorque;
-			if (t != 0) addEnergy(t * t / (2 * phys.ktw), "twistDissip", twistDissipIx, /*reset*/ false);
+			if (t != 0) addEnergy(I, t * t / (2 * phys.ktw), "twistDissip", twistDissipIx, /*reset*/ false);
 		}
 	}
-	addRollingDissipation(work);
+	addRollingDissipation(I, work);
 }
 
 // The contact-family slot ---------------------------------------------------------------------------
@@ -1201,7 +1240,7 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goImpl(F
 	splitRelativeRotation(geom, c);
 	const Vector3r M = kr::constantTorque<Real>(
 	        c.rel.omegaRolling, phys.rollingFriction * phys.rollingRadius * c.fn, omegaThreshold, Options && limitToStep, phys.rollingInertia, scene->dt);
-	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
+	if (Options && scene->trackEnergy) addPairRollingWork(I, phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
 	return family.template finish<Options, true>(*this, I, phys, geom, c);
 }
@@ -1272,7 +1311,7 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_ViscousRollingPhys_ViscousRolling::goImpl(F
 		        speedDef, c.rel.omegaRolling, phys.rollingRadius, c.s1->angVel, phys.radius1, c.s2->angVel, phys.radius2, geom.normal);
 		M = kr::viscousTorque<Real>(c.rel.omegaRolling, phys.viscousRollingFriction, phys.rollingRadius, c.fn, speed, omegaThreshold);
 	}
-	if (Options && scene->trackEnergy) addPairRollingWork(phys, phys.rollingTorque, c.rel.omegaRolling);
+	if (Options && scene->trackEnergy) addPairRollingWork(I, phys, phys.rollingTorque, c.rel.omegaRolling);
 	addTorquePair(phys, c, M);
 	return family.template finish<Options, true>(*this, I, phys, geom, c);
 }
@@ -1335,8 +1374,8 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(Family family, shared
 	const auto step = kr::epsdUpdate<Real, Dashpot>(phys.springTorque, c.rel.omegaRolling, kr_, cap, phys.dampingCoefficient, phys.plasticDamping, scene->dt);
 	phys.fullyMobilised = step.fullyMobilised;
 	if (energy) {
-		addPairRollingWork(phys, lastDamping, c.rel.omegaRolling, step.plasticWork);
-		addEnergy(kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
+		addPairRollingWork(I, phys, lastDamping, c.rel.omegaRolling, step.plasticWork);
+		addEnergy(I, kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
 	}
 	if (Dashpot) addTorquePair(phys, c, phys.springTorque - step.dashpot * c.rel.omegaRolling);
 	else
@@ -1403,7 +1442,7 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_ParticleTorquePhys_ParticleTorque::goImpl(F
 	const auto M = kr::particleTorques<Real>(c.s1->angVel, c.s2->angVel, geom.normal, phys.rollingFriction, c.fn, phys.radius1, phys.radius2, omegaThreshold);
 	if (Options && scene->trackEnergy) {
 		auto& state = optionalState(phys);
-		addRollingDissipation(lastStepWork(phys.rollingTorque, state.omegaPrev, c.s1->angVel) + lastStepWork(phys.torque2, state.omega2Prev, c.s2->angVel));
+		addRollingDissipation(I, lastStepWork(phys.rollingTorque, state.omegaPrev, c.s1->angVel) + lastStepWork(phys.torque2, state.omega2Prev, c.s2->angVel));
 	}
 	phys.rollingTorque = M.onParticle1;
 	phys.torque2       = M.onParticle2;

@@ -597,9 +597,10 @@ protected:
 	template <class PhysT> bool nonFinite(const Interaction* I, const PhysT& phys, const ScGeom& geom, Real normalForce) const;
 	// Rolling torque on 1, its reaction on 2 (types A, B, C).
 	template <class PhysT> static void addTorquePair(PhysT& phys, Contact& c, const Vector3r& torqueOn1);
-	// scene->energy->add(value, name, index, reset), the name built only while the index is unknown
-	void        addEnergy(Real value, const char* name, int& index, bool reset);
-	void        addRollingDissipation(Real work);
+	// scene->energy->add(value, name, index, reset), the name built only while the index is unknown;
+	// under yade.mpy only on the rank that counts contact I (see the definition)
+	void        addEnergy(const Interaction* I, Real value, const char* name, int& index, bool reset);
+	void        addRollingDissipation(const Interaction* I, Real work);
 	// work dissipated by last step's torque on particle 1 (pair: on the relative rotation), counted
 	// with the mean velocity over that step; stores the current velocity for the next call
 	Real lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const;
@@ -610,7 +611,7 @@ protected:
 	void releaseOnOpening(PhysT& phys, const ScGeom& geom, const Interaction* I, Real rollingSpringEnergy, const Vector3r& lastDissipativeTorque, const Vector3r* torque2 = nullptr);
 	// energy only, types A, B, C: rollDissip += alsoDissipated + the work of last step's torque on the
 	// relative rolling, whose previous velocity is kept in the contact's optional state
-	template <class PhysT> void addPairRollingWork(PhysT& phys, const Vector3r& lastTorque, const Vector3r& omegaNow, Real alsoDissipated = 0);
+	template <class PhysT> void addPairRollingWork(const Interaction* I, PhysT& phys, const Vector3r& lastTorque, const Vector3r& omegaNow, Real alsoDissipated = 0);
 
 public:
 	void postLoad(Law2_ScGeom_RollingPhys_Rolling&);

@@ -198,12 +198,47 @@ def _whole_scene_min(values):
     """Under yade.mpy (a split scene), each rank holds only its subdomain's contacts: the smallest of
     every rank's values, on every rank (a collective: every rank must call it, as every rank runs the
     script). Unchanged in a serial run; yade.mpy is not imported here (importing it starts MPI)."""
+    mp = _split_mpy()
+    if mp is None:
+        return values
+    return {k: mp.comm.allreduce(v, op=mp.MPI.MIN) for k, v in values.items()}
+
+
+# the energy terms the contact laws add (ours, and the linear law's that our linear laws compute)
+CONTACT_ENERGIES = ('rollDissip', 'rollElastic', 'twistDissip', 'twistElastic', 'normDampDissip', 'elastPotential', 'plastDissip')
+
+
+def merged_energy(O=None):
+    """The whole scene's contact energy terms [J] (CONTACT_ENERGIES, those present) and its kinetic
+    energy, each contact and body counted once. Serially: O.energy's and the bodies'. Under yade.mpy,
+    once the scene is split, a contact that two workers compute (its bodies owned by both) is booked by
+    the laws on one of them only, so that the ranks' terms add up to the whole scene's: this sums them
+    over the ranks, and the kinetic energy over the bodies each rank owns (a collective: call it on every
+    rank). Mindlin's own terms (hertz.normElastEnergy() and the like) are not merged."""
+    import yade
+    O = O or yade.Omega()
+    energy = dict(O.energy.items())
+    out = {k: energy.get(k, 0.0) for k in CONTACT_ENERGIES}
+    mp = _split_mpy()
+    mine = (lambda b: b.subdomain == mp.rank) if mp else (lambda b: True)
+    def kinetic(s):
+        w = s.ori.conjugate() * s.angVel   # in the principal axes
+        return 0.5 * s.mass * s.vel.squaredNorm() + 0.5 * sum(s.inertia[i] * w[i] ** 2 for i in range(3))
+    out['kinetic'] = sum(kinetic(b.state) for b in O.bodies if b and b.dynamic and not b.isClumpMember and mine(b))
+    if mp:
+        out = {k: mp.comm.allreduce(v, op=mp.MPI.SUM) for k, v in out.items()}
+    return out
+
+
+def _split_mpy():
+    """yade.mpy's module when the current scene is split over its ranks, else None (yade.mpy is not
+    imported here: importing it starts MPI)."""
     import sys
     mp = sys.modules.get('yade.mpy')
     # (O.splitted is a Python attribute of mpy's own Omega object; a new yade.Omega() has none)
     if mp is None or mp.comm is None or not (mp.numThreads or 1) > 1 or not getattr(getattr(mp, 'O', None), 'splitted', False):
-        return values
-    return {k: mp.comm.allreduce(v, op=mp.MPI.MIN) for k, v in values.items()}
+        return None
+    return mp
 
 
 def coupled_stable_dt(I):

@@ -20,6 +20,18 @@ from .models import Params, functors, hertz_wall_overlap, material, stable_dt
 O = yade.Omega()
 
 
+def advance(steps):
+    """Run `steps` steps now, in this thread. O.run(n, True) waits for the run in 40 ms polls (measured:
+    40 ms for 80 steps that take 0.3 ms), which dominates a loop of short chunks; below 20,000 steps
+    the steps are taken one by one (O.step()), above it O.run's wait is a small part. (An error met by a
+    step is then O.step()'s ValueError, where O.run(..., True) gives YADE's RuntimeError.)"""
+    if steps >= 20000:
+        O.run(steps, True)
+    else:
+        for _ in range(steps):
+            O.step()
+
+
 @dataclass
 class Result:
     case: str

@@ -31,6 +31,7 @@ from yade import pack, utils
 
 from . import checkpoint
 from .models import Params, functors, fuse_loops, material
+from .scenarios import advance
 from .strength import summary
 
 O = yade.Omega()
@@ -204,7 +205,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
     chunk = 200
     if meta['phase'] == 'compress':
         while not _DONE[0]:
-            O.run(chunk, True)
+            advance(chunk)
             if O.iter % 20000 < chunk:
                 c = _controller()
                 log('isotropic compression: stress %.3g Pa (goal %.3g), unbalanced %.3g' % (-sum(c.stress) / 3, spec.confining, c.currUnbalanced))
@@ -217,7 +218,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
     steps = max(1, int(round(spec.sample_strain / spec.strain_rate / O.dt)))
     next_ckpt = meta['rows'][-1]['axial'] + checkpoint_every
     while meta['rows'][-1]['axial'] < spec.axial_strain:
-        O.run(steps, True)
+        advance(steps)
         meta['rows'].append(sample(meta['n'], meta['strain0']))
         meta.update(times())
         r = meta['rows'][-1]

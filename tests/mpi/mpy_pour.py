@@ -1,8 +1,9 @@
 # A pour on a box floor, run serially and then under yade.mpy (master + workers, one subdomain per
 # worker, split along x), with one yade-rolling class: kinetic energy, the floor's force and the
 # contacts' stored rolling torques after the same steps must agree to 1e-10 relative (YADE's own
-# checkMPI.py's tolerance), and stable_dt() on the split scene must give every rank the whole
-# scene's answer. Run by tests/mpi/test_mpy.sh:
+# checkMPI.py's tolerance), stable_dt() on the split scene must give every rank the whole scene's
+# answer, and merged_energy() the whole scene's contact energies, each contact once. Run by
+# tests/mpi/test_mpy.sh:
 #   mpiexec -n 3 yade -n -x tests/mpi/mpy_pour.py --model=C --family=linear --loop=plain [--n=8] [--steps=100] [--out=f.json]
 import json
 import os
@@ -13,7 +14,7 @@ import yade.wrapper as W
 from yade import utils
 from yade import mpy as mp
 
-from yade_rolling.models import Params, functors, fuse_loops, material, stable_dt
+from yade_rolling.models import Params, functors, fuse_loops, material, merged_energy, stable_dt
 from yade_rolling.scenarios import lattice_on_box
 
 O = yade.Omega()
@@ -59,6 +60,7 @@ floor = build(False)
 O.run(steps, True)
 serial = observed(floor)
 serial_dt = stable_dt()
+serial_energy = merged_energy()
 
 floor = build(True)
 mp.VERBOSE_OUTPUT = False
@@ -69,6 +71,8 @@ mp.ERASE_REMOTE_MASTER = True
 mp.mpirun(steps, mp.numThreads, False)
 # on the split scene: the whole scene's stable steps on every rank (a reduction over the ranks)
 split_dt = stable_dt()
+# and the contacts' energy, each counted once over the ranks
+split_energy = merged_energy()
 mp.mergeScene()
 code = 0
 dt_keys = ('rolling_coupled', 'normal', 'stable')
@@ -83,6 +87,10 @@ if mp.rank == 0:
     par = observed(floor)
     rel = {k: abs(par[k] - serial[k]) / max(abs(serial[k]), 1e-300) for k in ('kinetic', 'floor_force', 'torque_sum')}
     rel.update({'stable_dt_' + k: dt_rel(k) for k in dt_keys})
+    # (each term against the largest: a term is small where the class's chatter leaves round-off
+    # differences, D's twisting say, and a contact counted twice would be a tenth of the whole)
+    scale = max(abs(v) for v in serial_energy.values())
+    rel.update({'energy_' + k: abs(split_energy[k] - v) / scale for k, v in serial_energy.items() if v != 0})
     ok = (all(v <= 1e-10 for v in rel.values()) and all(dt_all) and par['contacts'] == serial['contacts'] and serial['floor_force'] != 0
           and serial['torque_sum'] > 0)
     res = dict(model=model, family=family, loop=loop, ranks=mp.numThreads, spheres=n ** 3, steps=steps, serial=serial, mpy=par,

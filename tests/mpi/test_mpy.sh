@@ -37,5 +37,18 @@ for family in linear hertz; do
     fail=$((fail + 1))
   fi
 done
+# bad input met on one rank only: every rank ends at once, with the message (tests/mpi/mpy_error.py);
+# without it the other ranks waited for that one until mpy's timeout
+t0=$SECONDS
+rc=0; timeout 120 mpiexec --oversubscribe -n 3 "$yade" -n -x "$here/tests/mpi/mpy_error.py" >"$work/error.log" 2>&1 || rc=$?
+took=$((SECONDS - t0))
+if [ "$rc" != 0 ] && [ "$rc" != 124 ] && [ "$took" -lt 60 ] && grep -aq "yade-rolling, rank 1 of 3: contact #.*not finite" "$work/error.log" \
+     && grep -aq "BAD_CONTACT" "$work/error.log" && ! grep -aq "NOT_ENDED" "$work/error.log"; then
+  echo "ok   an error on one rank ended all 3 ranks in $took s (exit code $rc): $(grep -ao 'yade-rolling, rank 1 of 3: contact #[0-9+#]*' "$work/error.log" | head -1)"
+  pass=$((pass + 1))
+else
+  echo "FAIL error on one rank: exit code $rc after $took s"; tail -30 "$work/error.log"
+  fail=$((fail + 1))
+fi
 echo "$pass passed, $fail failed"
 [ $fail = 0 ]

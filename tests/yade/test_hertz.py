@@ -264,7 +264,7 @@ class HertzStability(unittest.TestCase):
         peak = trough = e0
         contacts = 0
         for _ in range(chunks):
-            O.run(steps, True)
+            scenarios.advance(steps)
             e = hertz_energy_total()
             peak, trough = max(peak, e), min(trough, e)
             contacts += O.interactions.countReal()

@@ -34,7 +34,7 @@ def sphere_on_wall(model, p, omega0=0.0, v0=0.0, lift=0.0):
 def spin_samples(b, chunks, steps):
     out = []
     for _ in range(chunks):
-        O.run(steps, True)
+        scenarios.advance(steps)
         out.append(O.bodies[b].state.angVel[1])
     return np.array(out)
 
@@ -171,7 +171,7 @@ class ExtremeParameters(unittest.TestCase):
             O.run(3, True)
             e0, peak, trough, contacts = O.energy.total(), 0.0, 1e300, 0
             for _ in range(300):
-                O.run(80, True)
+                scenarios.advance(80)
                 peak, trough = max(peak, O.energy.total()), min(trough, O.energy.total())
                 contacts += O.interactions.countReal()
             s = O.bodies[b].state
