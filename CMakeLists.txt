@@ -90,6 +90,10 @@ set_tests_properties(python.test_strength PROPERTIES LABELS python)
 add_test(NAME python.test_calibrate COMMAND /usr/bin/python3 -m unittest -v test_calibrate
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
 set_tests_properties(python.test_calibrate PROPERTIES LABELS python)
+# the 3D heap's surface angle on synthetic cones: no YADE
+add_test(NAME python.test_heap_geometry COMMAND /usr/bin/python3 -m unittest -v test_heap_geometry
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
+set_tests_properties(python.test_heap_geometry PROPERTIES LABELS python)
 
 if(benchmark_FOUND)
   add_executable(kernel_bench bench/kernel_bench.cpp)

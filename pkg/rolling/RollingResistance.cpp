@@ -5,9 +5,6 @@
 #include <core/Omega.hpp>
 #include <core/Scene.hpp>
 #include <core/State.hpp>
-#ifdef YADE_MPI
-#include <core/Subdomain.hpp>
-#endif
 #include <pkg/dem/NewtonIntegrator.hpp>
 #include <pkg/common/Box.hpp>
 #include <pkg/common/Facet.hpp>
@@ -207,12 +204,13 @@ void RollingInputError::abandonStep(Scene* scene, const std::string& message)
 	// A scene split over yade.mpy's ranks: the other ranks would wait for this one at the next exchange
 	// of states until mpy's timeout, and the job would end as a hang. End every rank now, the message
 	// printed first (what LAMMPS's error->one does for an error met on one rank).
-	if (auto* sub = dynamic_cast<Subdomain*>(scene->subD.get())) {
+	// (the class by its name: core/Subdomain.hpp would bring mpi4py's headers into the build's longest compile)
+	if (scene->subD && scene->subD->getClassName() == "Subdomain") {
 		int initialised = 0, finalised = 0;
 		MPI_Initialized(&initialised);
 		MPI_Finalized(&finalised);
 		if (initialised && !finalised) {
-			const MPI_Comm comm = sub->selfComm();
+			const MPI_Comm comm = MPI_COMM_WORLD; // (mpy's communicator under mpiexec; spawned workers are one job with the master)
 			int            size = 1, rank = 0;
 			MPI_Comm_size(comm, &size);
 			MPI_Comm_rank(comm, &rank);

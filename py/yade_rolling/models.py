@@ -151,7 +151,7 @@ def stable_dt(O=None):
       k_s sum(1/m + r^2/I_c) (the trace of M^-1 K of the contact's tangential oscillator, an upper
       bound of its largest eigenvalue), damping rate C_r sum(1/I_c), eta = rate/(2w), limit
       (2/w)(sqrt(1+eta^2)-eta). Measured single contacts become unstable within 0-3 % above it
-      (records/stability_line.json, docs/models.md); 'rolling' misses the coupling, which matters
+      (docs/models.md, "Time step"); 'rolling' misses the coupling, which matters
       when k_r is not much larger than k_s r^2 (small mu_r);
     - 'normal': min of 2/w_n, w_n = sqrt(k_n/m_eff);
     - 'pwave': YADE's utils.PWaveTimeStep();
@@ -286,7 +286,7 @@ def compact_contacts(shuffle_seed=-1):
     order of O.interactions (the order the loops visit) before any is swapped in, as O.save then
     O.load would leave them (FusedInteractionLoop.compactContacts, which works whichever loop the scene
     uses). Contacts made and broken over a long run leave these objects scattered over the heap, and
-    the step then waits on memory (records/compaction_step.json; docs/performance.md). The trajectory does not change (tested).
+    the step then waits on memory (docs/performance.md). The trajectory does not change (tested).
     Caveat: a Python reference to an old I.geom or I.phys, held across the call, keeps the old object,
     which no longer follows the contact; read I.phys anew. shuffle_seed >= 0: copies in a shuffled
     order instead (a scattered heap, to measure what scatter costs). Returns the number of contacts moved."""

@@ -1,5 +1,6 @@
 """Free surface, angle of repose and packing fraction of a 2D pile of discs, measured with CGAL
-(pkg/rolling/PileGeometry.hpp): the alpha shape of the disc centres and the discs' power cells.
+(pkg/rolling/PileGeometry.hpp): the alpha shape of the disc centres and the discs' power cells; and
+the angle of a 3D heap of spheres from its radial surface profile (numpy).
 
 The C++ code is loaded with ctypes from `_pile_geometry.so` beside this file (installed by
 scripts/run.sh setup), or from the path in $YADE_ROLLING_PILE_GEOMETRY; it needs no YADE.
@@ -123,3 +124,33 @@ def core_region(surface, floor=0.0, d=0.008):
     mid, half = 0.5 * (above.min() + above.max()), 0.25 * (above.max() - above.min())
     top = np.interp([mid - half, mid + half], xs, zs).min()
     return (mid - half, mid + half, floor + 2 * d, top - 2 * d)
+
+
+def heap_surface_3d(x, y, z, r, floor=0.0, axis=None, width=None):
+    """The free surface of a 3D heap of spheres as its radial profile: the heap's axis (vertical,
+    through `axis` = (x, y), default the spheres' centroid), the distance rho of each sphere from it, and
+    in rings of `width` [m] (default one mean diameter) the highest sphere top z + r there. Returns
+    (rho, ztop) of the rings that hold a sphere, rho at each ring's middle; heights above `floor`."""
+    x, y, z, r = (np.asarray(v, float) for v in (x, y, z, r))
+    cx, cy = (float(np.mean(x)), float(np.mean(y))) if axis is None else axis
+    rho = np.hypot(x - cx, y - cy)
+    width = width or 2 * float(np.mean(r))
+    ring = np.floor(rho / width).astype(int)
+    top = np.full(ring.max() + 1, -np.inf)
+    np.maximum.at(top, ring, z + r - floor)
+    held = np.isfinite(top)
+    return (np.arange(len(top))[held] + 0.5) * width, top[held]
+
+
+def heap_angle_3d(x, y, z, r, floor=0.0, band=(0.2, 0.8), axis=None):
+    """Angle of repose [deg] of a 3D heap: the straight line fitted to its radial surface profile
+    (heap_surface_3d, the cone through the highest sphere of each ring) between band[0] and band[1] of
+    its height above `floor`, outside its flat top. Returns (angle, height, (rho, ztop)); angle None
+    when fewer than three rings lie in the band."""
+    rho, top = heap_surface_3d(x, y, z, r, floor, axis)
+    h = float(top.max())
+    sel = (top > band[0] * h) & (top < band[1] * h)
+    if sel.sum() < 3:
+        return None, h, (rho, top)
+    slope = np.polyfit(rho[sel], top[sel], 1)[0]
+    return float(math.degrees(math.atan(-slope))), h, (rho, top)
