@@ -3,7 +3,7 @@
 # slumps into a heap; after t seconds its height and angle of repose (pile_geometry.heap_angle_3d: the
 # cone through the highest sphere of each ring about the heap's axis) are measured. Every rank runs
 # the script:
-#   OMP_NUM_THREADS=1 yade -n -j1 -x scripts/mpy_heap.py --seed=1 [--n=12 --t=0.6]             (serial)
+#   OMP_NUM_THREADS=1 yade -n -j1 -x scripts/mpy_heap.py --seed=1 [--n=12 --time=0.6]             (serial)
 #   mpiexec --oversubscribe -n 3 yade -n -x scripts/mpy_heap.py --seed=1 --mode=mpy [...]      (master + 2 workers)
 # Prints one line 'HEAP {...}' (scripts/mpy_heap.sh gathers them into records/mpy_heap.json).
 import json
@@ -21,7 +21,7 @@ from yade_rolling.scenarios import lattice_on_box
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
-n, seed, mode, t_end = int(opt.get('n', 12)), int(opt.get('seed', 1)), opt.get('mode', 'serial'), float(opt.get('t', 0.6))
+n, seed, mode, t_end = int(opt.get('n', 12)), int(opt.get('seed', 1)), opt.get('mode', 'serial'), float(opt.get('time', 0.6))
 R = 0.005
 if mode == 'mpy':
     from yade import mpy as mp
@@ -30,7 +30,7 @@ else:
     workers = 0
 
 p = Params(young=1e6, mu_s=0.5, mu_r=0.3, eta_r=0.5)
-mat = O.materials.append(material(p))
+mat = O.materials.append(material(p, normalDamping=0.5))   # inelastic impacts: the column settles instead of bouncing
 floor = lattice_on_box(n, mat, radius=R, spin=1.0, speed=0.2, workers=workers, seed=seed)
 O.bodies[floor].shape.extents = (4 * n * R, 4 * n * R, R)   # room for the heap's foot
 ip2, law2 = functors('C', p)
@@ -38,7 +38,7 @@ ip2.timeStepCheck = 'off'   # (a fixed step, the same on every rank: 0.1 of the 
 O.engines = [W.ForceResetter(),
              W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb()], label='collider', verletDist=0.2 * R),
              W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom()], [ip2], [law2]),
-             W.NewtonIntegrator(damping=0.0, gravity=(0, 0, -9.81), label='newton')]
+             W.NewtonIntegrator(damping=float(opt.get('damping', 0.3)), gravity=(0, 0, -9.81), label='newton')]
 m = p.density * 4.0 / 3.0 * math.pi * R ** 3
 O.dt = 0.1 * 2 * math.sqrt(m / 2 / (p.young * R))   # 0.1 x 2/w_n of a pair (k_n = E r / 2 between spheres)
 steps = int(round(t_end / O.dt))
