@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every class on both contact families, each under InteractionLoop and FusedInteractionLoop, under yade.mpy on 3 processes (master + 2 workers) against the serial run
+# Every class on both contact families, each under InteractionLoop and FusedInteractionLoop, under yade.mpy on 3 processes (master + 2 workers; two of them also on 4: master + 3 workers) against the serial run
 # of the same scene (tests/mpi/mpy_pour.py): kinetic energy, floor force and the contacts' rolling
 # torques to 1e-10 relative; and type C's contact history carried by migration (mpy_migrate.py). Usage: test_mpy.sh YADE_EXE
 set -euo pipefail
@@ -10,12 +10,14 @@ trap 'rm -rf "$work"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_mpi_yield_when_idle=1
 pass=0 fail=0
 # (each class on both families; each class and each family under both loops)
-for cfg in A:linear:plain A:hertz:fused B:linear:fused B:hertz:plain C:linear:plain C:hertz:fused D:linear:fused D:hertz:plain; do
-  IFS=: read -r model family loop <<<"$cfg"
+# (master + 2 workers; the last two: master + 3 workers)
+for cfg in A:linear:plain:3 A:hertz:fused:3 B:linear:fused:3 B:hertz:plain:3 C:linear:plain:3 C:hertz:fused:3 D:linear:fused:3 D:hertz:plain:3 \
+           C:linear:fused:4 A:hertz:plain:4; do
+  IFS=: read -r model family loop ranks <<<"$cfg"
   t0=$SECONDS
-  if timeout 120 mpiexec --oversubscribe -n 3 "$yade" -n -x "$here/tests/mpi/mpy_pour.py" --model="$model" --family="$family" --loop="$loop" \
+  if timeout 120 mpiexec --oversubscribe -n "$ranks" "$yade" -n -x "$here/tests/mpi/mpy_pour.py" --model="$model" --family="$family" --loop="$loop" \
        --out="$work/$model-$family-$loop.json" >"$work/$model-$family-$loop.log" 2>&1; then
-    /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print('ok   %s %s %s: %d spheres, %d contacts, relative differences %s (%d s)' % (r['model'], r['family'], r['loop'], r['spheres'], r['serial']['contacts'], ', '.join('%s %.1e' % kv for kv in sorted(r['relative'].items())), int(sys.argv[2])))" \
+    /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print('ok   %s %s %s, %d ranks: %d spheres, %d contacts, relative differences %s (%d s)' % (r['model'], r['family'], r['loop'], r['ranks'], r['spheres'], r['serial']['contacts'], ', '.join('%s %.1e' % kv for kv in sorted(r['relative'].items())), int(sys.argv[2])))" \
       "$work/$model-$family-$loop.json" $((SECONDS - t0))
     pass=$((pass + 1))
   else
