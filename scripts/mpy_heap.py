@@ -57,8 +57,21 @@ if mode != 'mpy' or mp.rank == 0:
     rs = [b.shape.radius for b in spheres]
     angle, height, _ = pile_geometry.heap_angle_3d(xs, ys, zs, rs, floor=0.0, band=(0.2, 0.6))
     kinetic = sum(0.5 * b.state.mass * b.state.vel.squaredNorm() for b in spheres)
+    # the deepest sphere-sphere overlap at the end, from the positions alone (a contact a rank did not
+    # compute shows as an overlap deeper than the load explains) [in radii], and how many pairs overlap
+    import numpy as np
+    P = np.array([tuple(b.state.pos) for b in spheres])
+    deepest, overlapping = 0.0, 0
+    for i in range(0, len(P), 256):
+        d = np.sqrt(((P[i:i + 256, None, :] - P[None, :, :]) ** 2).sum(-1))
+        o = 2 * R - d
+        o[np.arange(min(256, len(P) - i)), np.arange(i, min(i + 256, len(P)))] = -1.0   # a sphere with itself
+        deepest = max(deepest, float(o.max()) / R)
+        overlapping += int((o > 1e-4 * R).sum())
+    overlapping //= 2
     print('HEAP ' + json.dumps(dict(mode=mode, ranks=mp.numThreads if mode == 'mpy' else 1, seed=seed, spheres=len(spheres), steps=steps, dt=O.dt,
-                                    t=t_end, height_m=height, angle_deg=angle, kinetic_J=kinetic, wall_s=wall)), flush=True)
+                                    t=t_end, height_m=height, angle_deg=angle, kinetic_J=kinetic, deepest_overlap_R=deepest,
+                                    overlapping_pairs=overlapping, wall_s=wall)), flush=True)
 if mode == 'mpy':
     mp.comm.barrier()
     mp.MPI.Finalize()
