@@ -9,35 +9,32 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_mpi_yield_when_idle=1
 pass=0 fail=0
-# (each class on both families; each class and each family under both loops)
-# (master + 2 workers; the last two: master + 3 workers)
+# run_case NAME RANKS SUMMARY SCRIPT ARGS...: SCRIPT on RANKS processes, its JSON result in $work/NAME.json;
+# ok with SUMMARY (a Python expression over the result r and its time t) or FAIL with its result line
+run_case() {
+  local name=$1 ranks=$2 summary=$3 script=$4; shift 4
+  local t0=$SECONDS
+  if timeout 120 mpiexec --oversubscribe -n "$ranks" "$yade" -n -x "$here/tests/mpi/$script" "$@" --out="$work/$name.json" >"$work/$name.log" 2>&1; then
+    /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); t=int(sys.argv[2]); print('ok   ' + ($summary))" "$work/$name.json" $((SECONDS - t0))
+    pass=$((pass + 1))
+  else
+    echo "FAIL $name"; grep -a "MPY_RESULT" "$work/$name.log" || tail -30 "$work/$name.log"
+    fail=$((fail + 1))
+  fi
+}
+# (each class on both families; each class and each family under both loops; master + 2 workers, the
+# last two master + 3 workers)
+pour="'%s %s %s, %d ranks: %d spheres, %d contacts, relative differences %s (%d s)' % (r['model'], r['family'], r['loop'], r['ranks'], r['spheres'], r['serial']['contacts'], ', '.join('%s %.1e' % kv for kv in sorted(r['relative'].items())), t)"
 for cfg in A:linear:plain:3 A:hertz:fused:3 B:linear:fused:3 B:hertz:plain:3 C:linear:plain:3 C:hertz:fused:3 D:linear:fused:3 D:hertz:plain:3 \
            C:linear:fused:4 A:hertz:plain:4; do
   IFS=: read -r model family loop ranks <<<"$cfg"
-  t0=$SECONDS
-  if timeout 120 mpiexec --oversubscribe -n "$ranks" "$yade" -n -x "$here/tests/mpi/mpy_pour.py" --model="$model" --family="$family" --loop="$loop" \
-       --out="$work/$model-$family-$loop.json" >"$work/$model-$family-$loop.log" 2>&1; then
-    /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print('ok   %s %s %s, %d ranks: %d spheres, %d contacts, relative differences %s (%d s)' % (r['model'], r['family'], r['loop'], r['ranks'], r['spheres'], r['serial']['contacts'], ', '.join('%s %.1e' % kv for kv in sorted(r['relative'].items())), int(sys.argv[2])))" \
-      "$work/$model-$family-$loop.json" $((SECONDS - t0))
-    pass=$((pass + 1))
-  else
-    echo "FAIL $cfg"; grep -a "MPY_RESULT" "$work/$model-$family-$loop.log" || tail -30 "$work/$model-$family-$loop.log"
-    fail=$((fail + 1))
-  fi
+  run_case "$model-$family-$loop-$ranks" "$ranks" "$pour" mpy_pour.py --model="$model" --family="$family" --loop="$loop"
 done
 # contact history carried by migration: type C at rest below its critical slope, the spheres either side
 # of the boundary moved to the other worker midway (tests/mpi/mpy_migrate.py), on both families
+migration="'migration C %s: bodies %s moved to workers %s; spring torques against serial %.1e, positions %.1e m; held within %.1e m (%d s)' % (r['family'], r['moved'], r['owners_after'], r['spring_torque_rel'], r['position_diff_m'], r['drift_from_start_m'], t)"
 for family in linear hertz; do
-  t0=$SECONDS
-  if timeout 120 mpiexec --oversubscribe -n 3 "$yade" -n -x "$here/tests/mpi/mpy_migrate.py" --family="$family" \
-       --out="$work/migrate-$family.json" >"$work/migrate-$family.log" 2>&1; then
-    /usr/bin/python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print('ok   migration C %s: bodies %s moved to workers %s; spring torques against serial %.1e, positions %.1e m; held within %.1e m (%d s)' % (r['family'], r['moved'], r['owners_after'], r['spring_torque_rel'], r['position_diff_m'], r['drift_from_start_m'], int(sys.argv[2])))" \
-      "$work/migrate-$family.json" $((SECONDS - t0))
-    pass=$((pass + 1))
-  else
-    echo "FAIL migration $family"; grep -a "MPY_RESULT" "$work/migrate-$family.log" || tail -30 "$work/migrate-$family.log"
-    fail=$((fail + 1))
-  fi
+  run_case "migrate-$family" 3 "$migration" mpy_migrate.py --family="$family"
 done
 # bad input met on one rank only: every rank ends at once, with the message (tests/mpi/mpy_error.py);
 # without it the other ranks waited for that one until mpy's timeout
