@@ -78,22 +78,13 @@ else()
   message(WARNING "CGAL not found (Debian: libcgal-dev): the pile geometry (alpha shape, power cells) is not built")
 endif()
 
-# analytic answers: plain Debian python, no YADE
-add_test(NAME python.test_analytic COMMAND /usr/bin/python3 -m unittest -v test_analytic
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
-set_tests_properties(python.test_analytic PROPERTIES LABELS python)
-# the triaxial record's derived angles: plain Debian python, no YADE
-add_test(NAME python.test_strength COMMAND /usr/bin/python3 -m unittest -v test_strength
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
-set_tests_properties(python.test_strength PROPERTIES LABELS python)
-# the mu_r calibration's search on synthetic curves, and on the committed triaxial record: no YADE
-add_test(NAME python.test_calibrate COMMAND /usr/bin/python3 -m unittest -v test_calibrate
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
-set_tests_properties(python.test_calibrate PROPERTIES LABELS python)
-# the 3D heap's surface angle on synthetic cones: no YADE
-add_test(NAME python.test_heap_geometry COMMAND /usr/bin/python3 -m unittest -v test_heap_geometry
-         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
-set_tests_properties(python.test_heap_geometry PROPERTIES LABELS python)
+# plain Debian python, no YADE: the analytic answers, the triaxial record's derived angles, the mu_r
+# calibration's search (synthetic curves and the committed record), the 3D heap's angle on synthetic cones
+foreach(_t analytic strength calibrate heap_geometry)
+  add_test(NAME python.test_${_t} COMMAND /usr/bin/python3 -m unittest -v test_${_t}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python.test_${_t} PROPERTIES LABELS python)
+endforeach()
 
 if(benchmark_FOUND)
   add_executable(kernel_bench bench/kernel_bench.cpp)

@@ -20,6 +20,8 @@ tests/yade/test_stability.py to show in which ledger the impact's and the size r
 """
 import yade
 
+from .models import kinetic_energy
+
 
 def _mindlin(O):
     """The scene's Law2_ScGeom_MindlinPhys_Mindlin: YADE's own, or the one a Hertz-Mindlin law of ours
@@ -48,8 +50,7 @@ def _springs(O, mindlin):
 
 
 def _kinetic(O):
-    return sum(0.5 * b.state.mass * b.state.vel.squaredNorm() + 0.5 * b.state.inertia[0] * b.state.angVel.squaredNorm()
-               for b in O.bodies if b.dynamic)
+    return sum(kinetic_energy(b.state) for b in O.bodies if b.dynamic)
 
 
 def run(steps):

@@ -221,13 +221,16 @@ def merged_energy(O=None):
     out = {k: energy.get(k, 0.0) for k in CONTACT_ENERGIES}
     mp = _split_mpy()
     mine = (lambda b: b.subdomain == mp.rank) if mp else (lambda b: True)
-    def kinetic(s):
-        w = s.ori.conjugate() * s.angVel   # in the principal axes
-        return 0.5 * s.mass * s.vel.squaredNorm() + 0.5 * sum(s.inertia[i] * w[i] ** 2 for i in range(3))
-    out['kinetic'] = sum(kinetic(b.state) for b in O.bodies if b and b.dynamic and not b.isClumpMember and mine(b))
+    out['kinetic'] = sum(kinetic_energy(b.state) for b in O.bodies if b and b.dynamic and not b.isClumpMember and mine(b))
     if mp:
         out = {k: mp.comm.allreduce(v, op=mp.MPI.SUM) for k, v in out.items()}
     return out
+
+
+def kinetic_energy(state):
+    """Kinetic energy of one body [J], translation and rotation (the spin taken in the principal axes)."""
+    w = state.ori.conjugate() * state.angVel
+    return 0.5 * state.mass * state.vel.squaredNorm() + 0.5 * sum(state.inertia[i] * w[i] ** 2 for i in range(3))
 
 
 def _split_mpy():
