@@ -40,8 +40,10 @@ ROLLING_KERNEL_INLINE bool contactStep(State& b1, State& b2, ContactState& c)
 	const V      n    = d / dist;
 	const double pen  = sum - dist;
 	const V      turnAxis  = c.normalPrev.cross(n);
-	const V      twistAxis = (0.5 * dt * (b1.angVel + b2.angVel).dot(n)) * n;
-	turnWithContact(c.shearForce, turnAxis, twistAxis);
+	const double twistAngle = 0.5 * dt * (b1.angVel + b2.angVel).dot(n);
+	// the shear force turned as ScGeom::rotate turns it
+	c.shearForce -= c.shearForce.cross(turnAxis);
+	c.shearForce -= c.shearForce.cross(twistAngle * n);
 	const double a1 = c.r1 - 0.5 * pen, a2 = c.r2 - 0.5 * pen;
 	const V      vRel = (b2.vel - a2 * b2.angVel.cross(n)) - (b1.vel + a1 * b1.angVel.cross(n));
 	c.shearForce -= (ks * dt) * tangentialPart<double>(vRel, n);
@@ -49,7 +51,7 @@ ROLLING_KERNEL_INLINE bool contactStep(State& b1, State& b2, ContactState& c)
 	const double cap = mu * fn;
 	if (c.shearForce.squaredNorm() > cap * cap) c.shearForce *= cap / c.shearForce.norm();
 	const auto split = splitRelativeRotation<double>(V(b1.angVel - b2.angVel), n);
-	carryWithContact<double>(c.springTorque, n, turnAxis, twistAxis);
+	carryWithContact<double>(c.springTorque, n, twistAngle);
 	const auto step = epsdUpdate<double>(c.springTorque, split.omegaRolling, kr, mur * 0.5 * radius * fn, Cr, 1.0, dt);
 	const V    M    = c.springTorque - step.dashpot * split.omegaRolling;
 	const V    F    = c.shearForce - fn * n; // on body 1

@@ -55,7 +55,7 @@ void C(benchmark::State& st, double damping, bool twist)
 	for (auto _ : st)
 		for (size_t i = 0; i < N; ++i) {
 			auto k    = splitRelativeRotation<double>(c.w[i], c.n[i]);
-			carryWithContact<double>(c.Mk[i], c.n[i], V::Zero(), V::Zero());
+			carryWithContact<double>(c.Mk[i], c.n[i], 1e-5);
 			auto step = epsdUpdate<double>(c.Mk[i], k.omegaRolling, kr, cap, damping, 0.0, dt);
 			benchmark::DoNotOptimize(step);
 			if (damping != 0) benchmark::DoNotOptimize(Eigen::Vector3d(c.Mk[i] - step.dashpot * k.omegaRolling)); // the applied torque, as the law

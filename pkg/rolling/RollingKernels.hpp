@@ -161,31 +161,19 @@ namespace rolling { namespace kernel {
 		S       plasticWork;     // energy dissipated by the radial return this step [J]
 	};
 
-	// Type C's M^k must be objective: turned with the contact at every step before its increment.
-	// The law turns it with YADE's own rotation of the contact (ScGeom::rotate, as for the shear
-	// force: about turnAxis = n_prev x n, the normal's small rotation, and about twistAxis =
-	// dt/2 (omega_1 + omega_2).n n, the pair's mean spin about n, both to first order), then puts it
-	// back into the tangent plane with the magnitude it had before (the first-order rotations
-	// lengthen it by O(angle^2) per step, which would otherwise accumulate).
-	template <class S> inline void turnWithContact(Vec3<S>& v, const Vec3<S>& turnAxis, const Vec3<S>& twistAxis)
-	{
-		v -= v.cross(turnAxis);
-		v -= v.cross(twistAxis);
-	}
-
-	template <class S> ROLLING_KERNEL_INLINE void backToTangentPlane(Vec3<S>& v, const Vec3<S>& n, S magnitude2Before)
-	{
-		v -= v.dot(n) * n;
-		const S newMag2 = v.squaredNorm(); // 0: v stays 0, no test needed
-		if (newMag2 > 0) v *= scalar::sqrt(magnitude2Before / newMag2);
-	}
-
-	// Both, as the law does them (with ScGeom::rotate for turnWithContact).
-	template <class S> inline void carryWithContact(Vec3<S>& v, const Vec3<S>& n, const Vec3<S>& turnAxis, const Vec3<S>& twistAxis)
+	// Type C's M^k must be objective: carried with the contact at every step before its increment.
+	// Onto the new tangent plane (the normal's tilt, to first order: v - (v.n)n), turned about n by the
+	// pair's mean spin (v + a n x v with a = dt/2 (omega_1 + omega_2).n, first order, as YADE turns
+	// the shear force), then given back the magnitude it had (the first-order turns change it by
+	// O(angle^2) per step, which would accumulate). It needs no previous normal and no call into
+	// ScGeom::rotate: the tilt is read off the new normal.
+	template <class S> ROLLING_KERNEL_INLINE void carryWithContact(Vec3<S>& v, const Vec3<S>& n, S twistAngle)
 	{
 		const S mag2 = v.squaredNorm();
-		turnWithContact(v, turnAxis, twistAxis);
-		backToTangentPlane(v, n, mag2);
+		v -= v.dot(n) * n;
+		v += twistAngle * n.cross(v);
+		const S newMag2 = v.squaredNorm(); // 0: v stays 0, no test needed
+		if (newMag2 > 0) v *= scalar::sqrt(mag2 / newMag2);
 	}
 
 	// One step of the spring-dashpot on a springTorque already carried with the contact.

@@ -1047,7 +1047,6 @@ template <class Sink> struct LinearFamily {
 	{
 		return law.template linearContact<Options>(geom, phys, I, c, sink);
 	}
-	ROLLING_ALWAYS_INLINE Vector3r& rotate(const ScGeom& geom, Vector3r& v) const { return sink.rotate(geom, v); }
 	template <bool Options, bool Pair, class Law, class PhysT>
 	ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
@@ -1211,7 +1210,6 @@ template <class Sink> struct MindlinFamily {
 			sink.apply(I->getId1(), I->getId2(), c.force, Vector3r(-c.force), torque1, torque2);
 		return true;
 	}
-	static ROLLING_ALWAYS_INLINE Vector3r& rotate(const ScGeom& geom, Vector3r& v) { return geom.rotate(v); }
 	// the rule's k_r with this step's tangent stiffnesses (Law2_ScGeom_MindlinPhys_Mindlin stores
 	// them in kn and ks), and the dashpot with it; 'given' keeps its constant k_r
 	template <class PhysT> static ROLLING_ALWAYS_INLINE Real rollingStiffness(PhysT& phys)
@@ -1354,18 +1352,14 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(Family family, shared
 	const bool energy = Options && scene->trackEnergy;
 	Vector3r   lastDamping; // last step's dashpot torque: what was applied minus its spring part (energy only)
 	if (energy) lastDamping = phys.rollingTorque - phys.springTorque;
-	// M^k turned with the contact (YADE's rotation of this step, as for the shear force) and back in
-	// the tangent plane with its magnitude; first, while no value is held in a register across
-	// ScGeom::rotate's call (it clobbers them all: 16 spills and reloads when it came later)
-	const Real magnitude2 = phys.springTorque.squaredNorm();
-	family.rotate(geom, phys.springTorque);
-	kr::backToTangentPlane<Real>(phys.springTorque, geom.normal, magnitude2);
 	Contact c;
 	if (!family.template contact<Options>(*this, ig, ip, geom, phys, I, c)) {
 		// the spring's energy is released, and the dashpot's last torque did its work
 		if (energy) releaseOnOpening(phys, geom, I, kr::springEnergy<Real>(phys.springTorque, phys.kr), lastDamping);
 		return false;
 	}
+	// M^k carried with the contact: onto this step's tangent plane, turned by the pair's mean spin about n
+	kr::carryWithContact<Real>(phys.springTorque, geom.normal, (Real(0.5) * scene->dt) * geom.normal.dot(c.s1->angVel + c.s2->angVel));
 	splitRelativeRotation(geom, c);
 	const Real cap  = phys.rollingFriction * phys.rollingRadius * c.fn;
 	const Real kr_  = Family::rollingStiffness(phys);

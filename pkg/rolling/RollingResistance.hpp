@@ -509,9 +509,9 @@ REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys);
 template <class Sink> struct LinearFamily;
 template <class Sink> struct MindlinFamily;
 
-// The loop slot of the laws: where a contact's forces and torques go, and how its tangent vectors
-// (shear force, C's spring torque) turn with it. InteractionLoop's functors hand the forces to the
-// scene's ForceContainer (four calls per contact) and turn vectors by the geometry's ScGeom::rotate;
+// The loop slot of the laws: where a contact's forces and torques go, and how its shear force turns
+// with it. InteractionLoop's functors hand the forces to the scene's ForceContainer (four calls per
+// contact) and turn the shear force by the geometry's ScGeom::rotate;
 // FusedInteractionLoop gives the laws its thread's own arrays, which it adds to the container once per
 // body at the end of the loop, and the rotation of the contact it computed itself in the loop.
 struct SceneForces {

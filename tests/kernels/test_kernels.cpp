@@ -64,7 +64,7 @@ TEST(Scalar, KernelsInLongDouble)
 	const VL A = constantTorque<L>(k.omegaRolling, 2.0L, 1e-12L, true, 1.0L, 1e-3L);
 	EXPECT_NEAR(static_cast<double>(A.norm()), 2.0, 1e-15);
 	VL         Mk(0.5L, 0, 0);
-	carryWithContact<L>(Mk, n, VL::Zero(), VL(0, 0, 1e-3L));
+	carryWithContact<L>(Mk, n, 1e-3L);
 	const auto step = epsdUpdate<L>(Mk, k.omegaRolling, 10.0L, 0.4L, 0.1L, 0.0L, 1e-3L);
 	EXPECT_TRUE(step.fullyMobilised);
 	EXPECT_NEAR(static_cast<double>(Mk.norm()), 0.4, 1e-15);
@@ -200,7 +200,7 @@ TEST(TypeC, StoredTorqueReprojectedWhenNormalTurns)
 	V            Mk = V(0.5, 0, 0);
 	const double a  = 0.3; // normal turns by 0.3 rad in the x-z plane
 	const V      n(std::sin(a), 0, std::cos(a));
-	carryWithContact<double>(Mk, n, V::Zero(), V::Zero());
+	carryWithContact<double>(Mk, n, 0.0);
 	epsdUpdate<double>(Mk, V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
 	EXPECT_NEAR(Mk.dot(n), 0.0, 1e-15);  // in the new tangent plane
 	EXPECT_NEAR(Mk.norm(), 0.5, 1e-15);  // magnitude kept
@@ -211,14 +211,14 @@ TEST(TypeC, ReprojectionKeepsZeroAndSmallTilts)
 {
 	const V n = V(0.1, -0.2, 1).normalized();
 	V       zero = V::Zero();
-	backToTangentPlane<double>(zero, n, 0.0);
+	carryWithContact<double>(zero, n, 1e-3);
 	EXPECT_EQ(zero, V::Zero()); // a spring at rest stays exactly at rest (no test on |v| = 0 inside)
 	// a tilt of 1e-5 rad per step, the usual size: the magnitude is restored to round-off and the
 	// direction is the tangential one
 	const double a = 1e-5;
 	const V      t = (V(1, 0, 0) - n.x() * n).normalized();
 	V            v = 0.7 * (std::cos(a) * t + std::sin(a) * n);
-	backToTangentPlane<double>(v, n, 0.49);
+	carryWithContact<double>(v, n, 0.0);
 	EXPECT_NEAR(v.dot(n), 0.0, 1e-16);
 	EXPECT_NEAR((v - 0.7 * t).norm(), 0.0, 4e-16);
 }
@@ -242,7 +242,7 @@ TEST(TypeC, StoredTorqueTurnsWithTheTwistOfThePair)
 	const int    steps = 20000;
 	V            Mk(0.3, 0, 0);
 	for (int i = 0; i < steps; ++i)
-		carryWithContact<double>(Mk, ez, V::Zero(), 0.5 * h * (w + w) * ez);
+		carryWithContact<double>(Mk, ez, 0.5 * h * (w + w));
 		epsdUpdate<double>(Mk, V::Zero(), 1.0, 10.0, 0.0, 0.0, h);
 	// the first-order rotation (YADE's form) turns by atan(w h) per step, not w h: (w h)^3/3 = 4e-11
 	// rad less per step, 8e-7 rad over the run; the direction is that to round-off, the angle 10 rad
@@ -262,7 +262,7 @@ TEST(TypeC, StoredTorqueTurnsWithTheNormal)
 	V            Mk(0.2, 0, 0), n = ez;
 	for (int i = 1; i <= steps; ++i) {
 		const V nNew(std::sin(i * da), 0, std::cos(i * da));
-		carryWithContact<double>(Mk, nNew, n.cross(nNew), V::Zero());
+		carryWithContact<double>(Mk, nNew, 0.0);
 		epsdUpdate<double>(Mk, V::Zero(), 1.0, 10.0, 0.0, 0.0, dt);
 		n = nNew;
 	}
