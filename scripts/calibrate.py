@@ -1,12 +1,14 @@
-# Calibrate mu_r of one class to a target triaxial friction angle (phi_cs or phi_peak), with its
-# uncertainty: brackets and narrows mu_r over batches of scripts/triaxial.py runs (yade-batch on this
-# machine, or the SLURM runner with --runner=slurm), several seeds per point, reusing every run already
-# made (records/triaxial.json, and the job directories under --runs). yade_rolling.calibrate; docs/models.md.
-#   bash scripts/run.sh calibrate --model=C --observable=phi_cs --target=30 --sigma=0.5 [--seeds=1,2]
-#        [--spheres=2000 --strain=0.3] [--mu-lo=0 --mu-hi=0.5 --max-points=8] [--runner=batch|slurm] [--runs=DIR]
-#        [--records=records/triaxial.json] [--out=FILE] [--dry]
+# Calibrate mu_r of one class to a target angle with its uncertainty: the angle of repose of the
+# lifted-cylinder test (scripts/repose.py, --observable=repose) or a triaxial friction angle
+# (scripts/triaxial.py, phi_cs or phi_peak). Brackets and narrows mu_r over batches of runs (yade-batch
+# on this machine, or the SLURM runner with --runner=slurm), several seeds per point, reusing every run
+# already made (the records, records/repose.json or records/triaxial.json, and the job directories
+# under --runs). yade_rolling.calibrate; docs/models.md.
+#   bash scripts/run.sh calibrate --model=C --observable=repose --target=30 --sigma=0.5 [--family=linear|hertz]
+#        [--seeds=1,2] [--spheres=2000] [--mu-lo=0 --mu-hi=0.5 --max-points=8] [--runner=batch|slurm] [--runs=DIR]
+#        [--records=FILE] [--out=FILE] [--dry]
+#   bash scripts/run.sh calibrate --model=C --observable=phi_cs --target=30 --sigma=0.5 [--strain=0.3] [...]
 # --dry: from the records alone, running nothing (the interpolation between measured points).
-# The angle-of-repose observable needs the 3D heap test, which is not built yet.
 import argparse
 import datetime
 import json
@@ -19,12 +21,13 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, '..'))
 sys.path.insert(0, os.path.join(ROOT, 'py'))
 from yade_rolling import calibrate as cal  # noqa: E402
-from yade_rolling import cluster  # noqa: E402
+from yade_rolling import cluster, jobs  # noqa: E402
 from yade_rolling.strength import summary  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__)
 ap.add_argument('--model', required=True, choices=['A', 'B', 'C', 'D', 'cohfrict'])
-ap.add_argument('--observable', default='phi_cs', choices=['phi_cs', 'phi_peak'])
+ap.add_argument('--observable', default='phi_cs', choices=['phi_cs', 'phi_peak', 'repose'])
+ap.add_argument('--family', default='linear', choices=['linear', 'hertz'], help='contact family (the repose test; the triaxial test is linear only)')
 ap.add_argument('--target', type=float, required=True, help='the laboratory value [deg]')
 ap.add_argument('--sigma', type=float, required=True, help="the laboratory value's standard uncertainty [deg]")
 ap.add_argument('--seeds', default='1,2')
@@ -36,23 +39,40 @@ ap.add_argument('--max-points', type=int, default=8)
 ap.add_argument('--scatter', type=float, default=0.5, help='seed scatter [deg] assumed where a point has one seed')
 ap.add_argument('--runner', default='batch', choices=['batch', 'slurm'])
 ap.add_argument('--runs', default=os.path.join(os.environ.get('YADE_ROLLING_CACHE', '/var/cache/yade-rolling'), 'runs', 'calibrate'))
-ap.add_argument('--records', default=os.path.join(ROOT, 'records', 'triaxial.json'))
+ap.add_argument('--records', help='records to reuse (default records/repose.json or records/triaxial.json)')
 ap.add_argument('--yade', default=os.environ.get('YADE_EXE', 'yade'))
 ap.add_argument('--out')
 ap.add_argument('--dry', action='store_true')
 a = ap.parse_args()
-key = a.observable + '_deg'
+repose = a.observable == 'repose'
+if not repose and a.family != 'linear':
+    ap.error('the triaxial test runs the linear family only: --family=hertz needs --observable=repose')
+key = 'angle_deg' if repose else a.observable + '_deg'
+script = os.path.join(HERE, 'repose.py' if repose else 'triaxial.py')
+a.records = a.records or os.path.join(ROOT, 'records', 'repose.json' if repose else 'triaxial.json')
 seeds = tuple(int(s) for s in a.seeds.split(','))
 t0 = time.time()
 ran = []   # the jobs this call ran (reused ones are not listed)
 
 
 def job_name(mu, seed):
-    return '%s-mu%g-n%d-e%g-seed%d' % (a.model, mu, a.spheres, a.strain, seed)   # as scripts/triaxial.py names it
+    """The job directory the run's script names (yade_rolling.jobs)."""
+    return jobs.repose(a.model, a.family, mu, a.spheres, seed) if repose else jobs.triaxial(a.model, mu, a.spheres, a.strain, seed)
+
+
+def table_line(mu, seed):
+    return ("'%s' '%s' %r %d %d" % (a.model, a.family, mu, a.spheres, seed)) if repose else ("'%s' %r %d %r %d" % (a.model, mu, a.spheres, a.strain, seed))
 
 
 def same_spec(r):
+    if repose:
+        return r['spec'].get('n_spheres') == a.spheres and r.get('family', 'linear') == a.family
     return r['spec'].get('n_spheres') == a.spheres and abs(r['spec'].get('axial_strain', 0) - a.strain) < 1e-12
+
+
+def value(d):
+    """The observable of a finished job's record.json."""
+    return d[key] if repose else summary(d['rows'])[key]   # (triaxial: as scripts/gather_triaxial.py derives it)
 
 
 records = []
@@ -69,46 +89,46 @@ def made(mu, wanted):
         if s not in have and os.path.exists(rec):
             with open(rec) as f:
                 d = json.load(f)
-            have[s] = summary(d['rows'])[key]   # as scripts/gather_triaxial.py derives it
+            have[s] = value(d)
     return have
 
 
-def run_batch(jobs):
+def run_batch(todo):
     """The missing runs [(mu, seed)] as one table: yade-batch here, or an array job on SLURM (waited for)."""
     os.makedirs(a.runs, exist_ok=True)
-    mus = sorted({mu for mu, _ in jobs})
-    table = os.path.join(a.runs, 'calibrate-%s-mu%s.table' % (a.model, '_'.join('%g' % mu for mu in mus)))
+    mus = sorted({mu for mu, _ in todo})
+    table = os.path.join(a.runs, 'calibrate-%s-%s-mu%s.table' % (a.observable, a.model, '_'.join('%g' % mu for mu in mus)))
     with open(table, 'w') as f:
-        f.write('# calibration points (scripts/calibrate.py)\nmodel mu_r spheres strain seed\n')
-        for mu, s in jobs:
-            f.write("'%s' %r %d %r %d\n" % (a.model, mu, a.spheres, a.strain, s))
+        f.write('# calibration points (scripts/calibrate.py)\n%s\n' % ('model family mu_r spheres seed' if repose else 'model mu_r spheres strain seed'))
+        for mu, s in todo:
+            f.write(table_line(mu, s) + '\n')
     print('[calibrate] running %s at mu_r = %s, seeds %s (%s)' % (a.model, ', '.join('%.4g' % mu for mu in mus),
-                                                                  ','.join(sorted({str(s) for _, s in jobs})), a.runner), flush=True)
+                                                                  ','.join(sorted({str(s) for _, s in todo})), a.runner), flush=True)
     env = dict(os.environ, YADE_ROLLING_RUNS=os.path.join(a.runs, 'jobs'), OMP_NUM_THREADS='1',
                YADE_ROLLING_COMMAND='scripts/calibrate.py (%s)' % a.runner)
     if a.runner == 'batch':
-        out = subprocess.run([a.yade + '-batch', '--jobs=2', '--job-threads=1', '--log=%s/@.log' % a.runs, table, os.path.join(HERE, 'triaxial.py')],
+        out = subprocess.run([a.yade + '-batch', '--jobs=2', '--job-threads=1', '--log=%s/@.log' % a.runs, table, script],
                              env=env, cwd=a.runs, capture_output=True, text=True)
         if out.returncode != 0:
             raise RuntimeError('yade-batch failed:\n' + out.stdout[-3000:] + out.stderr[-2000:])
     else:
         sub_dir = os.path.join(a.runs, 'slurm-' + os.path.splitext(os.path.basename(table))[0])
-        cluster.submit(table, os.path.join(HERE, 'triaxial.py'), sub_dir, a.yade)
+        cluster.submit(table, script, sub_dir, a.yade)
         os.makedirs(os.path.join(a.runs, 'jobs'), exist_ok=True)
         # the submission's jobs directory is sub_dir/jobs: wait for the records there, then link them where made() looks
         while True:
-            done = [j for j in jobs if os.path.exists(os.path.join(sub_dir, 'jobs', job_name(*j), 'record.json'))]
-            if len(done) == len(jobs):
+            done = [j for j in todo if os.path.exists(os.path.join(sub_dir, 'jobs', job_name(*j), 'record.json'))]
+            if len(done) == len(todo):
                 break
             states = [st for _, _, st, _ in cluster.status(sub_dir)]
             if any(st in ('FAILED', 'CANCELLED', 'TIMEOUT', 'NODE_FAIL', 'OUT_OF_MEMORY') for st in states):
                 raise RuntimeError('a SLURM task ended without its record: %s (logs in %s)' % (states, os.path.join(sub_dir, 'logs')))
             time.sleep(5)
-        for j in jobs:
+        for j in todo:
             dst = os.path.join(a.runs, 'jobs', job_name(*j))
             if not os.path.exists(dst):
                 os.symlink(os.path.join(sub_dir, 'jobs', job_name(*j)), dst)
-    ran.extend(job_name(*j) for j in jobs)
+    ran.extend(job_name(*j) for j in todo)
 
 
 def observe(mu, wanted):
@@ -136,7 +156,7 @@ if a.dry:
     res = cal.interpolate([p for p in pts if p.values], a.target, a.sigma, scatter=a.scatter)
 else:
     res = cal.calibrate(observe, a.target, a.sigma, seeds=seeds, mu_lo=a.mu_lo, mu_hi=a.mu_hi, max_points=a.max_points, scatter=a.scatter)
-out = dict(res.as_dict(), model=a.model, family='linear', observable=key, spheres=a.spheres, strain=a.strain, seeds=list(seeds),
+out = dict(res.as_dict(), model=a.model, family=a.family, observable=key, spheres=a.spheres, strain=None if repose else a.strain, seeds=list(seeds),
            runner='records only' if a.dry else a.runner, runs_made=ran, wall_time=time.time() - t0,
            command='scripts/calibrate.py ' + ' '.join(sys.argv[1:]), commit=cluster.current_commit(),
            date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z')

@@ -90,6 +90,11 @@ if os.path.exists(triaxial_path):   # written by scripts/run.sh triaxial
                                                 report.batch_jobs('scripts/triaxial.table'))
     extra_md += tri_md
     extra_figs += tri_figs
+repose_path = os.path.join(args.records, 'repose.json')
+if os.path.exists(repose_path):   # written by scripts/run.sh repose
+    rep_md, rep_figs = report.repose_markdown(json.load(open(repose_path)), args.out)
+    extra_md += rep_md
+    extra_figs += rep_figs
 hold_path = os.path.join(args.records, 'hold_threshold.json')
 if os.path.exists(hold_path):    # written by scripts/hold_threshold.py
     extra_md += report.hold_markdown(json.load(open(hold_path)))

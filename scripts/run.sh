@@ -11,7 +11,9 @@
 #   scripts/run.sh peers           set up, then Cases 1, 2 and the holds in LIGGGHTS and LAMMPS beside ours -> results/peers.json
 #   scripts/run.sh cluster ARGS... set up, then a table on SLURM: submit TABLE SCRIPT --runs=DIR [--partition= --account=
 #                                  --time= --cpus= --lines=] | status DIR | gather DIR (scripts/cluster.py; docs/setup.md)
-#   scripts/run.sh calibrate ARGS  set up, then calibrate mu_r of a class to a target phi_cs/phi_peak (scripts/calibrate.py)
+#   scripts/run.sh repose          set up, then the lifted-cylinder angle-of-repose tests over classes, families and mu_r
+#                                  (yade-batch, checkpointed, hours; resumable) -> records/repose.json (the finished jobs so far)
+#   scripts/run.sh calibrate ARGS  set up, then calibrate mu_r of a class to a target angle of repose or phi_cs/phi_peak (scripts/calibrate.py)
 #   scripts/run.sh setup           set up only: YADE (cached), then build and install this module
 #   scripts/run.sh yade ARGS...    set up, then run yade with ARGS (e.g. yade -n -x scripts/case1.py)
 # Build tree of the module: $YADE_ROLLING_BUILD (default ./build).
@@ -100,6 +102,18 @@ case "$cmd" in
     cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/triaxial.@.log" "$@" \
         "$table" scripts/triaxial.py || echo "[triaxial] some jobs did not finish (see the logs); run again to resume" >&2
     /usr/bin/python3 "$here/scripts/gather_triaxial.py" "$runs" "$here/records/triaxial.json" "$YADE_ROLLING_COMMIT" ;;
+  repose)
+    # the lifted-cylinder angle-of-repose table: every class on both families over mu_r (checkpointed, resumable)
+    table=scripts/repose.table
+    if [[ ${1:-} == --table=* ]]; then table=${1#--table=}; shift; fi
+    runs=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs/repose}
+    mkdir -p "$runs"
+    export YADE_ROLLING_RUNS=$runs
+    YADE_ROLLING_COMMIT=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown); export YADE_ROLLING_COMMIT
+    echo "[repose] jobs of $table; checkpoints and logs in $runs" >&2
+    cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/repose.@.log" "$@" \
+        "$table" scripts/repose.py || echo "[repose] some jobs did not finish (see the logs); run again to resume" >&2
+    /usr/bin/python3 "$here/scripts/gather_repose.py" "$runs" "$here/records/repose.json" "$YADE_ROLLING_COMMIT" ;;
   peers)
     # the other codes (Debian's liggghts and lammps) come with the setup
     cd "$here" && mkdir -p results && "$YADE_EXE" -n -x scripts/peers.py --out=results/peers.json "$@"

@@ -7,7 +7,7 @@ import os
 import sys
 
 from yade import utils
-from yade_rolling import triaxial
+from yade_rolling import jobs, triaxial
 
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
 utils.readParamsFromTable(model=opt.get('model', 'C'), mu_r=float(opt.get('mu_r', 0.1)), spheres=int(opt.get('spheres', 2000)),
@@ -15,7 +15,7 @@ utils.readParamsFromTable(model=opt.get('model', 'C'), mu_r=float(opt.get('mu_r'
 from yade.params import table  # noqa: E402
 
 runs = os.environ.get('YADE_ROLLING_RUNS', '/var/cache/yade-rolling/runs/triaxial')
-job = '%s-mu%g-n%d-e%g-seed%d' % (table.model, table.mu_r, table.spheres, table.strain, table.seed)
+job = jobs.triaxial(table.model, table.mu_r, table.spheres, table.strain, table.seed)
 spec = triaxial.TriaxialSpec(n_spheres=table.spheres, mu_r=table.mu_r, axial_strain=table.strain, seed=table.seed)
 provenance = dict(command=os.environ.get('YADE_ROLLING_COMMAND', 'bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table scripts/triaxial.py)'),
                   commit=os.environ.get('YADE_ROLLING_COMMIT', 'unknown'))
