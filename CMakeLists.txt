@@ -130,6 +130,8 @@ if(YADE_BUILD_DIR)
     add_test(NAME "batch.${_t}" COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/batch/test_${_t}.sh" "${YADE_EXE}")
     set_tests_properties("batch.${_t}" PROPERTIES LABELS yade TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
   endforeach()
+  add_test(NAME batch.calibrate_repose COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/batch/test_calibrate.sh" "${YADE_EXE}" repose)
+  set_tests_properties(batch.calibrate_repose PROPERTIES LABELS yade TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
   # a table through a real (local, single-node) SLURM: submit, kill, requeue, resume, gather
   add_test(NAME slurm.table COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm/test_slurm.sh" "${YADE_EXE}")
   set_tests_properties(slurm.table PROPERTIES LABELS yade TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")

@@ -31,8 +31,8 @@ class ReposeSpec:
     n_spheres: int = 2000            # poured spheres
     radius: float = 0.0025           # their mean radius [m]
     polydispersity: float = 0.1      # radii uniform within +-this fraction of the mean [-]
-    cylinder_radius: float = 0.035   # inner radius of the lifted cylinder [m]
-    base_radius: float = 0.12        # radius of the rough base (fixed spheres of the mean radius) [m]
+    cylinder_radius: float = None    # inner radius of the lifted cylinder [m]; None: 35 mm for 2000 spheres, scaled with n^(1/3)
+    base_radius: float = None        # radius of the rough base (fixed spheres of the mean radius) [m]; None: 120 mm for 2000, scaled so
     mu_r: float = 0.2                # rolling friction coefficient [-]
     mu_s: float = 0.5                # sliding friction coefficient [-]
     eta_r: float = 0.3               # rolling damping ratio (type C) [-]
@@ -47,6 +47,15 @@ class ReposeSpec:
     safety: float = 0.2              # time step: this fraction of the P-wave step [-]
     family: str = 'linear'           # 'linear' or 'hertz'
     seed: int = 1
+
+    def __post_init__(self):
+        # one shape at every size: the column's height over its width and the heap's foot on the base
+        # stay the same as n changes (a cone's volume goes as its radius cubed)
+        scale = (self.n_spheres / 2000.0) ** (1.0 / 3.0)
+        if self.cylinder_radius is None:
+            self.cylinder_radius = 0.035 * scale
+        if self.base_radius is None:
+            self.base_radius = 0.12 * scale
 
     def params(self):
         return Params(radius=self.radius, density=self.density, young=self.young, poisson=self.poisson, mu_s=self.mu_s,

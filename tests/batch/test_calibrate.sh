@@ -1,15 +1,22 @@
 #!/usr/bin/env bash
-# A reduced calibration end to end (scripts/calibrate.py over yade-batch): type C's phi_cs to a target
-# inside its range on tiny triaxial runs (150 spheres to 5 % strain, one seed), three batch points at
-# most: it stops, brackets the target between the ends, reports every point; called again it reuses
-# every run (none made) and gives the same answer. Usage: test_calibrate.sh YADE_EXE
+# A reduced calibration end to end (scripts/calibrate.py over yade-batch), one seed, three batch points
+# at most: it stops, brackets the target between the ends, reports every point; called again it reuses
+# every run (none made) and gives the same answer. Two observables:
+#   triaxial  type C's phi_cs to a target inside its range on tiny triaxial runs (150 spheres to 5 % strain)
+#   repose    type C's angle of repose on tiny lifted-cylinder heaps (300 spheres)
+# Usage: test_calibrate.sh YADE_EXE [triaxial|repose]
 set -euo pipefail
 yade=$1
+case=${2:-triaxial}
 here=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-args=(--model=C --observable=phi_cs --target=19 --sigma=0.5 --scatter=1.0 --spheres=150 --strain=0.05 --seeds=1 --max-points=3
-      --runs="$work/runs" --records=/nonexistent --yade="$yade")
+common=(--model=C --seeds=1 --max-points=3 --runs="$work/runs" --records=/nonexistent --yade="$yade")
+case "$case" in
+  # (a 300-sphere heap of C: 11 deg at mu_r = 0, 22 deg at 0.5, seed 1)
+  repose) args=("${common[@]}" --observable=repose --target=16 --sigma=1.0 --scatter=1.0 --spheres=300) ;;
+  *) args=("${common[@]}" --observable=phi_cs --target=19 --sigma=0.5 --scatter=1.0 --spheres=150 --strain=0.05) ;;
+esac
 t0=$SECONDS
 /usr/bin/python3 "$here/scripts/calibrate.py" "${args[@]}" --out="$work/first.json"
 t1=$SECONDS
@@ -27,8 +34,8 @@ assert all(0.0 < p['mu_r'] < 0.5 for p in pts[2:])
 assert a['mu_r'] is not None and 0.0 <= a['interval'][0] <= a['mu_r'] <= a['interval'][1] <= 0.5, (a['mu_r'], a['interval'])
 assert len(a['runs_made']) == len(pts), a['runs_made']
 assert b['runs_made'] == [] and b['points'] == a['points'] and b['mu_r'] == a['mu_r'], 'the second call reused every run'
-print('calibrated C phi_cs to %.1f deg: %s, mu_r = %.4f in [%.4f, %.4f], points %s, %d runs in %s s; again: 0 runs'
-      % (a['target'], a['status'], a['mu_r'], a['interval'][0], a['interval'][1],
+print('calibrated C %s to %.1f deg: %s, mu_r = %.4f in [%.4f, %.4f], points %s, %d runs in %s s; again: 0 runs'
+      % (a['observable'], a['target'], a['status'], a['mu_r'], a['interval'][0], a['interval'][1],
          ', '.join('%.4g: %.2f' % (p['mu_r'], p['mean']) for p in pts), len(a['runs_made']), sys.argv[3]))
 PY
 echo "1 passed, 0 failed"
