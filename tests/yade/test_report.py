@@ -185,6 +185,35 @@ class Report(unittest.TestCase):
         # from which eta_r every hold 0.05 deg below rests with a slip under 50 um: none for shear on Hertz (one moving)
         self.assertIn('Hertz–Mindlin with `auto` from η_r = 1; linear with `auto` from η_r = 0.3; Hertz–Mindlin with `shear` from η_r = none measured', md)
 
+    def test_repose_table_and_calibration(self):
+        # C rises linearly from 20 to 40 deg over mu_r = 0 ... 0.5 (two seeds 1 deg apart), A levels off
+        # at 24 deg: C's 30 deg is at mu_r = 0.25 exactly, A cannot reach it
+        def run(model, mu, seed, angle, fam='linear'):
+            return dict(model=model, family=fam, angle_deg=angle, wall_time=100.0, cpu_time=90.0,
+                        spec=dict(mu_r=mu, seed=seed, n_spheres=2000, radius=0.0025, polydispersity=0.1, cylinder_radius=0.035,
+                                  lift_speed=0.1, rest_energy=1e-4, rest_time=1.0))
+        runs = [run('C', mu, s, 20 + 40 * mu + (0.5 if s == 1 else -0.5)) for mu in (0.0, 0.2, 0.5) for s in (1, 2)]
+        runs += [run('A', mu, 1, a) for mu, a in ((0.0, 20.0), (0.2, 23.5), (0.5, 24.0))]
+        runs += [run('C', 0.2, 1, None)]   # a run whose heap was not measured: left out, not counted
+        f = report.repose_facts(dict(runs=runs))
+        c = f['linear']['C']
+        self.assertEqual(c['mu_r'], [0.0, 0.2, 0.5])
+        self.assertEqual([round(v, 9) for v in c['mean']], [20.0, 28.0, 40.0])
+        self.assertEqual(c['spread'], [1.0, 1.0, 1.0])
+        self.assertEqual(c['calibration']['status'], 'interpolated')
+        self.assertAlmostEqual(c['calibration']['mu_r'], 0.25, places=12)
+        lo, hi = c['calibration']['interval']
+        self.assertLess(lo, 0.25)
+        self.assertGreater(hi, 0.25)
+        self.assertEqual(f['linear']['A']['calibration']['status'], 'unreachable-above')
+        with tempfile.TemporaryDirectory() as out:
+            md, figs = report.repose_markdown(dict(command='bash scripts/run.sh repose', commit='abc', date='2026-12-18', runs=runs), out)
+            self.assertEqual(figs, ['repose_linear.png'])
+            self.assertTrue(os.path.exists(os.path.join(out, 'repose_linear.png')))
+        self.assertIn('| linear | C | 0.250 [', md)
+        self.assertIn('| linear | A | unreachable (at most 24.0°) | 3 |', md)
+        self.assertIn('| C | 20.0° (±0.5, 2) | 28.0° (±0.5, 2) | 40.0° (±0.5, 2) | 90 |', md)
+
     def test_peers_cost_table(self):
         cost = dict(command='bash scripts/run.sh peers', date='2026-12-16', spheres=3000, dt=1.5e-5, steps=500, rounds=5,
                     codes={'LIGGGHTS': {'1': dict(ms_per_step={'none': 2.0, 'epsd': 2.5}, ratio_to_none={'none': 1.0, 'epsd': 1.25})}})
