@@ -34,7 +34,7 @@ class ReposeSpec:
     cylinder_radius: float = None    # inner radius of the lifted cylinder [m]; None: 35 mm for 2000 spheres, scaled with n^(1/3)
     base_radius: float = None        # radius of the rough base (fixed spheres of the mean radius) [m]; None: 120 mm for 2000, scaled so
     mu_r: float = 0.2                # rolling friction coefficient [-]
-    mu_s: float = 0.5                # sliding friction coefficient [-]
+    mu_s: float = 0.7                # sliding friction coefficient [-]
     eta_r: float = 0.3               # rolling damping ratio (type C) [-]
     young: float = 5e6               # [Pa] (Hertz: Young's modulus; linear: k_n = E r)
     poisson: float = 0.3             # [-]
