@@ -13,8 +13,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 common=(--model=C --seeds=1 --max-points=3 --runs="$work/runs" --records=/nonexistent --yade="$yade")
 case "$case" in
-  # (a 300-sphere heap of C, seed 1: see the target below, inside what mu_r = 0 and 0.5 give)
-  repose) args=("${common[@]}" --observable=repose --target=16 --sigma=1.0 --scatter=1.0 --spheres=300) ;;
+  # (300-sphere heaps of C, seed 1: 11.6 deg at mu_r = 0, 32.1 deg at 0.5)
+  repose) args=("${common[@]}" --observable=repose --target=22 --sigma=1.0 --scatter=1.0 --spheres=300) ;;
   *) args=("${common[@]}" --observable=phi_cs --target=19 --sigma=0.5 --scatter=1.0 --spheres=150 --strain=0.05) ;;
 esac
 t0=$SECONDS
