@@ -43,6 +43,23 @@ rm -f "$YADE_LIBDIR/.libyade_rolling.so.replaced"
 echo "[run] module built and installed into $YADE_LIBDIR in $((SECONDS - t0)) s" >&2
 export YADE_EXE
 
+# checkpointed_table NAME [--table=FILE] [yade-batch options]: the jobs of scripts/NAME.table (or FILE)
+# with scripts/NAME.py by yade-batch over both cores, checkpointed in the runs directory outside the
+# checkout (resumable: run again); then scripts/gather_NAME.py gathers the finished ones into records/NAME.json
+checkpointed_table() {
+  local name=$1; shift
+  local table=scripts/$name.table
+  if [[ ${1:-} == --table=* ]]; then table=${1#--table=}; shift; fi
+  local runs=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs/$name}
+  mkdir -p "$runs"
+  export YADE_ROLLING_RUNS=$runs
+  YADE_ROLLING_COMMIT=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown); export YADE_ROLLING_COMMIT
+  echo "[$name] jobs of $table; checkpoints and logs in $runs" >&2
+  (cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/$name.@.log" "$@" "$table" "scripts/$name.py") \
+    || echo "[$name] some jobs did not finish (see the logs); run again to resume" >&2
+  /usr/bin/python3 "$here/scripts/gather_$name.py" "$runs" "$here/records/$name.json" "$YADE_ROLLING_COMMIT"
+}
+
 case "$cmd" in
   setup) ;;
   calibrate)
@@ -92,28 +109,10 @@ case "$cmd" in
         "$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)" ;;
   triaxial)
     # --table=FILE (first argument): another table of jobs into the same record, e.g. scripts/triaxial_seeds.table
-    table=scripts/triaxial.table
-    if [[ ${1:-} == --table=* ]]; then table=${1#--table=}; shift; fi
-    runs=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs/triaxial}
-    mkdir -p "$runs"
-    export YADE_ROLLING_RUNS=$runs
-    YADE_ROLLING_COMMIT=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown); export YADE_ROLLING_COMMIT
-    echo "[triaxial] jobs of $table; checkpoints and logs in $runs" >&2
-    cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/triaxial.@.log" "$@" \
-        "$table" scripts/triaxial.py || echo "[triaxial] some jobs did not finish (see the logs); run again to resume" >&2
-    /usr/bin/python3 "$here/scripts/gather_triaxial.py" "$runs" "$here/records/triaxial.json" "$YADE_ROLLING_COMMIT" ;;
+    checkpointed_table triaxial "$@" ;;
   repose)
-    # the lifted-cylinder angle-of-repose table: every class on both families over mu_r (checkpointed, resumable)
-    table=scripts/repose.table
-    if [[ ${1:-} == --table=* ]]; then table=${1#--table=}; shift; fi
-    runs=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs/repose}
-    mkdir -p "$runs"
-    export YADE_ROLLING_RUNS=$runs
-    YADE_ROLLING_COMMIT=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown); export YADE_ROLLING_COMMIT
-    echo "[repose] jobs of $table; checkpoints and logs in $runs" >&2
-    cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/repose.@.log" "$@" \
-        "$table" scripts/repose.py || echo "[repose] some jobs did not finish (see the logs); run again to resume" >&2
-    /usr/bin/python3 "$here/scripts/gather_repose.py" "$runs" "$here/records/repose.json" "$YADE_ROLLING_COMMIT" ;;
+    # the lifted-cylinder angle-of-repose table: every class on both families over mu_r
+    checkpointed_table repose "$@" ;;
   peers)
     # the other codes (Debian's liggghts and lammps) come with the setup
     cd "$here" && mkdir -p results && "$YADE_EXE" -n -x scripts/peers.py --out=results/peers.json "$@"

@@ -8,6 +8,7 @@ import glob
 import hashlib
 import json
 import os
+import time
 
 import yade
 
@@ -99,6 +100,20 @@ def finished_or_resume(workdir, log):
         with open(path) as f:
             return json.load(f), None
     return None, resume(workdir, log)
+
+
+def job_logger(kind, label, progress=True):
+    """log(msg): a job's progress line, '[kind label HH:MM:SS] msg' (nothing when not progress)."""
+    def log(msg):
+        if progress:
+            print('[%s %s %s] %s' % (kind, label, time.strftime('%H:%M:%S'), msg), flush=True)
+    return log
+
+
+def open_job(workdir, log):
+    """finished_or_resume(workdir, log) for a checkpointed job, (None, None) for a run without a
+    workdir (nothing saved: start anew)."""
+    return finished_or_resume(workdir, log) if workdir else (None, None)
 
 
 def write_record(workdir, record):

@@ -143,15 +143,10 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.1, label=None, proven
     label = label or model
     wall0, cpu0 = time.time(), time.process_time()
 
-    def log(msg):
-        if progress:
-            print('[repose %s %s] %s' % (label, time.strftime('%H:%M:%S'), msg), flush=True)
-
-    meta = None
-    if workdir:
-        done, meta = checkpoint.finished_or_resume(workdir, log)
-        if done is not None:
-            return done
+    log = checkpoint.job_logger('repose', label, progress)
+    done, meta = checkpoint.open_job(workdir, log)
+    if done is not None:
+        return done
     if meta is None:
         cylinder = build(model, spec)
         meta = dict(model=model, spec=asdict(spec), phase='fill', cylinder=cylinder, fallen=0, rows=[], wall_time=0.0, cpu_time=0.0,
