@@ -39,7 +39,7 @@ class ReposeSpec:
     young: float = 5e6               # [Pa] (Hertz: Young's modulus; linear: k_n = E r)
     poisson: float = 0.3             # [-]
     density: float = 2500.0          # [kg/m^3]
-    normal_damping: float = 0.3      # normal dashpot, fraction of critical (RollingMat.normalDamping) [-]
+    normal_damping: float = 0.3      # normal dashpot, fraction of critical (RollingMat.normalDamping; Hertz: Mindlin's betan) [-]
     lift_speed: float = 0.1          # [m/s]
     settle_time: float = 0.25        # of the filled column before the lift [s]
     rest_time: float = 1.0           # at most, after the lift [s]
@@ -66,7 +66,10 @@ def build(model, spec):
     """The filled cylinder on its base; returns the cylinder's facet ids."""
     O.reset()
     p = spec.params()
-    mat = O.materials.append(material(p, normalDamping=spec.normal_damping))
+    hertz = spec.family == 'hertz'
+    # the normal dashpot: RollingMat's on the linear family, Mindlin's betan (the same fraction of
+    # critical) on Hertz-Mindlin, where RollingMat.normalDamping is refused
+    mat = O.materials.append(material(p, normalDamping=0.0 if hertz else spec.normal_damping))
     rng = random.Random(spec.seed)
     r = spec.radius
     # the rough base: fixed spheres of the mean radius on a square lattice with small gaps (no
@@ -97,6 +100,8 @@ def build(model, spec):
     cylinder = O.bodies.append(geom.facetCylinder((0, 0, 0.5 * height), spec.cylinder_radius, height, segmentsNumber=24, wallMask=4,
                                                    material=mat, fixed=True))
     ip2, law2 = functors(model, p)
+    if hertz:
+        ip2.hertz.betan = spec.normal_damping
     O.engines = [W.ForceResetter(),
                  W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Facet_Aabb()], verletDist=0.1 * r),
                  W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Facet_Sphere_ScGeom()], [ip2], [law2]),
