@@ -47,6 +47,8 @@ a = ap.parse_args()
 repose = a.observable == 'repose'
 if not repose and a.family != 'linear':
     ap.error('the triaxial test runs the linear family only: --family=hertz needs --observable=repose')
+if repose and a.model == 'cohfrict':
+    ap.error("the repose test runs this project's classes A, B, C, D only (YADE's CohesionMoment anchor is in the triaxial test)")
 key = 'angle_deg' if repose else a.observable + '_deg'
 script = os.path.join(HERE, 'repose.py' if repose else 'triaxial.py')
 a.records = a.records or os.path.join(ROOT, 'records', 'repose.json' if repose else 'triaxial.json')
