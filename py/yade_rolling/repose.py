@@ -164,7 +164,6 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.1, label=None, proven
 
     chunk = max(1, int(round(0.01 / O.dt)))   # 10 ms of simulated time between checks
     next_ckpt = O.time + checkpoint_every
-    lift_started = meta.get('lift_started')
     while meta['phase'] != 'done':
         advance(chunk)
         meta['fallen'] += drop_fallen(spec)
