@@ -241,9 +241,10 @@ TEST(TypeC, StoredTorqueTurnsWithTheTwistOfThePair)
 	const double w = 50, h = 1e-5;
 	const int    steps = 20000;
 	V            Mk(0.3, 0, 0);
-	for (int i = 0; i < steps; ++i)
+	for (int i = 0; i < steps; ++i) {
 		carryWithContact<double>(Mk, ez, 0.5 * h * (w + w));
 		epsdUpdate<double>(Mk, V::Zero(), 1.0, 10.0, 0.0, 0.0, h);
+	}
 	// the first-order rotation (YADE's form) turns by atan(w h) per step, not w h: (w h)^3/3 = 4e-11
 	// rad less per step, 8e-7 rad over the run; the direction is that to round-off, the angle 10 rad
 	// to 1e-6, the magnitude to round-off
