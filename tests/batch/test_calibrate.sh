@@ -3,7 +3,7 @@
 # at most: it stops, brackets the target between the ends, reports every point; called again it reuses
 # every run (none made) and gives the same answer. Two observables:
 #   triaxial  type C's phi_cs to a target inside its range on tiny triaxial runs (150 spheres to 5 % strain)
-#   repose    type C's angle of repose on tiny lifted-cylinder heaps (300 spheres)
+#   repose    type C's angle of repose on tiny lifted-cylinder heaps (200 spheres)
 # Usage: test_calibrate.sh YADE_EXE [triaxial|repose]
 set -euo pipefail
 yade=$1
@@ -13,8 +13,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 common=(--model=C --seeds=1 --max-points=3 --runs="$work/runs" --records=/nonexistent --yade="$yade")
 case "$case" in
-  # (300-sphere heaps of C, seed 1: 11.6 deg at mu_r = 0, 32.1 deg at 0.5)
-  repose) args=("${common[@]}" --observable=repose --target=22 --sigma=1.0 --scatter=1.0 --spheres=300) ;;
+  # (200-sphere heaps of C, seed 1: 17.6 deg at mu_r = 0, 35.1 deg at 0.5; 26 s for three points)
+  repose) args=("${common[@]}" --observable=repose --target=22 --sigma=1.0 --scatter=1.0 --spheres=200) ;;
   *) args=("${common[@]}" --observable=phi_cs --target=19 --sigma=0.5 --scatter=1.0 --spheres=150 --strain=0.05) ;;
 esac
 t0=$SECONDS
