@@ -27,7 +27,7 @@ from yade_rolling.strength import summary  # noqa: E402
 ap = argparse.ArgumentParser(description=__doc__)
 ap.add_argument('--model', required=True, choices=['A', 'B', 'C', 'D', 'cohfrict'])
 ap.add_argument('--observable', default='phi_cs', choices=['phi_cs', 'phi_peak', 'repose'])
-ap.add_argument('--family', default='linear', choices=['linear', 'hertz'], help='contact family (the repose test; the triaxial test is linear only)')
+ap.add_argument('--family', default='linear', choices=['linear', 'hertz'], help='contact family of the class (YADE\'s CohesionMoment anchor: linear only)')
 ap.add_argument('--target', type=float, required=True, help='the laboratory value [deg]')
 ap.add_argument('--sigma', type=float, required=True, help="the laboratory value's standard uncertainty [deg]")
 ap.add_argument('--seeds', default='1,2')
@@ -45,8 +45,8 @@ ap.add_argument('--out')
 ap.add_argument('--dry', action='store_true')
 a = ap.parse_args()
 repose = a.observable == 'repose'
-if not repose and a.family != 'linear':
-    ap.error('the triaxial test runs the linear family only: --family=hertz needs --observable=repose')
+if a.model == 'cohfrict' and a.family != 'linear':
+    ap.error("the CohesionMoment anchor (--model=cohfrict) has the linear contact only: --family=linear")
 if repose and a.model == 'cohfrict':
     ap.error("the repose test runs this project's classes A, B, C, D only (YADE's CohesionMoment anchor is in the triaxial test)")
 key = 'angle_deg' if repose else a.observable + '_deg'
@@ -59,17 +59,18 @@ ran = []   # the jobs this call ran (reused ones are not listed)
 
 def job_name(mu, seed):
     """The job directory the run's script names (yade_rolling.jobs)."""
-    return jobs.repose(a.model, a.family, mu, a.spheres, seed) if repose else jobs.triaxial(a.model, mu, a.spheres, a.strain, seed)
+    return jobs.repose(a.model, a.family, mu, a.spheres, seed) if repose else jobs.triaxial(a.model, mu, a.spheres, a.strain, seed, a.family)
 
 
 def table_line(mu, seed):
-    return ("'%s' '%s' %r %d %d" % (a.model, a.family, mu, a.spheres, seed)) if repose else ("'%s' %r %d %r %d" % (a.model, mu, a.spheres, a.strain, seed))
+    return ("'%s' '%s' %r %d %d" % (a.model, a.family, mu, a.spheres, seed)) if repose else ("'%s' '%s' %r %d %r %d" % (a.model, a.family, mu, a.spheres, a.strain, seed))
 
 
 def same_spec(r):
     if repose:
         return r['spec'].get('n_spheres') == a.spheres and r.get('family', 'linear') == a.family
-    return r['spec'].get('n_spheres') == a.spheres and abs(r['spec'].get('axial_strain', 0) - a.strain) < 1e-12
+    return (r['spec'].get('n_spheres') == a.spheres and abs(r['spec'].get('axial_strain', 0) - a.strain) < 1e-12
+            and r['spec'].get('family', 'linear') == a.family)
 
 
 def value(d):
@@ -101,7 +102,7 @@ def run_batch(todo):
     mus = sorted({mu for mu, _ in todo})
     table = os.path.join(a.runs, 'calibrate-%s-%s-mu%s.table' % (a.observable, a.model, '_'.join('%g' % mu for mu in mus)))
     with open(table, 'w') as f:
-        f.write('# calibration points (scripts/calibrate.py)\n%s\n' % ('model family mu_r spheres seed' if repose else 'model mu_r spheres strain seed'))
+        f.write('# calibration points (scripts/calibrate.py)\n%s\n' % ('model family mu_r spheres seed' if repose else 'model family mu_r spheres strain seed'))
         for mu, s in todo:
             f.write(table_line(mu, s) + '\n')
     print('[calibrate] running %s at mu_r = %s, seeds %s (%s)' % (a.model, ', '.join('%.4g' % mu for mu in mus),
@@ -155,6 +156,9 @@ observe.prefetch = prefetch
 if a.dry:
     mus = sorted({r['spec']['mu_r'] for r in records if r['model'] == a.model})
     pts = [cal.Point(mu, observe(mu, seeds)) for mu in mus]
+    if sum(1 for p in pts if p.values) < 2:
+        sys.exit('calibrate.py: --dry needs two measured mu_r at least for %s on the %s family with these --spheres and --seeds in %s; '
+                 '%d found (run without --dry to make them)' % (a.model, a.family, a.records, sum(1 for p in pts if p.values)))
     res = cal.interpolate([p for p in pts if p.values], a.target, a.sigma, scatter=a.scatter)
 else:
     res = cal.calibrate(observe, a.target, a.sigma, seeds=seeds, mu_lo=a.mu_lo, mu_hi=a.mu_hi, max_points=a.max_points, scatter=a.scatter)

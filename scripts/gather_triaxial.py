@@ -21,9 +21,10 @@ for path in sorted(glob.glob(os.path.join(src, '*', 'record.json'))):
     step = max(1, len(rows) // 150)   # about 150 samples of each curve
     d['rows'] = rows[::step] + ([rows[-1]] if (len(rows) - 1) % step else [])
     d['job'] = os.path.basename(os.path.dirname(path))
+    d.setdefault('family', d['spec'].get('family', 'linear'))   # (runs made before Hertz was offered: linear)
     runs.append(d)
-runs.sort(key=lambda r: (r['model'], r['spec']['mu_r'], r['spec'].get('seed', 1)))
-record = dict(command='bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table, and scripts/triaxial_seeds.table for further seeds, with scripts/triaxial.py)', commit=commit,
+runs.sort(key=lambda r: (r['family'], r['model'], r['spec']['mu_r'], r['spec'].get('seed', 1)))
+record = dict(command='bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table, scripts/triaxial_seeds.table for further seeds and scripts/triaxial_hertz.table for the Hertz family, with scripts/triaxial.py)', commit=commit,
               date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs)
 os.makedirs(os.path.dirname(os.path.abspath(dst)), exist_ok=True)
 with open(dst, 'w') as f:

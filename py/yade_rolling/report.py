@@ -973,6 +973,11 @@ def triaxial_markdown(record, out, noise=None, jobs=()):
     if not record or not record.get('runs'):
         return ('\n## Periodic triaxial tests\n\nNo finished job in `records/triaxial.json` yet: `bash scripts/run.sh triaxial` runs '
                 '(and resumes) them.\n'), []
+    full = record
+    # the curves, tables and figures of the linear family; the calibration below has both families
+    record = dict(record, runs=[r for r in record['runs'] if run_family(r) == 'linear'])
+    if not record['runs']:
+        return '\n## Periodic triaxial tests (record)\n' + '\n'.join(calibration_markdown(full)) + '\n', []
     f = triaxial_facts(record, jobs)
     spec = record['runs'][0]['spec']
     md = ['\n## Periodic triaxial tests (record)\n',
@@ -1048,7 +1053,7 @@ def triaxial_markdown(record, out, noise=None, jobs=()):
                              'off; C beside YADE\'s moment law.')
     figs.append(name)
     md[2:2] = [figure_md(n) for n in figs]   # under the heading and the source paragraph, before the table
-    md += calibration_markdown(record)
+    md += calibration_markdown(full)
     if noise and noise.get('runs'):
         md += noise_markdown(noise)
     return '\n'.join(md) + '\n', figs
@@ -1057,20 +1062,27 @@ def triaxial_markdown(record, out, noise=None, jobs=()):
 CALIBRATION_TARGETS = (('phi_cs_deg', 30.0, 0.5), ('phi_peak_deg', 30.0, 0.5))
 
 
+def run_family(run):
+    """The contact family of a triaxial run ('linear' for the runs made before Hertz was offered)."""
+    return run.get('family') or run['spec'].get('family', 'linear')
+
+
 def calibration_markdown(record):
-    """What mu_r each class needs for the example targets, from the record's measured points alone
-    (yade_rolling.calibrate.interpolate; scripts/calibrate.py runs further points where a user needs them)."""
+    """What mu_r each class needs for the example targets, on each contact family, from the record's
+    measured points alone (yade_rolling.calibrate.interpolate; scripts/calibrate.py runs further points
+    where a user needs them)."""
     from . import calibrate as cal
-    runs = record['runs']
-    models = [m for m in ('A', 'B', 'C', 'D', 'cohfrict') if any(r['model'] == m for r in runs)]
+    families = [fam for fam in ('linear', 'hertz') if any(run_family(r) == fam for r in record['runs'])]
+    rows = [(m, fam, [r for r in record['runs'] if run_family(r) == fam]) for fam in families
+            for m in ('A', 'B', 'C', 'D', 'cohfrict') if any(r['model'] == m and run_family(r) == fam for r in record['runs'])]
     md = ['\n### Calibrating μ_r to a friction angle\n',
           'μ_r each class needs for an example laboratory value, from the points above alone (`bash scripts/run.sh calibrate '
           '--model=X --target=30 --sigma=0.5 --dry`; without `--dry` it runs the points it lacks, docs/models.md): the crossing of the '
           'measured curve, with the target\'s 0.5° and a 0.5° seed scatter carried through its slope; "unreachable" where the class stays '
           'below the target over μ_r = 0…0.5, with the most it gives. The angle-of-repose target: "Angle of repose" below.\n',
-          '| class | ' + ' | '.join('%s = %g° ± %g°' % (k.replace('_deg', '').replace('phi_', 'φ_'), t, sd) for k, t, sd in CALIBRATION_TARGETS) + ' |',
-          '|---|' + '---|' * len(CALIBRATION_TARGETS)]
-    for m in models:
+          '| class | family | ' + ' | '.join('%s = %g° ± %g°' % (k.replace('_deg', '').replace('phi_', 'φ_'), t, sd) for k, t, sd in CALIBRATION_TARGETS) + ' |',
+          '|---|---|' + '---|' * len(CALIBRATION_TARGETS)]
+    for m, fam, runs in rows:
         cells = []
         for key, target, sd in CALIBRATION_TARGETS:
             store = cal.records_store(runs, m, key)
@@ -1087,7 +1099,7 @@ def calibration_markdown(record):
                 cells.append('unreachable (at most %.1f°)' % res.highest)
             else:
                 cells.append(res.status)
-        md.append('| %s | %s |' % (TRIAXIAL_NAMES.get(m, m), ' | '.join(cells)))
+        md.append('| %s | %s | %s |' % (TRIAXIAL_NAMES.get(m, m), fam, ' | '.join(cells)))
     return md
 
 

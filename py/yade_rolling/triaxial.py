@@ -4,7 +4,9 @@ and dilatancy that rolling resistance gives, per class and mu_r.
 The test: a periodic cell of polydisperse spheres (a random cloud, radii uniform in r(1 +- fuzz)),
 compressed isotropically to the confining stress by YADE's PeriTriaxController (dynCell), then
 compressed along z at a constant strain rate while x and y keep the confining stress, to the final
-axial strain. The classes A-D are this project's laws on the linear contact; 'cohfrict' is YADE's
+axial strain. The classes A-D are this project's laws, on the linear contact (CundallStrack) or on
+Hertz-Mindlin (TriaxialSpec.family; the same E, so at 100 kPa Hertz's contacts are softer and overlap
+more: its k_n follows the overlap); 'cohfrict' is YADE's
 Law2_ScGeom6D_CohFrictPhys_CohesionMoment (elastic-plastic rolling moment, no dashpot) as the built-in
 anchor, with its strength and stiffness set to type C's for equal spheres (etaRoll = mu_r/2, since our
 cap uses R_r = r1 r2/(r1+r2) and its r; alphaKr so that its k_s alphaKr r1 r2 is C's 2.25 k_n mu_r^2 R_r^2).
@@ -57,6 +59,7 @@ class TriaxialSpec:
     sample_strain: float = 0.002  # axial strain between samples [-]
     seed: int = 1
     fused: bool = True            # contacts in FusedInteractionLoop (the same trajectory, cheaper); False: YADE's InteractionLoop
+    family: str = 'linear'        # contact law of A-D and 'none': 'linear' (k_n = E r) or 'hertz' (Hertz-Mindlin, poisson its ratio)
 
     def inertial_number(self):
         return self.strain_rate * 2 * self.radius * math.sqrt(self.density / self.confining)
@@ -71,6 +74,10 @@ def _check(spec, model):
             raise ValueError('TriaxialSpec.%s must be a finite number > %g, got %r' % (name, lo, v))
     if not 0 <= spec.mu_r <= 1000:
         raise ValueError('TriaxialSpec.mu_r must be in [0, 1000], got %r' % (spec.mu_r,))
+    if spec.family not in ('linear', 'hertz'):
+        raise ValueError("TriaxialSpec.family must be 'linear' or 'hertz', got %r" % (spec.family,))
+    if model == 'cohfrict' and spec.family != 'linear':
+        raise ValueError("model 'cohfrict' (YADE's CohesionMoment law) has the linear contact only: TriaxialSpec.family must be 'linear'")
 
 
 def build(model, spec):
@@ -79,7 +86,7 @@ def build(model, spec):
     O.reset()
     O.periodic = True
     p = Params(radius=spec.radius, density=spec.density, young=spec.young, poisson=spec.poisson, mu_s=spec.mu_s, mu_r=spec.mu_r,
-               mu_rv=spec.mu_r, eta_r=spec.eta_r, damping=spec.damping)
+               mu_rv=spec.mu_r, eta_r=spec.eta_r, damping=spec.damping, family=spec.family)
     if model == 'cohfrict':
         mat = O.materials.append(W.CohFrictMat(young=spec.young, poisson=spec.poisson, frictionAngle=math.atan(spec.mu_s),
                                                density=spec.density, isCohesive=False, momentRotationLaw=True,
@@ -222,7 +229,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
             next_ckpt += checkpoint_every
             log('axial strain %.3f / %.3f: sin(phi) %.3f, volumetric %.4f, coordination %.2f, wall %.0f s'
                 % (r['axial'], spec.axial_strain, r['sin_phi'] or 0, r['volumetric'], r['coordination'], meta['wall_time']))
-    record = dict(model=model, spec=meta['spec'], n=meta['n'], dt=O.dt, steps=O.iter, inertial_number=spec.inertial_number(),
+    record = dict(model=model, family=meta['spec'].get('family', 'linear'), spec=meta['spec'], n=meta['n'], dt=O.dt, steps=O.iter, inertial_number=spec.inertial_number(),
                   wall_time=meta['wall_time'], cpu_time=meta.get('cpu_time'), started=meta['started'],
                   finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=meta['provenance'],
                   rows=meta['rows'], **summary(meta['rows']))

@@ -121,6 +121,9 @@ class Report(unittest.TestCase):
         record = dict(command='bash scripts/run.sh triaxial', commit='abc1234', date='2026-12-16',
                       runs=[run('C', 0, 16.0, 600), run('C', 0.1, 19.0, 650, 440), seed2, run('C', 0.5, 20.0, 660), run('none', 0, 15.9, 500, 400),
                             run('cohfrict', 0.1, 18.5, 700)])
+        for mu, phi in ((0, 20.0), (0.5, 40.0)):   # the Hertz family: in the calibration only, not in the linear curves
+            record['runs'].append(dict(run('C', mu, phi, 900), family='hertz'))
+            record['runs'][-1]['spec']['family'] = 'hertz'
         shake = lambda jitter, noise: dict(steps=1000, window=51, spin_jitter=jitter, stress_noise=noise)   # noqa: E731
         noise = dict(command='scripts/triaxial_noise.py', commit='abc1234', date='2026-12-16',
                      runs=[dict(model='A', mu_r=0.1, held=shake(1.7, 3e-5), sheared=shake(1.6, 1e-5)),
@@ -136,7 +139,10 @@ class Report(unittest.TestCase):
         c0 = [r for r in rows['C'] if r[1] == '0' and len(r) == 11][0]
         self.assertEqual(c0[-2:], ['—', '—'])                        # no CPU time recorded: no CPU ratio
         self.assertIn('C: φ_cs rises from μ_r = 0 to 0.5 (16.0 → 20.0 deg), levelling off; φ_peak rises (17.0 → 21.0 deg).', md)
-        self.assertEqual(len([r for r in rows['C'] if len(r) == 11]), 3)   # seed 2 is not a row of the table ...
+        self.assertEqual(len([r for r in rows['C'] if len(r) == 11]), 3)   # seed 2 (and Hertz) not rows of the table ...
+        calibrated = {r[1]: r[2] for r in rows['C'] if len(r) == 4}        # class | family | phi_cs | phi_peak
+        self.assertTrue(calibrated['hertz'].startswith('μ_r = 0.250 ['), calibrated)   # 20 -> 40 deg over 0 -> 0.5 crosses 30 at 0.25
+        self.assertEqual(calibrated['linear'], 'unreachable (at most 20.0°)')
         self.assertIn('Seed scatter, C at μ_r = 0.1, φ_cs: 19.00 / 19.60 deg over seeds 1, 2, spread 0.60 deg.', md)   # ... but its scatter
         self.assertIn('Cost, C at μ_r = 0.1, seed 2: CPU time 450 s, 1.12 × the no-rolling law\'s.', md)
         self.assertIn('Matrix: 5 of the 7 jobs of `scripts/triaxial.table` are in the record; still to run: A 0, A 0.02.', md)

@@ -47,11 +47,35 @@ class ReducedTriaxial(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, 'steps'):
             triaxial.fluctuations(steps=5)
 
+    def test_hertz_family(self):
+        # the same test on Hertz-Mindlin contacts (TriaxialSpec.family): type C's Hertz phys on every
+        # contact, each contact's normal stiffness the Hertz tangent 3/2 k_no sqrt(u) of its overlap (to
+        # round-off), the confining stress held; at the same E the contacts overlap more than the linear
+        # ones (measured at 300 spheres, 10 %: 5.0 % of r against 0.9 %)
+        r = triaxial.run('C', triaxial.TriaxialSpec(n_spheres=300, mu_r=0.2, axial_strain=0.03, family='hertz'), progress=False)
+        self.assertEqual(r['family'], 'hertz')
+        self.assertEqual(r['spec']['family'], 'hertz')
+        self.assertLess(abs(r['rows'][-1]['sigma3'] / 1e5 - 1), 0.05, r['rows'][-1])
+        self.assertGreater(r['phi_peak_deg'], 10)
+        real = [I for I in triaxial.O.interactions if I.isReal]
+        self.assertGreater(len(real), 300)
+        overlaps = []
+        for I in real:
+            self.assertEqual(type(I.phys).__name__, 'EpsdMindlinPhys')
+            u = I.geom.penetrationDepth
+            self.assertAlmostEqual(I.phys.kn / (1.5 * I.phys.kno * math.sqrt(u)), 1.0, delta=1e-12)
+            overlaps.append(u / min(I.geom.refR1, I.geom.refR2))
+        print('triaxial C on Hertz, mu_r=0.2 to 3 %%: phi_peak %.2f deg, mean overlap %.2f %% of r' % (r['phi_peak_deg'], 100 * sum(overlaps) / len(overlaps)))
+
     def test_bad_input(self):
         with self.assertRaisesRegex(ValueError, 'mu_r'):
             triaxial.build('C', triaxial.TriaxialSpec(mu_r=-1))
         with self.assertRaisesRegex(ValueError, 'model'):
             triaxial.build('E', triaxial.TriaxialSpec())
+        with self.assertRaisesRegex(ValueError, 'TriaxialSpec.family'):
+            triaxial.build('C', triaxial.TriaxialSpec(family='hooke'))
+        with self.assertRaisesRegex(ValueError, "'cohfrict'.*family must be 'linear'"):
+            triaxial.build('cohfrict', triaxial.TriaxialSpec(family='hertz'))
 
 
 if __name__ == '__main__':
