@@ -2,26 +2,13 @@
 # energy series thinned (the record stays small); the heap's profile is kept whole, so the angle can be
 # refitted from the record.
 #   python3 scripts/gather_repose.py RUNS_DIR records/repose.json COMMIT
-import datetime
-import glob
-import json
 import os
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
+from yade_rolling import jobs  # noqa: E402
+
 src, dst, commit = sys.argv[1:4]
-runs = []
-for path in sorted(glob.glob(os.path.join(src, '*', 'record.json'))):
-    with open(path) as f:
-        d = json.load(f)
-    rows = d.pop('rows')
-    step = max(1, len(rows) // 60)
-    d['rows'] = rows[::step] + ([rows[-1]] if (len(rows) - 1) % step else [])
-    d['job'] = os.path.basename(os.path.dirname(path))
-    runs.append(d)
+runs = [dict(d, rows=jobs.thinned(d['rows'], 60), job=job) for job, d in jobs.finished(src)]
 runs.sort(key=lambda r: (r['family'], r['model'], r['spec']['mu_r'], r['spec']['seed']))
-record = dict(command='bash scripts/run.sh repose (yade-batch scripts/repose.table scripts/repose.py)', commit=commit,
-              date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs)
-os.makedirs(os.path.dirname(os.path.abspath(dst)), exist_ok=True)
-with open(dst, 'w') as f:
-    json.dump(record, f)
-print('%d finished jobs gathered into %s' % (len(runs), dst))
+jobs.write_gathered(dst, 'bash scripts/run.sh repose (yade-batch scripts/repose.table scripts/repose.py)', commit, runs)

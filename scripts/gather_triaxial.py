@@ -2,31 +2,20 @@
 # per-step series of all but a thinned copy (the record stays small). The derived angles are
 # recomputed from each job's full series by this commit's yade_rolling.strength.summary.
 #   python3 scripts/gather_triaxial.py RUNS_DIR records/triaxial.json COMMIT
-import datetime
-import glob
-import json
 import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
+from yade_rolling import jobs  # noqa: E402
 from yade_rolling.strength import summary  # noqa: E402
 
 src, dst, commit = sys.argv[1:4]
 runs = []
-for path in sorted(glob.glob(os.path.join(src, '*', 'record.json'))):
-    with open(path) as f:
-        d = json.load(f)
+for job, d in jobs.finished(src):
     rows = d.pop('rows')
-    d.update(summary(rows))
-    step = max(1, len(rows) // 150)   # about 150 samples of each curve
-    d['rows'] = rows[::step] + ([rows[-1]] if (len(rows) - 1) % step else [])
-    d['job'] = os.path.basename(os.path.dirname(path))
-    d.setdefault('family', d['spec'].get('family', 'linear'))   # (runs made before Hertz was offered: linear)
+    d.update(summary(rows), rows=jobs.thinned(rows, 150), job=job)   # about 150 samples of each curve
+    d.setdefault('family', d['spec'].get('family', 'linear'))       # (runs made before Hertz was offered: linear)
     runs.append(d)
 runs.sort(key=lambda r: (r['family'], r['model'], r['spec']['mu_r'], r['spec'].get('seed', 1)))
-record = dict(command='bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table, scripts/triaxial_seeds.table for further seeds and scripts/triaxial_hertz.table for the Hertz family, with scripts/triaxial.py)', commit=commit,
-              date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs)
-os.makedirs(os.path.dirname(os.path.abspath(dst)), exist_ok=True)
-with open(dst, 'w') as f:
-    json.dump(record, f)
-print('%d finished jobs gathered into %s' % (len(runs), dst))
+jobs.write_gathered(dst, 'bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table, scripts/triaxial_seeds.table for further seeds and '
+                    'scripts/triaxial_hertz.table for the Hertz family, with scripts/triaxial.py)', commit, runs)
