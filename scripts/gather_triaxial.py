@@ -1,7 +1,7 @@
 # Gather the finished triaxial jobs (scripts/triaxial.py under yade-batch) into one record, without the
 # per-step series of all but a thinned copy (the record stays small). The derived angles are
 # recomputed from each job's full series by this commit's yade_rolling.strength.summary.
-#   python3 scripts/gather_triaxial.py RUNS_DIR records/triaxial.json COMMIT
+#   python3 scripts/gather_triaxial.py RUNS_DIR records/triaxial.json COMMIT [--merge]
 import os
 import sys
 
@@ -10,12 +10,13 @@ from yade_rolling import jobs  # noqa: E402
 from yade_rolling.strength import summary  # noqa: E402
 
 src, dst, commit = sys.argv[1:4]
+merge = '--merge' in sys.argv[4:]   # keep the record's runs of jobs not under RUNS_DIR (gathered elsewhere)
 runs = []
 for job, d in jobs.finished(src):
     rows = d.pop('rows')
     d.update(summary(rows), rows=jobs.thinned(rows, 150), job=job)   # about 150 samples of each curve
     d.setdefault('family', d['spec'].get('family', 'linear'))       # (runs made before Hertz was offered: linear)
     runs.append(d)
-runs.sort(key=lambda r: (r['family'], r['model'], r['spec']['mu_r'], r['spec'].get('seed', 1)))
 jobs.write_gathered(dst, 'bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table, scripts/triaxial_seeds.table for further seeds and '
-                    'scripts/triaxial_hertz.table for the Hertz family, with scripts/triaxial.py)', commit, runs)
+                    'scripts/triaxial_hertz.table for the Hertz family, with scripts/triaxial.py)', commit, runs, merge,
+                    order=lambda r: (r.get('family', 'linear'), r['model'], r['spec']['mu_r'], r['spec'].get('seed', 1)))

@@ -31,8 +31,17 @@ def thinned(rows, about):
     return rows[::step] + ([rows[-1]] if (len(rows) - 1) % step else [])
 
 
-def write_gathered(path, command, commit, runs):
-    """The record of a table's finished jobs: the command and commit that made it, the date, the runs."""
+def write_gathered(path, command, commit, runs, merge=False, order=None):
+    """The record of a table's finished jobs: the command and commit that made it, the date, the runs
+    (each with its own provenance). merge: the runs of the record already at `path` whose jobs are not
+    among `runs` are kept (jobs gathered on another machine, whose runs directory is not here); a job in
+    both is taken from `runs`. order: the sort key of the runs."""
+    if merge and os.path.exists(path):
+        with open(path) as f:
+            have = {r['job'] for r in runs}
+            runs = runs + [r for r in json.load(f)['runs'] if r.get('job') not in have]
+    if order:
+        runs = sorted(runs, key=order)
     record = dict(command=command, commit=commit, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs)
     os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     with open(path, 'w') as f:
