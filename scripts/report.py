@@ -6,6 +6,7 @@ import os
 import sys
 import time
 
+import glob
 import json
 
 from yade_rolling import accuracy, report, sandpile
@@ -95,6 +96,9 @@ if os.path.exists(repose_path):   # written by scripts/run.sh repose
     rep_md, rep_figs = report.repose_markdown(json.load(open(repose_path)), args.out)
     extra_md += rep_md
     extra_figs += rep_figs
+searches = sorted(glob.glob(os.path.join(args.records, 'calibrations', '*.json')))
+if searches:   # written by scripts/calibrate.py --out (records/README.md)
+    extra_md += report.searches_markdown([json.load(open(p)) for p in searches])
 hold_path = os.path.join(args.records, 'hold_threshold.json')
 if os.path.exists(hold_path):    # written by scripts/hold_threshold.py
     extra_md += report.hold_markdown(json.load(open(hold_path)))

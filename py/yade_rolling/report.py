@@ -1103,6 +1103,28 @@ def calibration_markdown(record):
     return md
 
 
+def searches_markdown(searches):
+    """The real searches of scripts/calibrate.py (their --out files, records/calibrations/): per class,
+    family and target, the answer with its interval, the points (reused ones among them), the runs made
+    and the wall time."""
+    names = {'angle_deg': 'angle of repose', 'phi_cs_deg': 'φ_cs', 'phi_peak_deg': 'φ_peak'}
+    md = ['\n### Calibration searches run\n',
+          'Searches of `scripts/calibrate.py` that ran their missing points (`records/calibrations/`, each its `--out` file): '
+          'the ends reused from the records where measured, then regula falsi until a point\'s seed mean is within the combined '
+          'uncertainty. μ_r is the crossing of the measured curve, its interval the tolerance through the local slope.\n',
+          '| class | family | target | result | points (μ_r: mean) | runs made | wall time | commit, date |',
+          '|---|---|---|---|---|---|---|---|']
+    for d in sorted(searches, key=lambda d: (d['observable'], d['model'], d['family'])):
+        res = ('μ_r = %.3f [%.3f, %.3f]' % (d['mu_r'], d['interval'][0], d['interval'][1])) if d.get('interval') else d['status']
+        if d['status'].startswith('unreachable'):
+            res = 'unreachable (at most %.1f°)' % d['highest']
+        pts = ', '.join('%.3g: %.1f' % (p['mu_r'], sum(p['values']) / len(p['values'])) for p in d['points'] if p['values'])
+        md.append('| %s | %s | %s %g° ± %g° (seeds %s) | %s | %s | %d | %.0f s | %s, %s |' % (
+            d['model'], d['family'], names.get(d['observable'], d['observable']), d['target'], d['target_sigma'],
+            ','.join(str(s) for s in d['seeds']), res, pts, len(d['runs_made']), d['wall_time'], d['commit'], d['date'][:10]))
+    return '\n'.join(md) + '\n'
+
+
 def noise_facts(noise):
     """Per class: spin jitter and stress noise, held and sheared, and their ratios to type C's."""
     by = {r['model']: r for r in noise['runs']}

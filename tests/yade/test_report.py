@@ -152,6 +152,19 @@ class Report(unittest.TestCase):
         self.assertEqual(figs, ['triaxial_curves.png', 'triaxial_phi.png'])
         self.assertIn('![triaxial_phi.png](triaxial_phi.png)', md)
 
+    def test_calibration_searches(self):
+        # the shape scripts/calibrate.py --out writes
+        d = dict(status='calibrated', mu_r=0.3486, interval=[0.3239, 0.3732], target=30.0, target_sigma=0.5, highest=32.6, lowest=20.0,
+                 points=[dict(mu_r=0.0, values=[20.0]), dict(mu_r=0.5, values=[32.6]), dict(mu_r=0.3597, values=[30.3])], model='C',
+                 family='hertz', observable='phi_cs_deg', seeds=[1], runs_made=['C-hertz-mu0.3597-n2000-e0.3-seed1'], wall_time=1187.3,
+                 commit='135b3a0', date='2026-12-18T10:06:45Z')
+        flat = dict(d, status='unreachable-above', mu_r=None, interval=None, highest=21.6, model='B', family='linear', observable='angle_deg',
+                    seeds=[1, 2], points=[dict(mu_r=0.05, values=[19.8, 22.5]), dict(mu_r=0.5, values=[21.6, 21.5])], runs_made=[], wall_time=0.2)
+        rows = table_rows(report.searches_markdown([d, flat]))
+        self.assertEqual(rows['C'][0][1:], ['hertz', 'φ_cs 30° ± 0.5° (seeds 1)', 'μ_r = 0.349 [0.324, 0.373]', '0: 20.0, 0.5: 32.6, 0.36: 30.3',
+                                            '1', '1187 s', '135b3a0, 2026-12-18'])
+        self.assertEqual(rows['B'][0][3:6], ['unreachable (at most 21.6°)', '0.05: 21.1, 0.5: 21.6', '0'])
+
     def test_peers_table(self):
         # the shape scripts/peers.py writes: each row states both codes' errors
         m = lambda e: dict(t_stop_error=e, distance_error=2 * e, chatter_omega=0.01)   # noqa: E731
