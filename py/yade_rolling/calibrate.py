@@ -168,12 +168,23 @@ def cached(observe, store):
 def interpolate(points, target, target_sigma, scatter=0.0):
     """The calibration the measured points alone give, running nothing: mu_r where the piecewise
     linear curve through the points' means crosses the target, with the interval of calibrate();
-    'unreachable-above' / '-below' beyond the measured range. points: [Point], any order."""
+    beyond the measured range, as calibrate() decides at its ends: 'interpolated' at an end whose mean
+    meets the target within the combined uncertainty (the estimate of calibrate(), said in the message),
+    else 'unreachable-above' / '-below'. points: [Point], any order."""
     pts = sorted(points, key=lambda p: p.mu_r)
     if len(pts) < 2:
         raise ValueError('interpolate needs two measured points at least')
     means = [p.mean for p in pts]
     res = lambda status, mu=None, interval=None, message='': Result(status, mu, interval, target, target_sigma, max(means), min(means), pts, message)
+    if not min(means) <= target <= max(means):
+        end = pts[means.index(max(means))] if target > max(means) else pts[means.index(min(means))]
+        sem = end.sem if len(end.values) > 1 else scatter / math.sqrt(len(end.values))
+        tol = math.sqrt(target_sigma ** 2 + sem ** 2)
+        if abs(end.mean - target) <= tol:
+            other = pts[-2] if end is pts[-1] else pts[1] if end is pts[0] else pts[pts.index(end) - 1]
+            mu, interval = _estimate(end, other, target, tol, pts[0].mu_r, pts[-1].mu_r)
+            return res('interpolated', mu, interval, 'met within the uncertainty at the measured end mu_r = %g (%.4g against %.4g +- %.4g)'
+                       % (end.mu_r, end.mean, target, tol))
     if target > max(means):
         return res('unreachable-above', message='the class gives at most %.4g (at mu_r = %g); target %.4g +- %.4g'
                    % (max(means), pts[means.index(max(means))].mu_r, target, target_sigma))

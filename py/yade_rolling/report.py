@@ -1059,6 +1059,8 @@ def triaxial_markdown(record, out, noise=None, jobs=()):
     return '\n'.join(md) + '\n', figs
 
 
+# a calibration met only within the uncertainty at the highest (or lowest) measured mu_r: no crossing measured
+AT_END = ', at the measured end, within the uncertainty'
 CALIBRATION_TARGETS = (('phi_cs_deg', 30.0, 0.5), ('phi_peak_deg', 30.0, 0.5))
 
 
@@ -1094,7 +1096,7 @@ def calibration_markdown(record):
                 continue
             res = cal.interpolate(pts, target, sd, scatter=0.5)
             if res.status == 'interpolated':
-                cells.append('μ_r = %.3f [%.3f, %.3f]' % (res.mu_r, res.interval[0], res.interval[1]))
+                cells.append('μ_r = %.3f [%.3f, %.3f]' % (res.mu_r, res.interval[0], res.interval[1]) + (AT_END if res.message.startswith('met within') else ''))
             elif res.status == 'unreachable-above':
                 cells.append('unreachable (at most %.1f°)' % res.highest)
             else:
@@ -1310,7 +1312,8 @@ def repose_facts(record):
                          spread=[max(p.values) - min(p.values) for p in pts], cpu=[sum(c for _, _, c in v) / len(v) for _, v in sorted(by_mu.items())])
             if len(pts) >= 2:
                 res = cal.interpolate(pts, REPOSE_TARGET[0], REPOSE_TARGET[1], scatter=0.5)
-                entry['calibration'] = dict(status=res.status, mu_r=res.mu_r, interval=res.interval, highest=res.highest, lowest=res.lowest)
+                entry['calibration'] = dict(status=res.status, mu_r=res.mu_r, interval=res.interval, highest=res.highest, lowest=res.lowest,
+                                            at_end=res.message.startswith('met within'))
             out.setdefault(fam, {})[m] = entry
     return out
 
@@ -1373,7 +1376,7 @@ def repose_markdown(record, out):
             if not c:
                 cell = 'one point measured'
             elif c['status'] == 'interpolated':
-                cell = '%.3f [%.3f, %.3f]' % (c['mu_r'], c['interval'][0], c['interval'][1])
+                cell = '%.3f [%.3f, %.3f]' % (c['mu_r'], c['interval'][0], c['interval'][1]) + (AT_END if c.get('at_end') else '')
             elif c['status'] == 'unreachable-above':
                 cell = 'unreachable (at most %.1f°)' % c['highest']
             elif c['status'] == 'unreachable-below':

@@ -69,6 +69,18 @@ class Search(unittest.TestCase):
         r = cal.calibrate(noisy(lambda mu: 25 + 10 * mu, 0.1), target=20.0, target_sigma=0.5)
         self.assertEqual(r.status, 'unreachable-below')
 
+    def test_records_only_as_the_search_decides_at_an_end(self):
+        # the highest mean 29.7 +- 0.7 (sem) is within sqrt(0.5^2 + 0.7^2) = 0.86 of 30: met at the end,
+        # as calibrate() would say there; 2 deg further below, unreachable
+        pts = [cal.Point(0.0, [20.0, 20.2]), cal.Point(0.5, [29.0, 30.4])]
+        r = cal.interpolate(pts, 30.0, 0.5)
+        self.assertEqual(r.status, 'interpolated')
+        self.assertIn('met within the uncertainty at the measured end mu_r = 0.5', r.message)
+        self.assertAlmostEqual(r.mu_r, 0.5, places=12)   # the secant would put it beyond the range: clipped
+        self.assertLess(r.interval[0], 0.5)
+        far = [cal.Point(0.0, [20.0, 20.2]), cal.Point(0.5, [27.0, 28.4])]
+        self.assertEqual(cal.interpolate(far, 30.0, 0.5).status, 'unreachable-above')
+
     def test_stops_within_max_points(self):
         # a target tighter than anything the noise allows cannot be met: the search stops, bracketed
         curve = lambda mu: 20 + 20 * mu
@@ -106,11 +118,11 @@ class Search(unittest.TestCase):
 
 
 class FromTheRecord(unittest.TestCase):
-    """The committed triaxial record (2000 spheres, phi_cs against mu_r), running nothing."""
+    """The committed triaxial record (2000 spheres, phi_cs against mu_r; the linear family), running nothing."""
 
-    def points(self, model):
+    def points(self, model, family='linear'):
         with open(os.path.join(ROOT, 'records', 'triaxial.json')) as f:
-            runs = json.load(f)['runs']
+            runs = [r for r in json.load(f)['runs'] if r['spec'].get('family', 'linear') == family]
         store = cal.records_store(runs, model)
         mus = sorted({r['spec']['mu_r'] for r in runs if r['model'] == model})
         return [cal.Point(mu, list(store(mu, (1, 2, 3)).values())) for mu in mus]
@@ -121,6 +133,14 @@ class FromTheRecord(unittest.TestCase):
         self.assertTrue(0.2 < r.mu_r < 0.5, r.mu_r)
         self.assertLess(r.interval[0], r.mu_r)
         self.assertGreater(r.interval[1], r.mu_r)
+
+    def test_the_families_kept_apart(self):
+        # the record holds Hertz runs of C at mu_r 0 and 0.5 too, with seed 1 as the linear ones: a
+        # point mixing the two would take one of them for both
+        lin, hertz = self.points('C'), self.points('C', 'hertz')
+        self.assertTrue(all(len(p.values) == len(set(p.values)) for p in lin + hertz))
+        self.assertGreaterEqual(len(hertz), 2)
+        self.assertNotEqual([p.values for p in lin if p.mu_r == 0.5], [p.values for p in hertz if p.mu_r == 0.5])
 
     def test_A_B_D_cannot(self):
         for model in 'ABD':

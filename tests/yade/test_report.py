@@ -214,6 +214,8 @@ class Report(unittest.TestCase):
         runs = [run('C', mu, s, 20 + 40 * mu + (0.5 if s == 1 else -0.5)) for mu in (0.0, 0.2, 0.5) for s in (1, 2)]
         runs += [run('A', mu, 1, a) for mu, a in ((0.0, 20.0), (0.2, 23.5), (0.5, 24.0))]
         runs += [run('C', 0.2, 1, None)]   # a run whose heap was not measured: left out, not counted
+        # B's highest mean, 29.3 +- 0.7, meets 30 +- 0.5 within the uncertainty at the measured end only
+        runs += [run('B', 0.0, s, 20.0) for s in (1, 2)] + [run('B', 0.5, 1, 28.6), run('B', 0.5, 2, 30.0)]
         f = report.repose_facts(dict(runs=runs))
         c = f['linear']['C']
         self.assertEqual(c['mu_r'], [0.0, 0.2, 0.5])
@@ -230,6 +232,7 @@ class Report(unittest.TestCase):
             self.assertEqual(figs, ['repose_linear.png'])
             self.assertTrue(os.path.exists(os.path.join(out, 'repose_linear.png')))
         self.assertIn('| linear | C | 0.250 [', md)
+        self.assertIn(', at the measured end, within the uncertainty | 2 |', [l for l in md.splitlines() if l.startswith('| linear | B |')][0])
         self.assertIn('| linear | A | unreachable (at most 24.0°) | 3 |', md)
         self.assertIn('| C | 20.0° (±0.5, 2) | 28.0° (±0.5, 2) | 40.0° (±0.5, 2) | 90 |', md)
 
