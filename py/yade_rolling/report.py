@@ -1079,7 +1079,7 @@ def calibration_markdown(record):
             for m in ('A', 'B', 'C', 'D', 'cohfrict') if any(r['model'] == m and run_family(r) == fam for r in record['runs'])]
     md = ['\n### Calibrating μ_r to a friction angle\n',
           'μ_r each class needs for an example laboratory value, from the points above alone (`bash scripts/run.sh calibrate '
-          '--model=X --target=30 --sigma=0.5 --dry`; without `--dry` it runs the points it lacks, docs/models.md): the crossing of the '
+          '--model=X --family=F --target=30 --sigma=0.5 --dry`; without `--dry` it runs the points it lacks, docs/models.md): the crossing of the '
           'measured curve, with the target\'s 0.5° and a 0.5° seed scatter carried through its slope; "unreachable" where the class stays '
           'below the target over μ_r = 0…0.5, with the most it gives. The angle-of-repose target: "Angle of repose" below.\n',
           '| class | family | ' + ' | '.join('%s = %g° ± %g°' % (k.replace('_deg', '').replace('phi_', 'φ_'), t, sd) for k, t, sd in CALIBRATION_TARGETS) + ' |',
