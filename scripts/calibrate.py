@@ -68,9 +68,8 @@ def table_line(mu, seed):
 
 def same_spec(r):
     if repose:
-        return r['spec'].get('n_spheres') == a.spheres and r.get('family', 'linear') == a.family
-    return (r['spec'].get('n_spheres') == a.spheres and abs(r['spec'].get('axial_strain', 0) - a.strain) < 1e-12
-            and r['spec'].get('family', 'linear') == a.family)
+        return r['spec'].get('n_spheres') == a.spheres and jobs.family(r) == a.family
+    return r['spec'].get('n_spheres') == a.spheres and abs(r['spec'].get('axial_strain', 0) - a.strain) < 1e-12 and jobs.family(r) == a.family
 
 
 def value(d):

@@ -15,8 +15,8 @@ runs = []
 for job, d in jobs.finished(src):
     rows = d.pop('rows')
     d.update(summary(rows), rows=jobs.thinned(rows, 150), job=job)   # about 150 samples of each curve
-    d.setdefault('family', d['spec'].get('family', 'linear'))       # (runs made before Hertz was offered: linear)
+    d['family'] = jobs.family(d)
     runs.append(d)
 jobs.write_gathered(dst, 'bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table, scripts/triaxial_seeds.table for further seeds and '
                     'scripts/triaxial_hertz.table for the Hertz family, with scripts/triaxial.py)', commit, runs, merge,
-                    order=lambda r: (r.get('family', 'linear'), r['model'], r['spec']['mu_r'], r['spec'].get('seed', 1)))
+                    order=lambda r: (jobs.family(r), r['model'], r['spec']['mu_r'], r['spec'].get('seed', 1)))

@@ -83,8 +83,7 @@ def calibrate(observe, target, target_sigma, seeds=(1, 2), mu_lo=0.0, mu_hi=0.5,
         return p
 
     def tolerance(p):
-        sem = p.sem if len(p.values) > 1 else scatter / math.sqrt(len(p.values))
-        return math.sqrt(target_sigma ** 2 + sem ** 2)
+        return _tolerance(p, target_sigma, scatter)
 
     def result(status, mu=None, interval=None, message=''):
         means = [p.mean for p in points]
@@ -133,6 +132,13 @@ def calibrate(observe, target, target_sigma, seeds=(1, 2), mu_lo=0.0, mu_hi=0.5,
     return result('not-converged', mu, (lo.mu_r, hi.mu_r), 'bracketed in [%g, %g] after %d points' % (lo.mu_r, hi.mu_r, len(points)))
 
 
+def _tolerance(p, target_sigma, scatter):
+    """How close a point's mean must come to the target: the target's uncertainty and the point's seed
+    sem combined (one seed: `scatter` stands for its sem)."""
+    sem = p.sem if len(p.values) > 1 else scatter / math.sqrt(len(p.values))
+    return math.sqrt(target_sigma ** 2 + sem ** 2)
+
+
 def _estimate(p, other, target, tol, mu_lo, mu_hi):
     """mu_r and its interval from the point p that met the target: p's mu_r moved by the residual over
     the secant slope to the other bracketing point, +- the tolerance carried through that slope (a
@@ -178,10 +184,10 @@ def interpolate(points, target, target_sigma, scatter=0.0):
     res = lambda status, mu=None, interval=None, message='': Result(status, mu, interval, target, target_sigma, max(means), min(means), pts, message)
     if not min(means) <= target <= max(means):
         end = pts[means.index(max(means))] if target > max(means) else pts[means.index(min(means))]
-        sem = end.sem if len(end.values) > 1 else scatter / math.sqrt(len(end.values))
-        tol = math.sqrt(target_sigma ** 2 + sem ** 2)
+        tol = _tolerance(end, target_sigma, scatter)
         if abs(end.mean - target) <= tol:
-            other = pts[-2] if end is pts[-1] else pts[1] if end is pts[0] else pts[pts.index(end) - 1]
+            i = pts.index(end)
+            other = pts[i - 1] if i > 0 else pts[1]   # the secant to its measured neighbour
             mu, interval = _estimate(end, other, target, tol, pts[0].mu_r, pts[-1].mu_r)
             return res('interpolated', mu, interval, 'met within the uncertainty at the measured end mu_r = %g (%.4g against %.4g +- %.4g)'
                        % (end.mu_r, end.mean, target, tol))

@@ -17,6 +17,12 @@ def repose(model, family, mu_r, spheres, seed):
     return '%s-%s-mu%g-n%d-seed%d' % (model, family, mu_r, spheres, seed)
 
 
+def family(run):
+    """The contact family of a gathered run: its own field, else its spec's; 'linear' for runs made
+    before Hertz was offered (neither)."""
+    return run.get('family') or run['spec'].get('family', 'linear')
+
+
 def finished(runs_dir):
     """(job name, record) of every finished job under runs_dir (those with a record.json), by name."""
     for path in sorted(glob.glob(os.path.join(runs_dir, '*', 'record.json'))):

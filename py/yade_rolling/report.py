@@ -12,6 +12,7 @@ matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402
 
 from . import sandpile, scenarios  # noqa: E402
+from .jobs import family as run_family  # noqa: E402
 from .models import ROLLING_MODELS, Params, label  # noqa: E402
 
 COLORS = dict(A='tab:red', B='tab:green', C='tab:blue', D='tab:purple', cohfrict='tab:orange', moment='tab:orange', none='k')
@@ -1062,11 +1063,6 @@ def triaxial_markdown(record, out, noise=None, jobs=()):
 # a calibration met only within the uncertainty at the highest (or lowest) measured mu_r: no crossing measured
 AT_END = ', at the measured end, within the uncertainty'
 CALIBRATION_TARGETS = (('phi_cs_deg', 30.0, 0.5), ('phi_peak_deg', 30.0, 0.5))
-
-
-def run_family(run):
-    """The contact family of a triaxial run ('linear' for the runs made before Hertz was offered)."""
-    return run.get('family') or run['spec'].get('family', 'linear')
 
 
 def calibration_markdown(record):

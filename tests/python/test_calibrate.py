@@ -11,6 +11,7 @@ import unittest
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'py'))
 from yade_rolling import calibrate as cal  # noqa: E402
+from yade_rolling import jobs  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..')
 
@@ -122,7 +123,7 @@ class FromTheRecord(unittest.TestCase):
 
     def points(self, model, family='linear'):
         with open(os.path.join(ROOT, 'records', 'triaxial.json')) as f:
-            runs = [r for r in json.load(f)['runs'] if r['spec'].get('family', 'linear') == family]
+            runs = [r for r in json.load(f)['runs'] if jobs.family(r) == family]
         store = cal.records_store(runs, model)
         mus = sorted({r['spec']['mu_r'] for r in runs if r['model'] == model})
         return [cal.Point(mu, list(store(mu, (1, 2, 3)).values())) for mu in mus]
