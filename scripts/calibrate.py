@@ -57,9 +57,10 @@ t0 = time.time()
 ran = []   # the jobs this call ran (reused ones are not listed)
 
 
-def job_name(mu, seed):
+def job_name(mu, seed, model=None):
     """The job directory the run's script names (yade_rolling.jobs)."""
-    return jobs.repose(a.model, a.family, mu, a.spheres, seed) if repose else jobs.triaxial(a.model, mu, a.spheres, a.strain, seed, a.family)
+    model = model or a.model
+    return jobs.repose(model, a.family, mu, a.spheres, seed) if repose else jobs.triaxial(model, mu, a.spheres, a.strain, seed, a.family)
 
 
 def table_line(mu, seed):
@@ -87,11 +88,12 @@ def made(mu, wanted):
     """{seed: value} of the runs already made: the records, then finished jobs under --runs."""
     have = cal.records_store(records, a.model, key)(mu, wanted)
     for s in wanted:
-        rec = os.path.join(a.runs, 'jobs', job_name(mu, s), 'record.json')
-        if s not in have and os.path.exists(rec):
-            with open(rec) as f:
-                d = json.load(f)
-            have[s] = value(d)
+        for m in cal.same_law(a.model, mu):   # (at mu_r = 0 another class's run is the same run)
+            rec = os.path.join(a.runs, 'jobs', job_name(mu, s, m), 'record.json')
+            if s not in have and os.path.exists(rec):
+                with open(rec) as f:
+                    d = json.load(f)
+                have[s] = value(d)
     return have
 
 
@@ -153,7 +155,7 @@ observe.prefetch = prefetch
 
 
 if a.dry:
-    mus = sorted({r['spec']['mu_r'] for r in records if r['model'] == a.model})
+    mus = cal.measured_mus(records, a.model)
     pts = [cal.Point(mu, observe(mu, seeds)) for mu in mus]
     if sum(1 for p in pts if p.values) < 2:
         sys.exit('calibrate.py: --dry needs two measured mu_r at least for %s on the %s family with these --spheres and --seeds in %s; '

@@ -151,12 +151,30 @@ def _estimate(p, other, target, tol, mu_lo, mu_hi):
     return mu, (max(mu_lo, mu - half), min(mu_hi, mu + half))
 
 
+# At mu_r = 0 this project's classes apply no rolling torque (A's, C's and D's caps and B's viscous
+# coefficient are zero, C's dashpot is off at its zero cap): the contact law of 'none', the same
+# trajectory bit for bit (the records show it, tests/python/test_calibrate.py holds them to it), so a
+# run of any of them at mu_r = 0 serves all (YADE's CohesionMoment anchor, 'cohfrict', is another law).
+SAME_AT_ZERO = ('A', 'B', 'C', 'D', 'none')
+
+
+def same_law(model, mu):
+    """The classes whose runs at mu_r = mu are the same as model's."""
+    return SAME_AT_ZERO if (mu == 0 and model in SAME_AT_ZERO) else (model,)
+
+
+def measured_mus(runs, model):
+    """The mu_r at which the runs hold model's observable (another class's run at mu_r = 0 counts)."""
+    return sorted({r['spec']['mu_r'] for r in runs if r['model'] in same_law(model, r['spec']['mu_r'])})
+
+
 def records_store(runs, model, observable='phi_cs_deg'):
     """store(mu_r, seeds) -> {seed: value} over a list of finished runs (records/triaxial.json's
     'runs'): what a search may reuse without running anything."""
     def store(mu, seeds):
+        models = same_law(model, mu)
         return {r['spec'].get('seed', 1): r[observable] for r in runs
-                if r['model'] == model and abs(r['spec']['mu_r'] - mu) < 1e-12 and r['spec'].get('seed', 1) in seeds}
+                if r['model'] in models and abs(r['spec']['mu_r'] - mu) < 1e-12 and r['spec'].get('seed', 1) in seeds}
     return store
 
 

@@ -1084,7 +1084,7 @@ def calibration_markdown(record):
         cells = []
         for key, target, sd in CALIBRATION_TARGETS:
             store = cal.records_store(runs, m, key)
-            mus = sorted({r['spec']['mu_r'] for r in runs if r['model'] == m})
+            mus = cal.measured_mus(runs, m)
             pts = [cal.Point(mu, list(store(mu, tuple(range(1, 10))).values())) for mu in mus]
             pts = [p for p in pts if p.values]
             if len(pts) < 2:

@@ -125,8 +125,29 @@ class FromTheRecord(unittest.TestCase):
         with open(os.path.join(ROOT, 'records', 'triaxial.json')) as f:
             runs = [r for r in json.load(f)['runs'] if jobs.family(r) == family]
         store = cal.records_store(runs, model)
-        mus = sorted({r['spec']['mu_r'] for r in runs if r['model'] == model})
+        mus = cal.measured_mus(runs, model)
         return [cal.Point(mu, list(store(mu, (1, 2, 3)).values())) for mu in mus]
+
+    def test_every_class_is_the_same_law_at_zero(self):
+        # what lets a search reuse another class's run at mu_r = 0: in the record, the runs of the
+        # classes and of 'none' at mu_r = 0 (same family, spheres, strain and seed) agree bit for bit
+        with open(os.path.join(ROOT, 'records', 'triaxial.json')) as f:
+            runs = json.load(f)['runs']
+        groups = {}
+        for r in runs:
+            if r['spec']['mu_r'] == 0 and r['model'] in cal.SAME_AT_ZERO:
+                key = (jobs.family(r), r['spec'].get('n_spheres'), r['spec'].get('axial_strain'), r['spec'].get('seed', 1))
+                groups.setdefault(key, []).append((r['model'], r['phi_cs_deg'], r['phi_peak_deg']))
+        linear = groups[('linear', 2000, 0.3, 1)]
+        self.assertGreaterEqual(len(linear), 5, linear)   # A, B, C, D and none
+        for key, rows in groups.items():
+            self.assertEqual(len({(cs, peak) for _, cs, peak in rows}), 1, (key, rows))
+        # so a class without its own run there gets the others' (B on Hertz, say), and YADE's
+        # CohesionMoment anchor does not
+        hertz = [r for r in runs if jobs.family(r) == 'hertz']
+        self.assertEqual(cal.records_store(hertz, 'B')(0.0, (1,)), {1: groups[('hertz', 2000, 0.3, 1)][0][1]})
+        self.assertEqual(cal.records_store(runs, 'cohfrict')(0.0, (1,)).get(1), [r['phi_cs_deg'] for r in runs if r['model'] == 'cohfrict' and r['spec']['mu_r'] == 0][0])
+        self.assertEqual(cal.same_law('C', 0.1), ('C',))
 
     def test_C_reaches_30_degrees(self):
         r = cal.interpolate(self.points('C'), 30.0, 0.5, scatter=0.5)
