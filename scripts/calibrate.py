@@ -54,6 +54,9 @@ script = os.path.join(HERE, 'repose.py' if repose else 'triaxial.py')
 a.records = a.records or os.path.join(ROOT, 'records', 'repose.json' if repose else 'triaxial.json')
 seeds = tuple(int(s) for s in a.seeds.split(','))
 t0 = time.time()
+# the code that makes the record: the checkout as the search starts (a commit made while it runs is
+# not what it ran)
+commit = cluster.current_commit()
 ran = []   # the jobs this call ran (reused ones are not listed)
 
 
@@ -165,7 +168,7 @@ else:
     res = cal.calibrate(observe, a.target, a.sigma, seeds=seeds, mu_lo=a.mu_lo, mu_hi=a.mu_hi, max_points=a.max_points, scatter=a.scatter)
 out = dict(res.as_dict(), model=a.model, family=a.family, observable=key, spheres=a.spheres, strain=None if repose else a.strain, seeds=list(seeds),
            runner='records only' if a.dry else a.runner, runs_made=ran, wall_time=time.time() - t0,
-           command='scripts/calibrate.py ' + ' '.join(sys.argv[1:]), commit=cluster.current_commit(),
+           command='scripts/calibrate.py ' + ' '.join(sys.argv[1:]), commit=commit,
            date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z')
 print('[calibrate] %s %s = %.4g +- %.4g deg: %s%s; %d point(s), %d run(s) made, %.0f s'
       % (a.model, a.observable, a.target, a.sigma, res.status,
