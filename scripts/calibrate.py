@@ -57,6 +57,8 @@ t0 = time.time()
 # the code that makes the record: the checkout as the search starts (a commit made while it runs is
 # not what it ran)
 commit = cluster.current_commit()
+# the runs' own records name it too (a caller running a snapshot of the code sets it already)
+os.environ.setdefault('YADE_ROLLING_COMMIT', commit)
 ran = []   # the jobs this call ran (reused ones are not listed)
 
 

@@ -11,5 +11,5 @@ from yade_rolling import jobs  # noqa: E402
 src, dst, commit = sys.argv[1:4]
 merge = '--merge' in sys.argv[4:]   # keep the record's runs of jobs not under RUNS_DIR (gathered elsewhere)
 runs = [dict(d, rows=jobs.thinned(d['rows'], 60), job=job) for job, d in jobs.finished(src)]
-jobs.write_gathered(dst, 'bash scripts/run.sh repose (yade-batch scripts/repose.table scripts/repose.py)', commit, runs, merge,
+jobs.write_gathered(dst, 'bash scripts/run.sh repose (yade-batch scripts/repose.table scripts/repose.py), with the points of scripts/calibrate.py --observable=repose (gathered from its --runs)', commit, runs, merge,
                     order=lambda r: (r['family'], r['model'], r['spec']['mu_r'], r['spec']['seed']))

@@ -18,5 +18,6 @@ for job, d in jobs.finished(src):
     d['family'] = jobs.family(d)
     runs.append(d)
 jobs.write_gathered(dst, 'bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table, scripts/triaxial_seeds.table for further seeds and '
-                    'scripts/triaxial_hertz.table for the Hertz family, with scripts/triaxial.py)', commit, runs, merge,
+                    'scripts/triaxial_hertz.table for the Hertz family, with scripts/triaxial.py), with the points of scripts/calibrate.py --observable=phi_cs '
+                    '(gathered from its --runs)', commit, runs, merge,
                     order=lambda r: (jobs.family(r), r['model'], r['spec']['mu_r'], r['spec'].get('seed', 1)))

@@ -151,10 +151,11 @@ def _estimate(p, other, target, tol, mu_lo, mu_hi):
     return mu, (max(mu_lo, mu - half), min(mu_hi, mu + half))
 
 
-# At mu_r = 0 this project's classes apply no rolling torque (A's, C's and D's caps and B's viscous
-# coefficient are zero, C's dashpot is off at its zero cap): the contact law of 'none', the same
-# trajectory bit for bit (the records show it, tests/python/test_calibrate.py holds them to it), so a
-# run of any of them at mu_r = 0 serves all (YADE's CohesionMoment anchor, 'cohfrict', is another law).
+# At mu_r = 0 this project's classes apply no rolling torque in the triaxial and repose specs (A's, C's
+# and D's caps and B's viscous coefficient are zero; C's k_r, of the default rule, and with it its
+# dashpot, are zero too): the contact law of 'none', the same trajectory bit for bit (the records show
+# it, tests/python/test_calibrate.py holds them to it), so a run of any of them at mu_r = 0 serves all
+# (YADE's CohesionMoment anchor, 'cohfrict', is another law).
 SAME_AT_ZERO = ('A', 'B', 'C', 'D', 'none')
 
 

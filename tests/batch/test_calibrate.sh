@@ -21,9 +21,12 @@ t0=$SECONDS
 /usr/bin/python3 "$here/scripts/calibrate.py" "${args[@]}" --out="$work/first.json"
 t1=$SECONDS
 /usr/bin/python3 "$here/scripts/calibrate.py" "${args[@]}" --out="$work/again.json"
-/usr/bin/python3 - "$work/first.json" "$work/again.json" $((t1 - t0)) <<'PY'
-import json, sys
+/usr/bin/python3 - "$work/first.json" "$work/again.json" $((t1 - t0)) "$work/runs/jobs" <<'PY'
+import glob, json, os, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
+# the record and the runs it made name the commit the search started from (the runs named 'unknown' before)
+made = [json.load(open(f))['provenance']['commit'] for f in glob.glob(os.path.join(sys.argv[4], '*', 'record.json'))]
+assert made and set(made) == {a['commit']} and a['commit'] != 'unknown', (made, a['commit'])
 pts = a['points']
 assert a['status'] in ('calibrated', 'not-converged'), a['status']
 assert 2 <= len(pts) <= 3, len(pts)
