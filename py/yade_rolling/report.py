@@ -1043,15 +1043,25 @@ def triaxial_markdown(record, out, noise=None, jobs=()):
                              'D\'s chatter is a step-scale effect: the chatter table measures it.' % target)
     figs.append(name)
     fig, ax = plt.subplots(figsize=(6, 4))
+    # the curves are of seed 1; the band is the seed scatter measured where a point has further seeds
+    # (half the largest spread of phi_cs, about every point), so a reader sees what a difference of a
+    # degree is worth
+    spreads = [sc['spread'] for sc in f['scatter'] if sc['angle'] == 'phi_cs_deg']
+    half = 0.5 * max(spreads) if spreads else None
     for m, d in f['models'].items():
         ax.plot(d['mu_r'], d['phi_cs'], 'o-', color=COLORS.get(m, 'k'), label=TRIAXIAL_NAMES.get(m, m))
+        if half and None not in d['phi_cs']:
+            ax.fill_between(d['mu_r'], [v - half for v in d['phi_cs']], [v + half for v in d['phi_cs']], color=COLORS.get(m, 'k'), alpha=0.15)
+    ax.axhline(CALIBRATION_TARGETS[0][1], color='gray', ls='--', lw=0.8)
     ax.set_xlabel('μ_r')
     ax.set_ylabel('critical-state friction angle [deg]')
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     name = _save(fig, out, 'triaxial_phi.png')
-    FIGURE_CAPTIONS[name] = ('Critical-state friction angle against μ_r per class. What to see: the rise with μ_r and whether it levels '
-                             'off; C beside YADE\'s moment law.')
+    FIGURE_CAPTIONS[name] = ('Critical-state friction angle against μ_r per class (seed 1)%s; the dashed line is the example target of %g°. '
+                             'What to see: the rise with μ_r and whether it levels off; C beside YADE\'s moment law; which classes reach the target.'
+                             % ((', with the seed scatter as a band: ± %.2f°, half the largest spread of the points with further seeds' % half) if half else '',
+                                CALIBRATION_TARGETS[0][1]))
     figs.append(name)
     md[2:2] = [figure_md(n) for n in figs]   # under the heading and the source paragraph, before the table
     md += calibration_markdown(full)
