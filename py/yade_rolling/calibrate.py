@@ -46,6 +46,7 @@ class Result:
     lowest: float = None
     points: list = field(default_factory=list)  # every Point used, in the order measured
     message: str = ''
+    at_end: bool = False           # met only within the uncertainty at the end of the range measured: no crossing measured
 
     def as_dict(self):
         return dict(status=self.status, mu_r=self.mu_r, interval=self.interval, target=self.target, target_sigma=self.target_sigma,
@@ -85,9 +86,9 @@ def calibrate(observe, target, target_sigma, seeds=(1, 2), mu_lo=0.0, mu_hi=0.5,
     def tolerance(p):
         return _tolerance(p, target_sigma, scatter)
 
-    def result(status, mu=None, interval=None, message=''):
+    def result(status, mu=None, interval=None, message='', at_end=False):
         means = [p.mean for p in points]
-        return Result(status, mu, interval, target, target_sigma, max(means), min(means), points, message)
+        return Result(status, mu, interval, target, target_sigma, max(means), min(means), points, message, at_end)
 
     # the two ends in one batch where the observer can (observe.prefetch: one yade-batch table, one array job)
     if hasattr(observe, 'prefetch'):
@@ -96,7 +97,7 @@ def calibrate(observe, target, target_sigma, seeds=(1, 2), mu_lo=0.0, mu_hi=0.5,
     for p in (lo, hi):
         if abs(p.mean - target) <= tolerance(p):
             return result('calibrated', *_estimate(p, lo if p is hi else hi, target, tolerance(p), mu_lo, mu_hi),
-                          'met at mu_r = %g, the end of the range' % p.mu_r)
+                          'met at mu_r = %g, the end of the range' % p.mu_r, at_end=True)
     if hi.mean < lo.mean - tolerance(lo):
         raise ValueError('the observable falls with mu_r (%.4g at %g, %.4g at %g): the search assumes it rises' % (lo.mean, lo.mu_r, hi.mean, hi.mu_r))
     if target > hi.mean:
@@ -200,7 +201,8 @@ def interpolate(points, target, target_sigma, scatter=0.0):
     if len(pts) < 2:
         raise ValueError('interpolate needs two measured points at least')
     means = [p.mean for p in pts]
-    res = lambda status, mu=None, interval=None, message='': Result(status, mu, interval, target, target_sigma, max(means), min(means), pts, message)
+    res = lambda status, mu=None, interval=None, message='', at_end=False: Result(status, mu, interval, target, target_sigma, max(means), min(means), pts,
+                                                                                 message, at_end)
     if not min(means) <= target <= max(means):
         end = pts[means.index(max(means))] if target > max(means) else pts[means.index(min(means))]
         tol = _tolerance(end, target_sigma, scatter)
@@ -209,7 +211,7 @@ def interpolate(points, target, target_sigma, scatter=0.0):
             other = pts[i - 1] if i > 0 else pts[1]   # the secant to its measured neighbour
             mu, interval = _estimate(end, other, target, tol, pts[0].mu_r, pts[-1].mu_r)
             return res('interpolated', mu, interval, 'met within the uncertainty at the measured end mu_r = %g (%.4g against %.4g +- %.4g)'
-                       % (end.mu_r, end.mean, target, tol))
+                       % (end.mu_r, end.mean, target, tol), at_end=True)
     if target > max(means):
         return res('unreachable-above', message='the class gives at most %.4g (at mu_r = %g); target %.4g +- %.4g'
                    % (max(means), pts[means.index(max(means))].mu_r, target, target_sigma))

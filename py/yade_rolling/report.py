@@ -1102,7 +1102,7 @@ def calibration_markdown(record):
                 continue
             res = cal.interpolate(pts, target, sd, scatter=0.5)
             if res.status == 'interpolated':
-                cells.append('μ_r = %.3f [%.3f, %.3f]' % (res.mu_r, res.interval[0], res.interval[1]) + (AT_END if res.message.startswith('met within') else ''))
+                cells.append('μ_r = %.3f [%.3f, %.3f]' % (res.mu_r, res.interval[0], res.interval[1]) + (AT_END if res.at_end else ''))
             elif res.status == 'unreachable-above':
                 cells.append('unreachable (at most %.1f°)' % res.highest)
             else:
@@ -1319,7 +1319,7 @@ def repose_facts(record):
             if len(pts) >= 2:
                 res = cal.interpolate(pts, REPOSE_TARGET[0], REPOSE_TARGET[1], scatter=0.5)
                 entry['calibration'] = dict(status=res.status, mu_r=res.mu_r, interval=res.interval, highest=res.highest, lowest=res.lowest,
-                                            at_end=res.message.startswith('met within'))
+                                            at_end=res.at_end)
             out.setdefault(fam, {})[m] = entry
     return out
 

@@ -77,6 +77,12 @@ class Search(unittest.TestCase):
         r = cal.interpolate(pts, 30.0, 0.5)
         self.assertEqual(r.status, 'interpolated')
         self.assertIn('met within the uncertainty at the measured end mu_r = 0.5', r.message)
+        self.assertTrue(r.at_end)
+        # and the search itself, meeting the target at its end, says the same
+        ends = {0.0: [20.0, 20.2], 0.5: [29.0, 30.4]}
+        s = cal.calibrate(lambda mu, seeds: ends[mu], 30.0, 0.5)
+        self.assertEqual((s.status, s.at_end), ('calibrated', True))
+        self.assertFalse(cal.interpolate(pts + [cal.Point(0.3, [29.9, 30.1])], 30.0, 0.5).at_end)
         self.assertAlmostEqual(r.mu_r, 0.5, places=12)   # the secant would put it beyond the range: clipped
         self.assertLess(r.interval[0], 0.5)
         far = [cal.Point(0.0, [20.0, 20.2]), cal.Point(0.5, [27.0, 28.4])]
@@ -146,7 +152,7 @@ class FromTheRecord(unittest.TestCase):
         # CohesionMoment anchor does not
         hertz = [r for r in runs if jobs.family(r) == 'hertz']
         self.assertEqual(cal.records_store(hertz, 'B')(0.0, (1,)), {1: groups[('hertz', 2000, 0.3, 1)][0][1]})
-        self.assertEqual(cal.records_store(runs, 'cohfrict')(0.0, (1,)).get(1), [r['phi_cs_deg'] for r in runs if r['model'] == 'cohfrict' and r['spec']['mu_r'] == 0][0])
+        self.assertEqual(cal.same_law('cohfrict', 0.0), ('cohfrict',))
         self.assertEqual(cal.same_law('C', 0.1), ('C',))
 
     def test_C_reaches_30_degrees(self):
