@@ -30,8 +30,16 @@ source "$envfile"
 export PATH="/usr/bin:/bin:$PATH"
 
 build=${YADE_ROLLING_BUILD:-$here/build}
+# Debian's ccache (installed by setup_yade.sh) keeps the module's objects beside the YADE cache: a
+# fresh clone of code already compiled on this machine (CI's) does not compile it again, about 3
+# minutes of the test command. base_dir takes the checkout's own path out of the objects' key.
+launcher=()
+if command -v ccache >/dev/null; then
+  export CCACHE_DIR=${CCACHE_DIR:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/ccache} CCACHE_BASEDIR="$here"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
 t0=$SECONDS
-cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DYADE_BUILD_DIR="$YADE_BUILD_DIR" \
+cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DYADE_BUILD_DIR="$YADE_BUILD_DIR" "${launcher[@]}" \
       -DYADE_LIBDIR="$YADE_LIBDIR" -DYADE_EXE="$YADE_EXE" >"$build.configure.log" 2>&1 \
   || { mkdir -p "$build"; tail -30 "$build.configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" >"$build.build.log" 2>&1 || { tail -40 "$build.build.log"; echo "full log: $build.build.log"; exit 1; }

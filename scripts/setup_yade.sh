@@ -42,7 +42,7 @@ YADE_CMAKE_OPTS=(
 )
 
 APT_BUILD_DEPS=(
-  build-essential cmake pkg-config bzip2 libboost-all-dev libeigen3-dev libbz2-dev zlib1g-dev
+  build-essential cmake ccache pkg-config bzip2 libboost-all-dev libeigen3-dev libbz2-dev zlib1g-dev
   python3-dev python3-numpy python3-ipython python3-matplotlib python3-pygraphviz python3-xlib
   python3-sphinx python3-tk python3-mpmath
   libgtest-dev libbenchmark-dev
