@@ -33,7 +33,7 @@ build=${YADE_ROLLING_BUILD:-$here/build}
 # Debian's ccache (installed by setup_yade.sh) keeps the module's objects beside the YADE cache: a
 # fresh clone of code already compiled on this machine (CI's) does not compile it again, about 3
 # minutes of the test command. base_dir takes the checkout's own path out of the objects' key.
-launcher=()
+launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=) # (none: a build tree configured with it forgets it)
 if command -v ccache >/dev/null; then
   export CCACHE_DIR=${CCACHE_DIR:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/ccache} CCACHE_BASEDIR="$here"
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
