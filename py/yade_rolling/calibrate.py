@@ -14,6 +14,7 @@ SLURM runner of yade_rolling.cluster on a cluster, or a synthetic curve in the t
   interval: the target's and the scatter's uncertainty carried through that slope (the secant to the
   other bracketing point), every point it used, and whether it converged within `max_points`.
 """
+import functools
 import math
 import statistics
 from dataclasses import dataclass, field
@@ -83,12 +84,8 @@ def calibrate(observe, target, target_sigma, seeds=(1, 2), mu_lo=0.0, mu_hi=0.5,
         points.append(p)
         return p
 
-    def tolerance(p):
-        return _tolerance(p, target_sigma, scatter)
-
-    def result(status, mu=None, interval=None, message='', at_end=False):
-        means = [p.mean for p in points]
-        return Result(status, mu, interval, target, target_sigma, max(means), min(means), points, message, at_end)
+    tolerance = functools.partial(_tolerance, target_sigma=target_sigma, scatter=scatter)
+    result = functools.partial(_result, points, target, target_sigma)   # (points grows as the search measures)
 
     # the two ends in one batch where the observer can (observe.prefetch: one yade-batch table, one array job)
     if hasattr(observe, 'prefetch'):
@@ -131,6 +128,12 @@ def calibrate(observe, target, target_sigma, seeds=(1, 2), mu_lo=0.0, mu_hi=0.5,
     # not within the tolerance after max_points: the bracket's interpolation, with the bracket as interval
     mu = (lo.mu_r * (hi.mean - target) - hi.mu_r * (lo.mean - target)) / (hi.mean - lo.mean)
     return result('not-converged', mu, (lo.mu_r, hi.mu_r), 'bracketed in [%g, %g] after %d points' % (lo.mu_r, hi.mu_r, len(points)))
+
+
+def _result(points, target, target_sigma, status, mu=None, interval=None, message='', at_end=False):
+    """The Result of a search or an interpolation over the points it used."""
+    means = [p.mean for p in points]
+    return Result(status, mu, interval, target, target_sigma, max(means), min(means), points, message, at_end)
 
 
 def _tolerance(p, target_sigma, scatter):
@@ -201,8 +204,7 @@ def interpolate(points, target, target_sigma, scatter=0.0):
     if len(pts) < 2:
         raise ValueError('interpolate needs two measured points at least')
     means = [p.mean for p in pts]
-    res = lambda status, mu=None, interval=None, message='', at_end=False: Result(status, mu, interval, target, target_sigma, max(means), min(means), pts,
-                                                                                 message, at_end)
+    res = functools.partial(_result, pts, target, target_sigma)
     if not min(means) <= target <= max(means):
         end = pts[means.index(max(means))] if target > max(means) else pts[means.index(min(means))]
         tol = _tolerance(end, target_sigma, scatter)
