@@ -21,7 +21,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, '..'))
 sys.path.insert(0, os.path.join(ROOT, 'py'))
 from yade_rolling import calibrate as cal  # noqa: E402
-from yade_rolling import cluster, jobs  # noqa: E402
+from yade_rolling import cluster, files, jobs  # noqa: E402
 from yade_rolling.strength import summary  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__)
@@ -94,10 +94,8 @@ def made(mu, wanted):
     have = cal.records_store(records, a.model, key)(mu, wanted)
     for s in wanted:
         for m in cal.same_law(a.model, mu):   # (at mu_r = 0 another class's run is the same run)
-            rec = os.path.join(a.runs, 'jobs', job_name(mu, s, m), 'record.json')
-            if s not in have and os.path.exists(rec):
-                with open(rec) as f:
-                    d = json.load(f)
+            d = None if s in have else files.read_json(os.path.join(a.runs, 'jobs', job_name(mu, s, m), 'record.json'), 'record')
+            if d is not None:
                 have[s] = value(d)
     return have
 
@@ -106,14 +104,16 @@ def run_batch(todo):
     """The missing runs [(mu, seed)] as one table: yade-batch here, or an array job on SLURM (waited for)."""
     os.makedirs(a.runs, exist_ok=True)
     mus = sorted({mu for mu, _ in todo})
-    table = os.path.join(a.runs, 'calibrate-%s-%s-mu%s.table' % (a.observable, a.model, '_'.join('%g' % mu for mu in mus)))
-    with open(table, 'w') as f:
-        f.write('# calibration points (scripts/calibrate.py)\n%s\n' % ('model family mu_r spheres seed' if repose else 'model family mu_r spheres strain seed'))
-        for mu, s in todo:
-            f.write(table_line(mu, s) + '\n')
+    # the table's name carries everything a job's name does (two searches over one --runs never share one)
+    spec = '%s-%s-%s-n%d%s-seeds%s' % (a.observable, a.model, a.family, a.spheres, '' if repose else '-e' + jobs.number(a.strain),
+                                       '_'.join(sorted({str(s) for _, s in todo})))
+    table = os.path.join(a.runs, 'calibrate-%s-mu%s.table' % (spec, '_'.join(jobs.number(mu) for mu in mus)))
+    files.write_text(table, '# calibration points (scripts/calibrate.py)\n%s\n%s' % (
+        'model family mu_r spheres seed' if repose else 'model family mu_r spheres strain seed', ''.join(table_line(mu, s) + '\n' for mu, s in todo)))
     print('[calibrate] running %s at mu_r = %s, seeds %s (%s)' % (a.model, ', '.join('%.4g' % mu for mu in mus),
                                                                   ','.join(sorted({str(s) for _, s in todo})), a.runner), flush=True)
-    env = dict(os.environ, YADE_ROLLING_RUNS=os.path.join(a.runs, 'jobs'), OMP_NUM_THREADS='1',
+    jobs_dir = os.path.join(a.runs, 'jobs')
+    env = dict(os.environ, YADE_ROLLING_RUNS=jobs_dir, OMP_NUM_THREADS='1',
                YADE_ROLLING_COMMAND='scripts/calibrate.py (%s)' % a.runner)
     if a.runner == 'batch':
         out = subprocess.run([a.yade + '-batch', '--jobs=2', '--job-threads=1', '--log=%s/@.log' % a.runs, table, script],
@@ -121,23 +121,37 @@ def run_batch(todo):
         if out.returncode != 0:
             raise RuntimeError('yade-batch failed:\n' + out.stdout[-3000:] + out.stderr[-2000:])
     else:
+        # the tasks keep their job directories where yade-batch does (a job half done by either resumes there)
         sub_dir = os.path.join(a.runs, 'slurm-' + os.path.splitext(os.path.basename(table))[0])
-        cluster.submit(table, script, sub_dir, a.yade)
-        os.makedirs(os.path.join(a.runs, 'jobs'), exist_ok=True)
-        # the submission's jobs directory is sub_dir/jobs: wait for the records there, then link them where made() looks
-        while True:
-            done = [j for j in todo if os.path.exists(os.path.join(sub_dir, 'jobs', job_name(*j), 'record.json'))]
-            if len(done) == len(todo):
-                break
-            states = [st for _, _, st, _ in cluster.status(sub_dir)]
-            if any(st in ('FAILED', 'CANCELLED', 'TIMEOUT', 'NODE_FAIL', 'OUT_OF_MEMORY') for st in states):
-                raise RuntimeError('a SLURM task ended without its record: %s (logs in %s)' % (states, os.path.join(sub_dir, 'logs')))
-            time.sleep(5)
-        for j in todo:
-            dst = os.path.join(a.runs, 'jobs', job_name(*j))
-            if not os.path.exists(dst):
-                os.symlink(os.path.join(sub_dir, 'jobs', job_name(*j)), dst)
+        sub = cluster.submit(table, script, sub_dir, a.yade, jobs_dir=jobs_dir)
+        wait_slurm(sub['jobs'][-1], todo, jobs_dir, sub_dir)
     ran.extend(job_name(*j) for j in todo)
+
+
+def wait_slurm(job, todo, jobs_dir, sub_dir, unknown_for=300.0, poll=5.0):
+    """Until every task of the array job (task k runs todo[k]) has its record; RuntimeError naming the
+    tasks once one has ended without it (any state but cluster.ALIVE, COMPLETED too), or has been
+    unknown to SLURM for `unknown_for` seconds."""
+    unknown = {}
+    while True:
+        queued, waiting, ended = cluster._squeue(job['id']), 0, []
+        for k, j in enumerate(todo):
+            state = cluster.task_state(job['id'], k, queued)
+            if files.read_json(os.path.join(jobs_dir, job_name(*j), 'record.json'), 'record') is not None:
+                continue   # (the record read after the state: a task that wrote it and ended is done)
+            base = state.split()[0].rstrip('+')
+            if base in cluster.ALIVE:
+                unknown.pop(k, None)
+                waiting += 1
+            elif base == 'UNKNOWN' and time.time() - unknown.setdefault(k, time.time()) < unknown_for:
+                waiting += 1
+            else:
+                ended.append('%s_%d (%s, %s)' % (job['id'], k, job_name(*j), state))
+        if ended:
+            raise RuntimeError('SLURM task(s) ended without their record: %s (logs in %s)' % (', '.join(ended), os.path.join(sub_dir, 'logs')))
+        if not waiting:
+            return
+        time.sleep(poll)
 
 
 def observe(mu, wanted):
@@ -179,6 +193,5 @@ print('[calibrate] %s %s = %.4g +- %.4g deg: %s%s; %d point(s), %d run(s) made, 
 if res.message:
     print('[calibrate] ' + res.message)
 if a.out:
-    with open(a.out, 'w') as f:
-        json.dump(out, f, indent=1)
+    files.write_json(a.out, out, indent=1)
 sys.exit(0)

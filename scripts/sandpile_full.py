@@ -8,7 +8,7 @@ import os
 import sys
 
 from yade import utils
-from yade_rolling import sandpile
+from yade_rolling import jobs, sandpile
 
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
 utils.readParamsFromTable(model=opt.get('model', 'C'), seed=int(opt.get('seed', 1)), discs=int(opt.get('discs', 3000)),
@@ -17,7 +17,8 @@ utils.readParamsFromTable(model=opt.get('model', 'C'), seed=int(opt.get('seed', 
 from yade.params import table  # noqa: E402
 
 runs = os.environ.get('YADE_ROLLING_RUNS', '/var/cache/yade-rolling/runs/sandpile-full')
-job = '%s-seed%d-n%d-t%g' % (table.model, table.seed, table.discs, table.flowTime)
+job = jobs.sandpile_full(table.model, table.seed, table.discs, table.flowTime, table.sampleEvery)
+# (the checkpoint period is not in the name: it does not change the run, only how much a kill costs)
 spec = sandpile.SandpileSpec(n_discs=table.discs, t_flow=table.flowTime, seed=table.seed, sample_every=table.sampleEvery)
 provenance = dict(command=os.environ.get('YADE_ROLLING_COMMAND', 'bash scripts/run.sh sandpile-full (yade-batch scripts/sandpile_full.table scripts/sandpile_full.py)'),
                   commit=os.environ.get('YADE_ROLLING_COMMIT', 'unknown'))

@@ -1,16 +1,21 @@
-"""Checkpoints of long runs (the full-size sandpile, the triaxial record): the scene saved by O.save
-beside a JSON sidecar holding the run's recorded series and the scene file's SHA-256. The sidecar is
-written last, so a checkpoint exists only once both files are complete; resuming takes the newest
-checkpoint whose file is complete and loads, else the one before. A job's directory is locked while
-a process runs it, so that a second batch over the same table cannot run the same job beside it."""
-import fcntl
+"""Checkpoints of long runs (the full-size sandpile, the triaxial and repose records): the scene saved
+by O.save beside a JSON sidecar holding the run's recorded series and the scene file's SHA-256. Every
+file is written whole (yade_rolling.files: write, fsync, rename) and the sidecar last, so a checkpoint
+exists only once both files are complete; resuming takes the newest checkpoint whose file is complete,
+loads, and was made for the same job (model and spec), setting aside (never deleting) those that are
+not. A job's directory is locked while a process runs it (a lock file that holds across a cluster's
+nodes), so that a second batch or a second submission cannot run the same job beside it."""
+import datetime
 import glob
 import hashlib
 import json
 import os
+import socket
 import time
 
 import yade
+
+from yade_rolling import files
 
 O = yade.Omega()
 
@@ -33,12 +38,49 @@ def checkpoints(workdir):
     return sorted(glob.glob(os.path.join(workdir, 'ckpt-*.json')), key=it, reverse=True)
 
 
-def resume(workdir, log):
-    """Load the newest usable checkpoint; returns its sidecar dict, or None (nothing usable)."""
+def mismatch(have, want):
+    """The fields in which a stored job (its model and spec, from a checkpoint or a record) differs
+    from the job asked for; [] when it is the same job. A spec field the stored one lacks is a field
+    added since it was made, at its default then."""
+    want = json.loads(json.dumps(want))   # as stored: tuples as lists
+    out = []
+    for k in ('kind', 'model'):
+        if k in want and have.get(k, want[k]) != want[k]:
+            out.append('%s (%r stored, %r asked for)' % (k, have.get(k), want[k]))
+    hs, ws = have.get('spec') or {}, want.get('spec') or {}
+    for k in sorted(set(hs) & set(ws)):
+        if hs[k] != ws[k]:
+            out.append('spec.%s (%r stored, %r asked for)' % (k, hs[k], ws[k]))
+    for k in sorted(set(hs) - set(ws)):
+        out.append('spec.%s (%r stored, not in the spec asked for)' % (k, hs[k]))
+    return out
+
+
+def _refuse_other_job(workdir, what, have, want):
+    diff = mismatch(have, want)
+    if diff:
+        raise RuntimeError('%s in %s was made for another job: it differs in %s. The job name does not tell the two apart; '
+                           'use another runs directory (YADE_ROLLING_RUNS) or move that directory away.' % (what, workdir, '; '.join(diff)))
+
+
+def _set_aside(side, reason, log):
+    for p in (side, side[:-len('.json')] + '.yade.gz'):
+        moved = files.set_aside(p, 'unusable')
+        if moved:
+            log('set aside %s -> %s (%s)' % (os.path.basename(p), os.path.relpath(moved, os.path.dirname(side)), reason))
+
+
+def resume(workdir, log, want=None):
+    """Load the newest usable checkpoint; returns its sidecar dict, or None (nothing usable). The
+    unusable ones are set aside (files.set_aside), so that the run's own later saves are the newest;
+    a checkpoint of another job (want: kind, model, spec) raises RuntimeError, touching nothing."""
     for side in checkpoints(workdir):
+        meta = files.read_json(side, 'checkpoint sidecar')
+        if meta is not None and want is not None:
+            _refuse_other_job(workdir, 'the checkpoint %s' % os.path.basename(side), meta, want)
         try:
-            with open(side) as f:
-                meta = json.load(f)
+            if meta is None:
+                raise ValueError('its sidecar is unreadable')
             scene = os.path.join(workdir, meta['scene_file'])
             if sha256(scene) != meta['scene_sha256']:
                 raise ValueError('checksum mismatch (partial or corrupted file)')
@@ -47,59 +89,73 @@ def resume(workdir, log):
                 raise ValueError('scene is at step %d, sidecar says %d' % (O.iter, meta['iter']))
             log('resumed from %s (t = %.9f s)' % (os.path.basename(scene), O.time))
             return meta
-        except Exception as e:   # any unusable checkpoint: say so and try the one before
+        except Exception as e:   # any unusable checkpoint: say so, set it aside and try the one before
             log('checkpoint %s unusable: %s; trying the previous one' % (os.path.basename(side), e))
+            _set_aside(side, str(e), log)
     return None
 
 
 def save(workdir, meta, keep=2):
-    """Checkpoint the current scene with `meta` (the run's series) as its sidecar, keeping the newest `keep`."""
+    """Checkpoint the current scene with `meta` (the run's series) as its sidecar, keeping the newest
+    `keep` (the one just written always among them)."""
     name = 'ckpt-%d' % O.iter
-    tmp = os.path.join(workdir, name + '.tmp.yade.gz')
+    scene = os.path.join(workdir, name + '.yade.gz')
+    tmp = '%s.tmp-%s-%d.yade.gz' % (os.path.join(workdir, name), socket.gethostname(), os.getpid())
     O.save(tmp)
-    os.replace(tmp, os.path.join(workdir, name + '.yade.gz'))
-    meta = dict(meta, iter=O.iter, time=O.time, scene_file=name + '.yade.gz',
-                scene_sha256=sha256(os.path.join(workdir, name + '.yade.gz')))
-    tmp = os.path.join(workdir, name + '.json.tmp')
-    with open(tmp, 'w') as f:
-        json.dump(meta, f)
-    os.replace(tmp, os.path.join(workdir, name + '.json'))   # the sidecar commits the checkpoint
-    for old in checkpoints(workdir)[keep:]:
+    files.commit_file(tmp, scene)
+    meta = dict(meta, iter=O.iter, time=O.time, scene_file=name + '.yade.gz', scene_sha256=sha256(scene))
+    side = files.write_json(os.path.join(workdir, name + '.json'), meta)   # the sidecar commits the checkpoint
+    # the older ones by step: resume() has set aside any newer than the step it resumed from
+    older = [p for p in checkpoints(workdir) if os.path.abspath(p) != side]
+    for old in older[max(0, keep - 1):]:
         for p in (old, old[:-len('.json')] + '.yade.gz'):
             if os.path.exists(p):
                 os.remove(p)
 
 
-_HELD = {}   # job directories this process holds: real path -> open lock file
+def installed_commit():
+    """The commit of the module this process runs, as scripts/run.sh installed it (None if unknown)."""
+    d = files.read_json(os.path.join(os.path.dirname(os.path.abspath(__file__)), 'installed.json'), 'install stamp')
+    return d.get('commit') if d else None
+
+
+def start_segment(meta):
+    """Note in meta['provenance']['segments'] the code, host and date of the part of the run starting now."""
+    prov = meta.setdefault('provenance', {})
+    prov.setdefault('segments', []).append(dict(commit=installed_commit(), commit_env=prov.get('commit'), host=socket.gethostname(),
+                                                from_iter=O.iter, from_time=O.time,
+                                                date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z'))
 
 
 def hold(workdir):
-    """Lock workdir for this process (released when it ends, however it ends); RuntimeError when
-    another running process holds it: two processes on one job would overwrite each other's
-    checkpoints."""
-    key = os.path.realpath(workdir)
-    if key in _HELD:
-        return
-    fd = os.open(os.path.join(workdir, 'lock'), os.O_CREAT | os.O_RDWR, 0o644)
+    """Lock workdir for this process (files.acquire: a lock file naming its holder, taken over once
+    its holder is gone, however it ended); RuntimeError when another running process holds it: two
+    processes on one job would overwrite each other's checkpoints."""
     try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        os.close(fd)
-        raise RuntimeError('%s is in use by another running job (two batches over one table?): not started' % workdir)
-    _HELD[key] = fd
+        files.acquire(os.path.join(workdir, 'lock'))
+    except RuntimeError as e:
+        raise RuntimeError('%s is in use by another running job (two batches over one table?): not started (%s)' % (workdir, e))
 
 
-def finished_or_resume(workdir, log):
+def finished_or_resume(workdir, log, want=None):
     """(record, None) when workdir holds the run's finished record.json, else (None, sidecar of the
-    checkpoint resumed from, or None when there is none: start anew). Holds workdir (hold())."""
+    checkpoint resumed from, or None when there is none: start anew). Holds workdir (hold()). want
+    (kind, model, spec): a record or checkpoint of another job raises RuntimeError; an unreadable
+    record is set aside (the job runs again)."""
     os.makedirs(workdir, exist_ok=True)
     hold(workdir)
     path = os.path.join(workdir, 'record.json')
     if os.path.exists(path):
-        log('finished already: %s' % path)
-        with open(path) as f:
-            return json.load(f), None
-    return None, resume(workdir, log)
+        rec = files.read_json(path, 'record')
+        if rec is None:
+            moved = files.set_aside(path, 'unreadable')
+            log('record %s unreadable: set aside as %s; the job runs again' % (path, moved))
+        else:
+            if want is not None:
+                _refuse_other_job(workdir, 'the record', rec, want)
+            log('finished already: %s' % path)
+            return rec, None
+    return None, resume(workdir, log, want)
 
 
 def job_logger(kind, label, progress=True):
@@ -110,17 +166,12 @@ def job_logger(kind, label, progress=True):
     return log
 
 
-def open_job(workdir, log):
-    """finished_or_resume(workdir, log) for a checkpointed job, (None, None) for a run without a
+def open_job(workdir, log, want=None):
+    """finished_or_resume(workdir, log, want) for a checkpointed job, (None, None) for a run without a
     workdir (nothing saved: start anew)."""
-    return finished_or_resume(workdir, log) if workdir else (None, None)
+    return finished_or_resume(workdir, log, want) if workdir else (None, None)
 
 
 def write_record(workdir, record):
-    """workdir/record.json, written whole or not at all."""
-    path = os.path.join(workdir, 'record.json')
-    with open(path + '.tmp', 'w') as f:
-        json.dump(record, f)
-    os.replace(path + '.tmp', path)
-    return path
-
+    """workdir/record.json, written whole or not at all (and durable once this returns)."""
+    return files.write_json(os.path.join(workdir, 'record.json'), record)

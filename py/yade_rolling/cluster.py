@@ -9,27 +9,39 @@ two submissions from running one job twice at once.
     python3 scripts/cluster.py status DIR
     python3 scripts/cluster.py gather DIR [--record=PATH]
 
-Everything a submission needs is written to DIR (a shared filesystem on a real cluster): the task
-script, the list of table lines, one log per line, and submission.json (table, script, lines, job ids,
-options, commit, date). No YADE import: this runs on a login node with the system python."""
+Everything a submission needs is written to DIR (a shared filesystem on a real cluster) before
+sbatch sees it, and never changed after: DIR/submissions/N/ holds the task script, a copy of the
+table as submitted and the list of its lines, so that a task started late or requeued runs the line
+its job was given, whatever was submitted or edited since. DIR/submission.json lists the jobs (table,
+script, lines, job ids, options, commit, date), changed under a lock and replaced whole; one log per
+line in DIR/logs. No YADE import: this runs on a login node with the system python."""
 import datetime
 import json
 import os
 import re
 import shlex
+import shutil
 import subprocess
 import sys
+import tempfile
+
+from yade_rolling import files
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, '..', '..'))
 SUBMISSION = 'submission.json'
+# the states in which a task may still write its record; any other ends it (sacct's and squeue's names)
+ALIVE = frozenset(('PENDING', 'CONFIGURING', 'RUNNING', 'COMPLETING', 'REQUEUED', 'REQUEUE_FED', 'REQUEUE_HOLD', 'RESIZING',
+                   'SUSPENDED', 'STOPPED', 'SIGNALING', 'STAGE_OUT', 'RESV_DEL_HOLD', 'SPECIAL_EXIT'))
 
 # The task: table line of this array index, thread count from the cores SLURM gave the task, the job
 # script run by YADE as yade-batch runs it (YADE_BATCH=table:line), output appended to the line's log
 # (a requeued task adds to it). `exec`: SLURM's signals reach YADE itself.
 TASK_SCRIPT = '''#!/bin/bash
+# (written once for one submission, never changed: its job's tasks, requeued or not, run these lines)
 set -u
 line=$(sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" {lines})
+[ -n "$line" ] || {{ echo "[cluster] task $SLURM_ARRAY_TASK_ID: no such line in {lines}" >&2; exit 1; }}
 threads=${{SLURM_CPUS_PER_TASK:-1}}
 log={logs}/line$line.log
 echo "[cluster] task $SLURM_ARRAY_TASK_ID of job ${{SLURM_ARRAY_JOB_ID:-$SLURM_JOB_ID}}, table line $line, restart ${{SLURM_RESTART_COUNT:-0}}, $threads thread(s), on $(hostname) at $(date -u +%FT%TZ)" >> "$log"
@@ -53,14 +65,15 @@ def table_lines(table, yade):
     code = ('import json,sys\nfrom yade.utils import TableParamReader\n'
             'd=TableParamReader(sys.argv[1]).paramDict()\n'
             'print("LINES"+json.dumps({k: v.get("description", "") for k, v in d.items()}))\nimport os\nos._exit(0)\n')
-    helper = os.path.join(os.path.dirname(os.path.abspath(table)), '.table_lines_%d.py' % os.getpid())
+    # (the helper in a directory of this process's own, nothing beside the user's table)
+    private = tempfile.mkdtemp(prefix='yr-table-lines-')
     try:
-        with open(helper, 'w') as f:
+        helper = os.path.join(private, 'table_lines.py')
+        with open(helper, 'x') as f:
             f.write(code)
         out = subprocess.run([yade, '-n', '-x', helper, os.path.abspath(table)], capture_output=True, text=True)
     finally:
-        if os.path.exists(helper):
-            os.remove(helper)
+        shutil.rmtree(private, ignore_errors=True)
     for ln in out.stdout.splitlines():
         if ln.startswith('LINES'):
             return {int(k): v for k, v in json.loads(ln[5:]).items()}
@@ -84,9 +97,24 @@ def parse_lines(spec, available):
     return chosen
 
 
-def submit(table, script, runs, yade, partition=None, account=None, time_limit=None, cpus=1, lines=None, extra=(), sbatch='sbatch'):
+def read_submission(runs):
+    """DIR/submission.json, None if there is none; ValueError naming it if it is unreadable (never
+    overwritten then: it holds the job ids)."""
+    path = os.path.join(runs, SUBMISSION)
+    if not os.path.exists(path):
+        return None
+    sub = files.read_json(path, 'submission')
+    if sub is None or not isinstance(sub.get('jobs'), list):
+        raise ValueError('%s is unreadable or not a submission: nothing submitted (repair it from the logs, or use another --runs)' % path)
+    return sub
+
+
+def submit(table, script, runs, yade, partition=None, account=None, time_limit=None, cpus=1, lines=None, extra=(), sbatch='sbatch',
+           jobs_dir=None):
     """Write the submission into `runs` and submit it as one requeueable array job; returns the
-    submission dict (job id in submission['jobs'][-1])."""
+    submission dict (job id in submission['jobs'][-1]). jobs_dir: where the job scripts keep their
+    job directories (default runs/jobs; a calibration points it at its own, so that a job started by
+    yade-batch resumes there)."""
     table, script, runs = os.path.abspath(table), os.path.abspath(script), os.path.abspath(runs)
     if not (isinstance(cpus, int) and cpus >= 1):
         raise ValueError('--cpus must be an integer >= 1, got %r' % (cpus,))
@@ -94,42 +122,56 @@ def submit(table, script, runs, yade, partition=None, account=None, time_limit=N
         raise ValueError("--time must be SLURM's [days-]hours:minutes:seconds (or minutes), got %r" % time_limit)
     available = table_lines(table, yade)
     chosen = parse_lines(lines, available)
-    os.makedirs(os.path.join(runs, 'logs'), exist_ok=True)
-    os.makedirs(os.path.join(runs, 'work'), exist_ok=True)
-    path = os.path.join(runs, SUBMISSION)
-    previous = json.load(open(path)) if os.path.exists(path) else None
-    if previous and (previous['table'], previous['script']) != (table, script):
-        raise ValueError('%s holds a submission of %s with %s; use another --runs directory' % (runs, previous['table'], previous['script']))
-    commit = current_commit()
-    with open(os.path.join(runs, 'lines'), 'w') as f:
-        f.write(''.join('%d\n' % l for l in chosen))
-    command = 'scripts/cluster.py submit %s %s (SLURM array, YADE_BATCH=table:line)' % (os.path.relpath(table, ROOT), os.path.relpath(script, ROOT))
-    task = os.path.join(runs, 'task.sh')
+    for d in ('logs', 'work', 'submissions'):
+        os.makedirs(os.path.join(runs, d), exist_ok=True)
+    jobs_dir = os.path.abspath(jobs_dir or os.path.join(runs, 'jobs'))
     q = shlex.quote
-    with open(task, 'w') as f:
-        f.write(TASK_SCRIPT.format(lines=q(os.path.join(runs, 'lines')), logs=q(os.path.join(runs, 'logs')), table=q(table),
-                                   runs=q(os.path.join(runs, 'jobs')), commit=q(commit), command=q(command), work=q(os.path.join(runs, 'work')),
-                                   yade=q(yade), script=q(script)))
-    os.chmod(task, 0o755)
-    cmd = [sbatch, '--parsable', '--requeue', '--array=0-%d' % (len(chosen) - 1), '--cpus-per-task=%d' % cpus, '--ntasks=1',
-           '--job-name=yr-%s' % os.path.splitext(os.path.basename(table))[0], '--output=%s' % os.path.join(runs, 'logs', 'slurm-%A_%a.out')]
-    if partition:
-        cmd.append('--partition=%s' % partition)
-    if account:
-        cmd.append('--account=%s' % account)
-    if time_limit:
-        cmd.append('--time=%s' % time_limit)
-    cmd += list(extra) + [task]
-    out = subprocess.run(cmd, capture_output=True, text=True)
-    if out.returncode != 0:
-        raise RuntimeError('sbatch refused the submission: %s' % (out.stderr.strip() or out.stdout.strip()))
-    job = out.stdout.strip().split(';')[0]
-    sub = previous or dict(table=table, script=script, runs=runs, yade=yade, jobs=[])
-    sub.update(lines=chosen, descriptions={str(l): available[l] for l in chosen}, cpus=cpus, partition=partition, account=account,
-               time=time_limit, commit=commit, command=command)
-    sub['jobs'].append(dict(id=job, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', lines=chosen))
-    with open(path, 'w') as f:
-        json.dump(sub, f, indent=1)
+    # one submission at a time in this directory (from any node): read, submit, record, under the lock
+    with files.Locked(os.path.join(runs, 'submission.lock'), wait=600):
+        previous = read_submission(runs)
+        if previous and (previous['table'], previous['script']) != (table, script):
+            raise ValueError('%s holds a submission of %s with %s; use another --runs directory' % (runs, previous['table'], previous['script']))
+        if previous and previous.get('jobs_dir', os.path.join(runs, 'jobs')) != jobs_dir:
+            raise ValueError('%s keeps its jobs in %s, not %s; use another --runs directory' % (runs, previous.get('jobs_dir'), jobs_dir))
+        commit = current_commit()
+        # this submission's own directory: its table as submitted, its lines, its task script
+        n = len(os.listdir(os.path.join(runs, 'submissions')))
+        while True:
+            here = os.path.join(runs, 'submissions', str(n))
+            try:
+                os.mkdir(here)
+                break
+            except FileExistsError:
+                n += 1
+        snapshot = os.path.join(here, os.path.basename(table))
+        files.write_bytes(snapshot, open(table, 'rb').read())
+        files.write_text(os.path.join(here, 'lines'), ''.join('%d\n' % l for l in chosen))
+        command = 'scripts/cluster.py submit %s %s (SLURM array, YADE_BATCH=table:line)' % (os.path.relpath(table, ROOT), os.path.relpath(script, ROOT))
+        task = os.path.join(here, 'task.sh')
+        files.write_text(task, TASK_SCRIPT.format(lines=q(os.path.join(here, 'lines')), logs=q(os.path.join(runs, 'logs')), table=q(snapshot),
+                                                  runs=q(jobs_dir), commit=q(commit), command=q(command), work=q(os.path.join(runs, 'work')),
+                                                  yade=q(yade), script=q(script)))
+        os.chmod(task, 0o755)
+        cmd = [sbatch, '--parsable', '--requeue', '--array=0-%d' % (len(chosen) - 1), '--cpus-per-task=%d' % cpus, '--ntasks=1',
+               '--job-name=yr-%s' % os.path.splitext(os.path.basename(table))[0], '--output=%s' % os.path.join(runs, 'logs', 'slurm-%A_%a.out')]
+        if partition:
+            cmd.append('--partition=%s' % partition)
+        if account:
+            cmd.append('--account=%s' % account)
+        if time_limit:
+            cmd.append('--time=%s' % time_limit)
+        cmd += list(extra) + [task]
+        out = subprocess.run(cmd, capture_output=True, text=True)
+        job = out.stdout.strip().split(';')[0]
+        if out.returncode != 0 or not job.isdigit():
+            shutil.rmtree(here, ignore_errors=True)   # no job refers to it
+            raise RuntimeError('sbatch refused the submission: %s' % (out.stderr.strip() or out.stdout.strip()))
+        sub = previous or dict(table=table, script=script, runs=runs, yade=yade, jobs=[])
+        sub.update(lines=chosen, descriptions=dict(sub.get('descriptions', {}), **{str(l): available[l] for l in chosen}), cpus=cpus,
+                   partition=partition, account=account, time=time_limit, commit=commit, command=command, jobs_dir=jobs_dir)
+        sub['jobs'].append(dict(id=job, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', lines=chosen,
+                                submission=os.path.relpath(here, runs), commit=commit))
+        files.write_json(os.path.join(runs, SUBMISSION), sub, indent=1)
     return sub
 
 
@@ -170,22 +212,31 @@ def last_progress(log):
     return keep
 
 
+def task_state(job, index, queued=None):
+    """A task's state: squeue's while it is queued, else sacct's or scontrol's, else 'UNKNOWN'."""
+    queued = _squeue(job) if queued is None else queued
+    return queued.get(index) or _finished_state(job, index) or 'UNKNOWN'
+
+
 def status(runs):
-    """One row per table line: (line, description, state, last progress line). The state is the
-    newest submission's task state (squeue, sacct or scontrol)."""
-    sub = json.load(open(os.path.join(runs, SUBMISSION)))
-    job = sub['jobs'][-1]
-    queued = _squeue(job['id'])
+    """One row per task of every job submitted from `runs`: (job id, line, description, state, last
+    progress line), the jobs in the order submitted."""
+    sub = read_submission(runs)
+    if sub is None:
+        raise ValueError('no submission in %s' % runs)
     rows = []
-    for k, line in enumerate(job['lines']):
-        state = queued.get(k) or _finished_state(job['id'], k) or 'UNKNOWN'
-        rows.append((line, sub['descriptions'].get(str(line), ''), state, last_progress(os.path.join(runs, 'logs', 'line%d.log' % line))))
+    for job in sub['jobs']:
+        queued = _squeue(job['id'])
+        for k, line in enumerate(job['lines']):
+            rows.append((job['id'], line, sub['descriptions'].get(str(line), ''), task_state(job['id'], k, queued),
+                         last_progress(os.path.join(runs, 'logs', 'line%d.log' % line))))
     return rows
 
 
 def records(runs):
     """The finished jobs' records under the submission's jobs directory."""
-    jobs = os.path.join(runs, 'jobs')
+    sub = read_submission(runs) or {}
+    jobs = sub.get('jobs_dir') or os.path.join(runs, 'jobs')
     return sorted(os.path.join(jobs, d, 'record.json') for d in (os.listdir(jobs) if os.path.isdir(jobs) else [])
                   if os.path.exists(os.path.join(jobs, d, 'record.json')))
 
@@ -194,26 +245,34 @@ def gather(runs, record=None):
     """The gather step yade-batch's runs end with (scripts/run.sh), for the submission's job script:
     triaxial.py -> scripts/gather_triaxial.py (records/triaxial.json), sandpile_full.py -> one record
     per job in records/sandpile_full/, sandpile.py -> scripts/gather_sweep.py. Returns what it wrote."""
-    sub = json.load(open(os.path.join(runs, SUBMISSION)))
+    sub = read_submission(runs)
+    if sub is None:
+        raise ValueError('no submission in %s' % runs)
     name = os.path.basename(sub['script'])
+    jobs_dir = sub.get('jobs_dir') or os.path.join(runs, 'jobs')
     py = sys.executable or '/usr/bin/python3'
     if name == 'triaxial.py':
         dst = record or os.path.join(ROOT, 'records', 'triaxial.json')
-        subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_triaxial.py'), os.path.join(runs, 'jobs'), dst, sub['commit']], check=True)
+        subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_triaxial.py'), jobs_dir, dst, sub['commit']], check=True)
         return [dst]
     if name == 'sandpile_full.py':
-        import shutil
         dst = record or os.path.join(ROOT, 'records', 'sandpile_full')
         os.makedirs(dst, exist_ok=True)
         out = []
         for rec in records(runs):
-            out.append(os.path.join(dst, os.path.basename(os.path.dirname(rec)) + '.json'))
-            shutil.copyfile(rec, out[-1])
+            d = files.read_json(rec, 'record')
+            if d is None:
+                continue
+            name = os.path.join(dst, os.path.basename(os.path.dirname(rec)) + '.json')
+            if os.path.exists(name) and files.read_json(name, 'record') != d:
+                files.warn('%s differs from %s: the committed record is kept' % (name, rec))
+                continue
+            out.append(files.write_json(name, d))
         return out
     if name == 'sandpile.py':
         dst = record or os.path.join(ROOT, 'records', 'sandpile_mu_r.json')
-        subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_sweep.py'), os.path.join(runs, 'work', 'results', 'sandpile'), dst],
-                       check=True)
+        subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_sweep.py'), os.path.join(runs, 'work', 'results', 'sandpile'), dst,
+                        sub['commit']], check=True)
         return [dst]
     raise ValueError('no gather step is known for %s (triaxial.py, sandpile_full.py, sandpile.py)' % name)
 
@@ -245,8 +304,8 @@ def main(argv):
             print('submitted job %s: %d task(s), table lines %s; status: python3 scripts/cluster.py status %s'
                   % (sub['jobs'][-1]['id'], len(sub['lines']), ','.join(map(str, sub['lines'])), sub['runs']))
         elif a.cmd == 'status':
-            for line, desc, state, progress in status(a.runs):
-                print('line %-4d %-28s %-11s %s' % (line, desc[:28], state, progress))
+            for job, line, desc, state, progress in status(a.runs):
+                print('job %-8s line %-4d %-28s %-11s %s' % (job, line, desc[:28], state, progress))
         else:
             for p in gather(a.runs, a.record):
                 print('wrote %s' % p)

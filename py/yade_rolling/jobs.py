@@ -4,17 +4,30 @@ the runs already made by them; and the gathering of finished jobs into a record 
 No YADE import: plain Python reads it too."""
 import datetime
 import glob
-import json
 import os
+
+from yade_rolling import files
+
+
+def number(x):
+    """A parameter in a job's name: '%g' where that gives the value back exactly (the names of every
+    run made so far), else the shortest text that does (repr), so that two values never share a name."""
+    s = '%g' % x
+    return s if float(s) == x else repr(float(x))
 
 
 def triaxial(model, mu_r, spheres, strain, seed, family='linear'):
     # (the linear family's names carry no family: those of the runs made before Hertz was offered)
-    return '%s-%smu%g-n%d-e%g-seed%d' % (model, '' if family == 'linear' else family + '-', mu_r, spheres, strain, seed)
+    return '%s-%smu%s-n%d-e%s-seed%d' % (model, '' if family == 'linear' else family + '-', number(mu_r), spheres, number(strain), seed)
 
 
 def repose(model, family, mu_r, spheres, seed):
-    return '%s-%s-mu%g-n%d-seed%d' % (model, family, mu_r, spheres, seed)
+    return '%s-%s-mu%s-n%d-seed%d' % (model, family, number(mu_r), spheres, seed)
+
+
+def sandpile_full(model, seed, discs, flow_time, sample_every, default_sample=0.1):
+    # (the sample period is in the name only when not the default: the names of the runs made so far)
+    return '%s-seed%d-n%d-t%s%s' % (model, seed, discs, number(flow_time), '' if sample_every == default_sample else '-s' + number(sample_every))
 
 
 def family(run):
@@ -23,11 +36,35 @@ def family(run):
     return run.get('family') or run['spec'].get('family', 'linear')
 
 
-def finished(runs_dir):
-    """(job name, record) of every finished job under runs_dir (those with a record.json), by name."""
+# the spec fields only one test has: what tells the records of runs made before records named
+# their test apart
+_KIND_FIELDS = dict(triaxial='axial_strain', repose='cylinder_radius')
+
+
+def kind(run):
+    """The test a job's record is of: its own field, else told from its spec ('triaxial', 'repose', or None)."""
+    if run.get('kind'):
+        return run['kind']
+    spec = run.get('spec') or {}
+    for k, field in _KIND_FIELDS.items():
+        if field in spec:
+            return k
+    return None
+
+
+def finished(runs_dir, of_kind=None):
+    """(job name, record) of every finished job under runs_dir (those with a readable record.json), by
+    name; of_kind: only the records of that test (and those that cannot tell). An unreadable record or one of another test is
+    left where it is, with a warning naming it."""
     for path in sorted(glob.glob(os.path.join(runs_dir, '*', 'record.json'))):
-        with open(path) as f:
-            yield os.path.basename(os.path.dirname(path)), json.load(f)
+        d = files.read_json(path, 'record')
+        if d is None:
+            files.warn('%s not gathered: the job is not done (run the table again to rerun it)' % path)
+            continue
+        if of_kind is not None and kind(d) not in (of_kind, None):
+            files.warn('%s is a record of a %s job, not of %s: not gathered' % (path, kind(d) or 'unknown', of_kind))
+            continue
+        yield os.path.basename(os.path.dirname(path)), d
 
 
 def thinned(rows, about):
@@ -37,19 +74,54 @@ def thinned(rows, about):
     return rows[::step] + ([rows[-1]] if (len(rows) - 1) % step else [])
 
 
-def write_gathered(path, command, commit, runs, merge=False, order=None):
+# what may differ between two gatherings of one finished job without its result differing
+_GATHER_VOLATILE = ('provenance',)
+
+
+def merged(have, new, replace=False):
+    """The runs of a record after a gather: every run it had, each finished job of `new` added; a job
+    in both keeps the record's run unless replace, with a warning when the two differ. Returns
+    (runs, added, replaced, kept)."""
+    by_job = {r.get('job'): r for r in new}
+    out, replaced, kept = [], [], []
+    for r in have:
+        n = by_job.pop(r.get('job'), None)
+        if n is None:
+            out.append(r)
+            continue
+        same = {k: v for k, v in r.items() if k not in _GATHER_VOLATILE} == {k: v for k, v in n.items() if k not in _GATHER_VOLATILE}
+        if same or replace:
+            out.append(n)
+            if not same:
+                replaced.append(r['job'])
+        else:
+            out.append(r)
+            kept.append(r['job'])
+    added = [r for r in new if r.get('job') in by_job]
+    return out + added, [r['job'] for r in added], replaced, kept
+
+
+def write_gathered(path, command, commit, runs, order=None, replace=False):
     """The record of a table's finished jobs: the command and commit that made it, the date, the runs
-    (each with its own provenance). merge: the runs of the record already at `path` whose jobs are not
-    among `runs` are kept (jobs gathered on another machine, whose runs directory is not here); a job in
-    both is taken from `runs`. order: the sort key of the runs."""
-    if merge and os.path.exists(path):
-        with open(path) as f:
-            have = {r['job'] for r in runs}
-            runs = runs + [r for r in json.load(f)['runs'] if r.get('job') not in have]
+    (each with its own provenance). Every run of the record already at `path` is kept (jobs gathered
+    elsewhere, whose runs directory is not here); a job in both is taken from `runs` only with
+    replace (merged()). order: the sort key of the runs."""
+    have = None
+    if os.path.exists(path):
+        have = files.read_json(path, 'record')
+        if have is None or not isinstance(have.get('runs'), list):
+            raise ValueError('%s exists but is not a gathered record: not overwritten (move it away first)' % path)
+    added, replaced, kept = [r['job'] for r in runs], [], []
+    if have is not None:
+        runs, added, replaced, kept = merged(have['runs'], runs, replace)
     if order:
         runs = sorted(runs, key=order)
     record = dict(command=command, commit=commit, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs)
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    with open(path, 'w') as f:
-        json.dump(record, f)
-    print('%d finished jobs gathered into %s' % (len(runs), path))
+    if have is not None and not added and not replaced:
+        print('%s: nothing new (%d runs; %d finished jobs the same as recorded)' % (path, len(runs), len(runs) - len(kept)))
+    else:
+        files.write_json(path, record)
+        print('%d runs in %s: %d added, %d replaced' % (len(runs), path, len(added), len(replaced)))
+    for job in kept:
+        files.warn('%s: job %s differs from the recorded run; the record keeps its run (--replace takes the new one)' % (path, job))
+    return dict(added=added, replaced=replaced, kept=kept)

@@ -149,14 +149,15 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.1, label=None, proven
     wall0, cpu0 = time.time(), time.process_time()
 
     log = checkpoint.job_logger('repose', label, progress)
-    done, meta = checkpoint.open_job(workdir, log)
+    done, meta = checkpoint.open_job(workdir, log, dict(kind='repose', model=model, spec=asdict(spec)))
     if done is not None:
         return done
     if meta is None:
         cylinder = build(model, spec)
-        meta = dict(model=model, spec=asdict(spec), phase='fill', cylinder=cylinder, fallen=0, rows=[], wall_time=0.0, cpu_time=0.0,
-                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=provenance or {})
+        meta = dict(kind='repose', model=model, spec=asdict(spec), phase='fill', cylinder=cylinder, fallen=0, rows=[], wall_time=0.0, cpu_time=0.0,
+                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=dict(provenance or {}))
         log('new run: %d spheres, %s family, mu_r = %g, dt = %.3g s' % (spec.n_spheres, spec.family, spec.mu_r, O.dt))
+    checkpoint.start_segment(meta)
     done_wall, done_cpu = meta['wall_time'], meta['cpu_time']
 
     def times():
@@ -194,7 +195,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.1, label=None, proven
             log('%s, t = %.2f s: kinetic %.3g J (%.2g of potential)%s, wall %.0f s'
                 % (meta['phase'], O.time, kin, kin / pot if pot else 0, '' if angle is None else ', angle %.1f deg' % angle, meta['wall_time']))
     angle, height, rho, top, n = measure(spec)
-    record = dict(model=model, family=spec.family, spec=meta['spec'], angle_deg=angle, height_m=height, spheres_on_base=n, fallen=meta['fallen'],
+    record = dict(kind='repose', model=model, family=spec.family, spec=meta['spec'], angle_deg=angle, height_m=height, spheres_on_base=n, fallen=meta['fallen'],
                   at_rest=meta['at_rest'], t_end=O.time, dt=O.dt, steps=O.iter, profile=dict(rho=rho, top=top),
                   wall_time=meta['wall_time'], cpu_time=meta['cpu_time'], started=meta['started'],
                   finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=meta['provenance'], rows=meta['rows'])

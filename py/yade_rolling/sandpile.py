@@ -310,15 +310,16 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
     def log(msg):
         print('[sandpile-full %s %s] %s' % (label, time.strftime('%H:%M:%S'), msg), flush=True)
 
-    done, meta = checkpoint.finished_or_resume(workdir, log)
+    done, meta = checkpoint.finished_or_resume(workdir, log, dict(kind='sandpile-full', model=model, spec=vars(s)))
     if done is not None:
         return done
     if meta is None:
         ids, channel_bottom, dt = _start(model, s)
-        meta = dict(model=model, spec=vars(s), ids=list(ids), channel_bottom=channel_bottom, dt=dt,
+        meta = dict(kind='sandpile-full', model=model, spec=vars(s), ids=list(ids), channel_bottom=channel_bottom, dt=dt,
                     t=[], height=[], kinetic=[], wall_time=0.0, sessions=[],
-                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=provenance or {})
+                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=dict(provenance or {}))
         log('new run: %d discs, dt = %.3g s, %.0f s of flow' % (len(ids), dt, s.t_flow))
+    checkpoint.start_segment(meta)
     meta['sessions'].append(dict(start_time=O.time, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z',
                                  provenance=provenance or {}))
     ids, channel_bottom, dt, d = meta['ids'], meta['channel_bottom'], meta['dt'], s.d_small
@@ -352,9 +353,9 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
             checkpoint.save(workdir, meta)
             next_ckpt += checkpoint_every
     res = _result(model, s, ids, channel_bottom, dt, meta['t'], meta['height'], meta['wall_time'])
-    record = dict(model=model, spec=vars(s), dt=dt, steps=O.iter, wall_time=meta['wall_time'],
+    record = dict(kind='sandpile-full', model=model, spec=vars(s), dt=dt, steps=O.iter, wall_time=meta['wall_time'],
                   started=meta['started'], finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z',
-                  sessions=meta['sessions'], provenance=provenance or {},
+                  sessions=meta['sessions'], provenance=meta['provenance'],
                   t=meta['t'], height=meta['height'], kinetic=meta['kinetic'],
                   angle_deg=res.measured['angle_deg'], angle_alpha_deg=res.measured['angle_alpha_deg'],
                   packing_fraction_core=res.measured['packing_fraction_core'], surface_alpha=res.series['surface_alpha'],

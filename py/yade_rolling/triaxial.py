@@ -187,14 +187,15 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
     wall0, cpu0 = time.time(), time.process_time()
 
     log = checkpoint.job_logger('triaxial', label, progress)
-    done, meta = checkpoint.open_job(workdir, log)
+    done, meta = checkpoint.open_job(workdir, log, dict(kind='triaxial', model=model, spec=asdict(spec)))
     if done is not None:
         return done
     if meta is None:
         n = build(model, spec)
-        meta = dict(model=model, spec=asdict(spec), n=n, phase='compress', strain0=None, rows=[], wall_time=0.0, cpu_time=0.0,
-                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=provenance or {})
+        meta = dict(kind='triaxial', model=model, spec=asdict(spec), n=n, phase='compress', strain0=None, rows=[], wall_time=0.0, cpu_time=0.0,
+                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=dict(provenance or {}))
         log('new run: %d spheres, dt = %.3g s, mu_r = %g, inertial number %.2g' % (n, O.dt, spec.mu_r, spec.inertial_number()))
+    checkpoint.start_segment(meta)
     done_wall = meta['wall_time']
     # CPU time of this process, summed over resumptions: unlike wall time it hardly depends on what
     # else the machine runs, so runs made at different loads compare (None: the run began before
@@ -229,7 +230,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
             next_ckpt += checkpoint_every
             log('axial strain %.3f / %.3f: sin(phi) %.3f, volumetric %.4f, coordination %.2f, wall %.0f s'
                 % (r['axial'], spec.axial_strain, r['sin_phi'] or 0, r['volumetric'], r['coordination'], meta['wall_time']))
-    record = dict(model=model, family=meta['spec'].get('family', 'linear'), spec=meta['spec'], n=meta['n'], dt=O.dt, steps=O.iter, inertial_number=spec.inertial_number(),
+    record = dict(kind='triaxial', model=model, family=meta['spec'].get('family', 'linear'), spec=meta['spec'], n=meta['n'], dt=O.dt, steps=O.iter, inertial_number=spec.inertial_number(),
                   wall_time=meta['wall_time'], cpu_time=meta.get('cpu_time'), started=meta['started'],
                   finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=meta['provenance'],
                   rows=meta['rows'], **summary(meta['rows']))

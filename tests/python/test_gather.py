@@ -59,19 +59,22 @@ class Gather(unittest.TestCase):
             self.assertAlmostEqual(r['phi_cs_deg'], phi, places=9)
             self.assertEqual(len(r['rows']), 151)   # 301 rows by 2, the last among them
             self.assertEqual(r['rows'][-1]['axial'], 0.3)
-        # --merge: a record gathered on another machine keeps its runs whose jobs are not here (one made
-        # before Hertz was offered has no family: linear); a job in both is taken from the runs directory
+        # a record gathered on another machine keeps its runs whose jobs are not here (one made before
+        # Hertz was offered has no family: linear); a job in both keeps the record's run unless --replace
         out = os.path.join(tempfile.mkdtemp(), 'triaxial.json')
         elsewhere = dict(rec('B', 0.5, 20.0), job='B-mu0.5-n2000-e0.3-seed1', phi_cs_deg=20.0)
         stale = dict(rec('A', 0.1, 10.0), job='A-mu0.1-n2000-e0.3-seed1', phi_cs_deg=10.0)
         with open(out, 'w') as f:
             json.dump(dict(command='old', commit='0000000', date='2026-12-16', runs=[elsewhere, stale]), f)
-        d = gather('gather_triaxial.py', runs, out, '--merge')
-        self.assertEqual([r['job'] for r in d['runs']], ['C-hertz-mu0.1-n2000-e0.3-seed1', 'A-mu0.1-n2000-e0.3-seed1', 'B-mu0.5-n2000-e0.3-seed1',
-                                                         'C-mu0.1-n2000-e0.3-seed1'])
-        self.assertAlmostEqual(d['runs'][1]['phi_cs_deg'], 22.0, places=9)   # A from the runs directory, not the stale copy
+        order = ['C-hertz-mu0.1-n2000-e0.3-seed1', 'A-mu0.1-n2000-e0.3-seed1', 'B-mu0.5-n2000-e0.3-seed1', 'C-mu0.1-n2000-e0.3-seed1']
+        d = gather('gather_triaxial.py', runs, out)
+        self.assertEqual([r['job'] for r in d['runs']], order)
+        self.assertEqual(d['runs'][1]['phi_cs_deg'], 10.0)                    # the record's A kept (it differs: not replaced unasked)
         self.assertEqual(d['runs'][2]['phi_cs_deg'], 20.0)                    # B kept as it was
-        self.assertEqual(len(gather('gather_triaxial.py', runs, out)['runs']), 3)   # without --merge: this directory's jobs only
+        d = gather('gather_triaxial.py', runs, out, '--replace')
+        self.assertEqual([r['job'] for r in d['runs']], order)
+        self.assertAlmostEqual(d['runs'][1]['phi_cs_deg'], 22.0, places=9)   # A from the runs directory, asked for
+        self.assertEqual(d['runs'][2]['phi_cs_deg'], 20.0)
 
     def test_repose(self):
         runs = tempfile.mkdtemp()
