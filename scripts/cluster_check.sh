@@ -9,7 +9,13 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 W=${1:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs/slurm-check}
 : "${YADE_EXE:?source the env file printed by scripts/setup_yade.sh}"
-rm -rf "$W"; mkdir -p "$W"
+# WORKDIR is emptied: only a directory this check made (its marker file inside) or a new one
+case "$W" in /|/*/..|*/../*|'') echo "cluster_check.sh: refusing WORKDIR '$W'" >&2; exit 2 ;; esac
+if [ -e "$W" ]; then
+  [ -d "$W" ] && [ -f "$W/.cluster_check" ] || { echo "cluster_check.sh: $W exists and was not made by this check (no $W/.cluster_check): not emptied" >&2; exit 2; }
+  rm -rf -- "$W"
+fi
+mkdir -p "$W"; touch "$W/.cluster_check"
 cat > "$W/triaxial_reduced.table" <<'T'
 # reduced triaxial matrix for the SLURM end-to-end check: 300 spheres to 10 % strain
 model mu_r spheres strain

@@ -43,12 +43,16 @@ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DYADE_BUILD_DIR="$YADE_
       -DYADE_LIBDIR="$YADE_LIBDIR" -DYADE_EXE="$YADE_EXE" >"$build.configure.log" 2>&1 \
   || { mkdir -p "$build"; tail -30 "$build.configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" >"$build.build.log" 2>&1 || { tail -40 "$build.build.log"; echo "full log: $build.build.log"; exit 1; }
-# a running yade (a long sandpile job) maps the installed module: rename it away rather than
-# overwrite it in place, so that the running process keeps its copy
-[ -f "$YADE_LIBDIR/libyade_rolling.so" ] && mv -f "$YADE_LIBDIR/libyade_rolling.so" "$YADE_LIBDIR/.libyade_rolling.so.replaced"
-cmake --install "$build" >/dev/null
-rm -f "$YADE_LIBDIR/.libyade_rolling.so.replaced"
+# installed from a staging tree: refused while a table runs on the installed module (install_module.sh)
+commit=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)
+git -C "$here" diff --quiet HEAD -- 2>/dev/null || commit="$commit-dirty"
+stage=$(mktemp -d)
+DESTDIR=$stage cmake --install "$build" >/dev/null
+bash "$here/scripts/install_module.sh" "$stage$YADE_LIBDIR" "$YADE_LIBDIR" "$commit" || { rm -rf "$stage"; exit 3; }
+rm -rf "$stage"
 echo "[run] module built and installed into $YADE_LIBDIR in $((SECONDS - t0)) s" >&2
+# a table holds this shared lock while it runs (install_module.sh waits for none of them: it refuses)
+hold_installed_module() { exec {tables_fd}>>"$YADE_LIBDIR/.yade_rolling.tables.lock"; flock -s "$tables_fd"; }
 export YADE_EXE
 
 # checkpointed_table NAME [--table=FILE] [yade-batch options]: the jobs of scripts/NAME.table (or FILE)
@@ -58,8 +62,11 @@ checkpointed_table() {
   local name=$1; shift
   local table=scripts/$name.table
   if [[ ${1:-} == --table=* ]]; then table=${1#--table=}; shift; fi
+  # (a YADE_ROLLING_RUNS exported for another table is that table's: each gather takes its own
+  # test's records only, jobs.finished)
   local runs=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs/$name}
   mkdir -p "$runs"
+  hold_installed_module
   export YADE_ROLLING_RUNS=$runs
   YADE_ROLLING_COMMIT=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown); export YADE_ROLLING_COMMIT
   echo "[$name] jobs of $table; checkpoints and logs in $runs" >&2
@@ -72,6 +79,7 @@ case "$cmd" in
   setup) ;;
   calibrate)
     # mu_r of one class to a target friction angle (scripts/calibrate.py --help)
+    hold_installed_module
     cd "$here" && /usr/bin/python3 scripts/calibrate.py --yade="$YADE_EXE" "$@" ;;
   cluster)
     # a table as a SLURM array job: submit TABLE SCRIPT --runs=DIR [options] | status DIR | gather DIR
@@ -102,12 +110,10 @@ case "$cmd" in
     export YADE_ROLLING_RUNS=$runs
     YADE_ROLLING_COMMIT=$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown); export YADE_ROLLING_COMMIT
     echo "[sandpile-full] jobs of scripts/sandpile_full.table; checkpoints and logs in $runs" >&2
+    hold_installed_module
     cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/sandpile_full.@.log" "$@" \
         scripts/sandpile_full.table scripts/sandpile_full.py || echo "[sandpile-full] some jobs did not finish (see the logs); run again to resume" >&2
-    for rec in "$runs"/*/record.json; do
-      [ -f "$rec" ] && cp "$rec" "$here/records/sandpile_full/$(basename "$(dirname "$rec")").json"
-    done
-    ls -l "$here/records/sandpile_full" >&2 ;;
+    /usr/bin/python3 "$here/scripts/gather_sandpile_full.py" "$runs" "$here/records/sandpile_full" ;;
   sweep)
     # the reduced pile over mu_r for C and A, one yade-batch job per line, gathered into records/ for the report
     work=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs}/sweep

@@ -152,8 +152,11 @@ main() {
   fi
   local exe; exe=$(ls "$YADE_PREFIX"/bin/yade* 2>/dev/null | grep -v -- '-batch\|-oar\|\.py$' | head -1)
   [ -x "$exe" ] || die "no yade executable under $YADE_PREFIX/bin"
-  local libdir; libdir=$(dirname "$(find "$YADE_PREFIX" -name 'libpkg_dem.so' -print -quit)")
-  [ -d "$libdir" ] || die "no libpkg_dem.so under $YADE_PREFIX"
+  local lib libdir
+  lib=$(find "$YADE_PREFIX" -name 'libpkg_dem.so' -print -quit 2>/dev/null || true)
+  # (not dirname of nothing: that is '.', a directory, and the env file would point at the caller's cwd)
+  [ -n "$lib" ] && [ -f "$lib" ] || die "no libpkg_dem.so under $YADE_PREFIX: the YADE install is incomplete (remove it to rebuild)"
+  libdir=$(dirname "$lib")
   mkdir -p "$(dirname "$ENVFILE")"
   cat >"$ENVFILE" <<EOT
 export YADE_SOURCE_DIR='$YADE_SOURCE_DIR'

@@ -256,19 +256,8 @@ def gather(runs, record=None):
         subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_triaxial.py'), jobs_dir, dst, sub['commit']], check=True)
         return [dst]
     if name == 'sandpile_full.py':
-        dst = record or os.path.join(ROOT, 'records', 'sandpile_full')
-        os.makedirs(dst, exist_ok=True)
-        out = []
-        for rec in records(runs):
-            d = files.read_json(rec, 'record')
-            if d is None:
-                continue
-            name = os.path.join(dst, os.path.basename(os.path.dirname(rec)) + '.json')
-            if os.path.exists(name) and files.read_json(name, 'record') != d:
-                files.warn('%s differs from %s: the committed record is kept' % (name, rec))
-                continue
-            out.append(files.write_json(name, d))
-        return out
+        from yade_rolling import jobs
+        return jobs.copy_records(jobs_dir, record or os.path.join(ROOT, 'records', 'sandpile_full'), 'sandpile-full')
     if name == 'sandpile.py':
         dst = record or os.path.join(ROOT, 'records', 'sandpile_mu_r.json')
         subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_sweep.py'), os.path.join(runs, 'work', 'results', 'sandpile'), dst,

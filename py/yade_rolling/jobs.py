@@ -125,3 +125,16 @@ def write_gathered(path, command, commit, runs, order=None, replace=False):
     for job in kept:
         files.warn('%s: job %s differs from the recorded run; the record keeps its run (--replace takes the new one)' % (path, job))
     return dict(added=added, replaced=replaced, kept=kept)
+
+
+def copy_records(runs_dir, dst_dir, of_kind=None):
+    """The finished jobs' records under runs_dir as dst_dir/<job>.json (the full-size sandpile keeps one
+    file per job); a file already there that differs is kept, with a warning. Returns the paths written."""
+    out = []
+    for job, d in finished(runs_dir, of_kind):
+        name = os.path.join(dst_dir, job + '.json')
+        if os.path.exists(name) and files.read_json(name, 'record') != d:
+            files.warn('%s differs from the finished job in %s: the record kept as it is' % (name, runs_dir))
+            continue
+        out.append(files.write_json(name, d))
+    return out

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A table through a real SLURM (Debian's slurmctld, slurmd and munge, single node, started in a
-# temporary directory by scripts/slurm_local.sh and stopped by their pids): scripts/cluster.py submits a three-line table of tiny
+# temporary directory by scripts/slurm_local.sh and stopped by their checked pids): scripts/cluster.py submits a three-line table of tiny
 # checkpointed sandpile jobs as a requeueable array; one task is killed mid-run (scancel --signal=KILL)
 # and requeued (scontrol requeue); every task ends with a record, equal to the one yade-batch writes for
 # the same table: bit for bit for the tasks left alone, and for the killed one bit for bit up to its
@@ -12,9 +12,11 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d /tmp/yr-slurm.XXXXXX)
 t0=$SECONDS
 stamp() { printf '[slurm-test %4d s] %s\n' $((SECONDS - t0)) "$*"; }
+# SLURM's own cancel, then slurm_local.sh's stop (the daemons by their checked pids, the job
+# processes by this cluster's SLURM_CONF); yade-batch below runs in the foreground of this shell
 cleanup() {
+  [ -n "${SLURM_CONF:-}" ] && scancel --full --quiet --user=root 2>/dev/null || true
   bash "$here/scripts/slurm_local.sh" stop "$work/slurm" || true
-  pkill -9 -f "$work/" 2>/dev/null || true
   rm -rf "$work"
 }
 trap cleanup EXIT
