@@ -104,10 +104,8 @@ def run_batch(todo):
     """The missing runs [(mu, seed)] as one table: yade-batch here, or an array job on SLURM (waited for)."""
     os.makedirs(a.runs, exist_ok=True)
     mus = sorted({mu for mu, _ in todo})
-    # the table's name carries everything a job's name does (two searches over one --runs never share one)
-    spec = '%s-%s-%s-n%d%s-seeds%s' % (a.observable, a.model, a.family, a.spheres, '' if repose else '-e' + jobs.number(a.strain),
-                                       '_'.join(sorted({str(s) for _, s in todo})))
-    table = os.path.join(a.runs, 'calibrate-%s-mu%s.table' % (spec, '_'.join(jobs.number(mu) for mu in mus)))
+    table = os.path.join(a.runs, cal.table_stem(a.observable, a.model, a.family, a.spheres, None if repose else a.strain,
+                                                [s for _, s in todo], mus) + '.table')
     files.write_text(table, '# calibration points (scripts/calibrate.py)\n%s\n%s' % (
         'model family mu_r spheres seed' if repose else 'model family mu_r spheres strain seed', ''.join(table_line(mu, s) + '\n' for mu, s in todo)))
     print('[calibrate] running %s at mu_r = %s, seeds %s (%s)' % (a.model, ', '.join('%.4g' % mu for mu in mus),
@@ -124,34 +122,9 @@ def run_batch(todo):
         # the tasks keep their job directories where yade-batch does (a job half done by either resumes there)
         sub_dir = os.path.join(a.runs, 'slurm-' + os.path.splitext(os.path.basename(table))[0])
         sub = cluster.submit(table, script, sub_dir, a.yade, jobs_dir=jobs_dir)
-        wait_slurm(sub['jobs'][-1], todo, jobs_dir, sub_dir)
+        cluster.wait_for_records(sub['jobs'][-1], [os.path.join(jobs_dir, job_name(*j), 'record.json') for j in todo],
+                                 os.path.join(sub_dir, 'logs'))
     ran.extend(job_name(*j) for j in todo)
-
-
-def wait_slurm(job, todo, jobs_dir, sub_dir, unknown_for=300.0, poll=5.0):
-    """Until every task of the array job (task k runs todo[k]) has its record; RuntimeError naming the
-    tasks once one has ended without it (any state but cluster.ALIVE, COMPLETED too), or has been
-    unknown to SLURM for `unknown_for` seconds."""
-    unknown = {}
-    while True:
-        queued, waiting, ended = cluster._squeue(job['id']), 0, []
-        for k, j in enumerate(todo):
-            state = cluster.task_state(job['id'], k, queued)
-            if files.read_json(os.path.join(jobs_dir, job_name(*j), 'record.json'), 'record') is not None:
-                continue   # (the record read after the state: a task that wrote it and ended is done)
-            base = state.split()[0].rstrip('+')
-            if base in cluster.ALIVE:
-                unknown.pop(k, None)
-                waiting += 1
-            elif base == 'UNKNOWN' and time.time() - unknown.setdefault(k, time.time()) < unknown_for:
-                waiting += 1
-            else:
-                ended.append('%s_%d (%s, %s)' % (job['id'], k, job_name(*j), state))
-        if ended:
-            raise RuntimeError('SLURM task(s) ended without their record: %s (logs in %s)' % (', '.join(ended), os.path.join(sub_dir, 'logs')))
-        if not waiting:
-            return
-        time.sleep(poll)
 
 
 def observe(mu, wanted):

@@ -54,10 +54,11 @@ instructions = os.path.join(args.out, 'bench_instructions.json')
 if os.path.exists(instructions):   # written by scripts/bench_instructions.sh
     extra_md += report.instructions_markdown(json.load(open(instructions)))
 # the committed instruction-count record (the scorecard's cost column, and its table)
-record_instructions = None
 if os.path.exists(os.path.join(args.records, 'instructions.json')):
-    record_instructions = json.load(open(os.path.join(args.records, 'instructions.json')))
-    extra_md += report.instructions_markdown(record_instructions, 'records/instructions.json')
+    extra_md += report.instructions_markdown(json.load(open(os.path.join(args.records, 'instructions.json'))), 'records/instructions.json')
+# every committed instruction count: the scorecard takes each cost from the newest that counts it
+record_instructions = [dict(json.load(open(p)), _record='records/' + os.path.basename(p))
+                       for p in sorted(glob.glob(os.path.join(args.records, '*instructions*.json')))]
 # the fused contact loop's committed records (scripts/bench_step.py --scaling, scripts/fused_scenarios.py, scripts/fused_ab.py)
 def by_threads(stem):
     """{threads: record} of records/<stem>.json (1 thread) and <stem>_2threads.json, those present."""

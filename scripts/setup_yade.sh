@@ -168,4 +168,4 @@ export YADE_PYTHON='$PY'
 EOT
   echo "$ENVFILE"
 }
-main "$@"
+main "$@"; exit $?   # (one line: bash has read it whole, so an edit of this file while main runs changes nothing)

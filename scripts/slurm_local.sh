@@ -103,7 +103,7 @@ stop)
   for d in "${daemons[@]}"; do
     set -- $d
     if [ $# = 3 ] && still_ours "$1" "$2" "$3"; then kill "$1" 2>/dev/null || true
-    else echo "slurm_local.sh stop: pid ${1:-?} is no longer the $3 started here: not signalled" >&2; fi
+    else echo "slurm_local.sh stop: pid ${1:-?} is no longer the ${3:-process} started here: not signalled" >&2; fi
   done
   for _ in $(seq 30); do
     alive=0; for d in "${daemons[@]}"; do set -- $d; [ $# = 3 ] && still_ours "$1" "$2" "$3" && alive=1; done

@@ -120,6 +120,77 @@ namespace {
 } // namespace
 
 // ------------------------------------------------------------------------------------------------
+namespace {
+	// The range of each writable attribute of a contact's state, by name (one name, one meaning, in
+	// every phys class): those of the material and functor attributes the value is mixed or derived
+	// from; YADE's own FrictPhys stiffnesses too. infOk: an infinite value is meaningful (an inertia
+	// against a wall).
+	struct AttrRange {
+		const char* name;
+		Real        lo, hi;
+		bool        infOk;
+	};
+	const AttrRange* attrRange(const std::string& name)
+	{
+		static const AttrRange ranges[] = {
+			{ "rollingRadius", 0, inf, false },
+			{ "rollingFriction", 0, maxFrictionCoefficient, false },
+			{ "viscousRollingFriction", 0, inf, false },
+			{ "normalDampingCoefficient", 0, inf, false },
+			{ "dampingCoefficient", 0, inf, false },
+			{ "plasticDamping", 0, 1, false },
+			{ "rollingDamping", 0, inf, false },
+			{ "rollingInertia", 0, inf, true },
+			{ "krPerKn", 0, inf, false },
+			{ "krPerKs", 0, inf, false },
+			{ "twistingFriction", 0, maxFrictionCoefficient, false },
+			{ "twistDampingCoefficient", 0, inf, false },
+			{ "twistTorque", -inf, inf, false },
+			{ "kn", 0, inf, false },
+			{ "ks", 0, inf, false },
+			{ "kr", 0, inf, false },
+			{ "ktw", 0, inf, false },
+			{ "tangensOfFrictionAngle", 0, inf, false },
+		};
+		for (const auto& r : ranges)
+			if (name == r.name) return &r;
+		return nullptr;
+	}
+	// the vectors of a contact's state a law integrates: any direction, finite
+	const char* const finiteVectors[] = { "springTorque", "normalForce", "shearForce" };
+} // namespace
+
+void rollingCheckedSetattr(boost::python::object self, const std::string& name, const boost::python::object& value)
+{
+	namespace py = boost::python;
+	const std::string cls = py::extract<std::string>(self.attr("__class__").attr("__name__"));
+	if (const AttrRange* r = attrRange(name)) {
+		py::extract<Real> x(value);
+		if (x.check()) {
+			const Real v = x();
+			const bool ok = (std::isfinite(static_cast<double>(v)) || (r->infOk && std::isinf(static_cast<double>(v)) && v > 0)) && v >= r->lo
+			        && v <= r->hi;
+			if (!ok) {
+				std::string range = std::isinf(static_cast<double>(r->lo)) ? "(-inf, " : "[" + std::to_string(static_cast<double>(r->lo)) + ", ";
+				range += std::isinf(static_cast<double>(r->hi)) ? std::string(r->infOk ? "inf]" : "inf)") : std::to_string(static_cast<double>(r->hi)) + "]";
+				throw std::invalid_argument(
+				        cls + "." + name + " = " + std::to_string(static_cast<double>(v)) + " is outside its allowed range " + range
+				        + (r->infOk ? "" : " (finite values only)") + "; the contact is left as it was.");
+			}
+		}
+	} else
+		for (const char* vec : finiteVectors)
+			if (name == vec) {
+				py::extract<Vector3r> x(value);
+				if (x.check() && !x().allFinite())
+					throw std::invalid_argument(cls + "." + name + " must be finite in every component; the contact is left as it was.");
+			}
+	// (a value of the wrong type: the attribute's own setter raises YADE's TypeError)
+	py::str pyName(name);
+	if (PyObject_GenericSetAttr(self.ptr(), pyName.ptr(), value.ptr()) != 0) py::throw_error_already_set();
+}
+
+// ------------------------------------------------------------------------------------------------
 InteractionLoop* RollingInputError::loopHolding(const Scene* scene, const Functor* functor)
 {
 	for (const auto& e : scene->engines)
@@ -160,8 +231,14 @@ RollingInputError& RollingInputError::pending(Scene* scene, const Engine* loop)
 	return *raiser;
 }
 
+// Outside a step (a functor called from Python, as utils.createInteraction calls the Ip2) no engine
+// runs after the functor: the error is raised at once, and nothing enters O.engines, where O.save
+// would keep it. YADE's Scene::moveToNextTimeStep holds subStep at 0 or more while it runs engines.
+static bool outsideStep(const Scene* scene) { return !scene || scene->subStep < 0; }
+
 void RollingInputError::schedule(Scene* scene, const Engine* loop, const std::string& message)
 {
+	if (outsideStep(scene)) throw std::invalid_argument("yade-rolling: " + message);
 #pragma omp critical(yade_rolling_input_error)
 	{
 		RollingInputError& r = pending(scene, loop);
@@ -171,6 +248,7 @@ void RollingInputError::schedule(Scene* scene, const Engine* loop, const std::st
 
 void RollingInputError::scheduleNonFinite(Scene* scene, const Engine* loop, const std::string& message)
 {
+	if (outsideStep(scene)) throw std::invalid_argument("yade-rolling: " + message);
 #pragma omp critical(yade_rolling_input_error)
 	{
 		RollingInputError& r = pending(scene, loop);
@@ -184,6 +262,13 @@ void RollingInputError::scheduleNonFinite(Scene* scene, const Engine* loop, cons
 
 void RollingInputError::scheduleInstall(Scene* scene, InteractionLoop* loop, const shared_ptr<IntrCallback>& cb)
 {
+	if (outsideStep(scene)) {
+		// no loop is iterating its callbacks: added now
+		for (const auto& c : loop->callbacks)
+			if (c == cb) return;
+		loop->callbacks.push_back(cb);
+		return;
+	}
 #pragma omp critical(yade_rolling_input_error)
 	pending(scene, loop).installs.emplace_back(loop, cb);
 }

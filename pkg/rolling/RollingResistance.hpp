@@ -58,15 +58,24 @@ REGISTER_SERIALIZABLE(RollingMat);
 // The state of a contact's optional effects: twisting (when ktw > 0) and the energy bookkeeping (when
 // O.trackEnergy). A contact that has none of them carries an empty pointer instead of their fields:
 // a large scene's step pays for every byte of phys it streams (docs/performance.md).
+// Python's assignment to an attribute of a contact's state (the phys classes below and
+// OptionalContactState): the value is checked against the attribute's range before it is set, so that
+// a NaN or negative value from Python is a ValueError naming it, never a law run on silently. Set as
+// the classes' __setattr__ (the attributes stay as declared; the ranges are those of the materials'
+// and functors' attributes these values come from).
+void rollingCheckedSetattr(boost::python::object self, const std::string& name, const boost::python::object& value);
+#define YADE_ROLLING_CHECKED_SETATTR .def("__setattr__", &rollingCheckedSetattr)
+
 class OptionalContactState : public Serializable {
 public:
 	virtual ~OptionalContactState() = default;
-	YADE_CLASS_BASE_DOC_ATTRS(OptionalContactState,Serializable,"State of the optional effects of one yade-rolling contact, :yref:`RollingPhys::optional`: created with the phys when the contact has twisting, or by the law at the first step it traces energy; None otherwise, so that a contact pays no memory for effects its scene does not use.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(OptionalContactState,Serializable,"State of the optional effects of one yade-rolling contact, :yref:`RollingPhys::optional`: created with the phys when the contact has twisting, or by the law at the first step it traces energy; None otherwise, so that a contact pays no memory for effects its scene does not use.",
 		((Real,twistingFriction,0,,"Mixed $\\mu_{tw}$ [-]; cap of the twisting torque is $\\mu_{tw}R_rf_n$."))
 		((Real,twistDampingCoefficient,0,,"Twisting dashpot coefficient [N m s/rad]."))
 		((Real,twistTorque,0,,"Stored elastic twisting torque along the normal, acting on particle 1 [N m]."))
 		((Vector3r,omegaPrev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping (only with O.trackEnergy): the rolling velocity seen at the previous step (particle 1's own for type D) [rad/s]. The work of a step's dissipative torque is counted one step later with the mean of the velocities before and after it, so that chatter (a torque flipping a near-zero spin) is not counted as dissipation."))
 		((Vector3r,omega2Prev,Vector3r::Zero(),(Attr::readonly),"Energy bookkeeping, type D only: particle 2's tangential spin at the previous step [rad/s]."))
+		, /*ctor*/, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 };
 REGISTER_SERIALIZABLE(OptionalContactState);
@@ -77,13 +86,14 @@ REGISTER_SERIALIZABLE(OptionalContactState);
 class RollingPhys : public RotStiffFrictPhys {
 public:
 	virtual ~RollingPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingPhys,RotStiffFrictPhys,"Common part of the yade-rolling interaction physics: :yref:`FrictPhys` (normal and shear as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`) plus the rolling geometry. :yref:`RotStiffFrictPhys::kr` is the rolling stiffness (zero for types without a spring), :yref:`RotStiffFrictPhys::ktw` the twisting stiffness (zero: twisting off). Every class derived from it also has ``radius1``, ``radius2``, ``rollingInertia`` and ``optional`` (:yref:`OptionalContactState`: twisting and energy bookkeeping, None when the contact has neither).",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(RollingPhys,RotStiffFrictPhys,"Common part of the yade-rolling interaction physics: :yref:`FrictPhys` (normal and shear as :yref:`Law2_ScGeom_FrictPhys_CundallStrack`) plus the rolling geometry. :yref:`RotStiffFrictPhys::kr` is the rolling stiffness (zero for types without a spring), :yref:`RotStiffFrictPhys::ktw` the twisting stiffness (zero: twisting off). Every class derived from it also has ``radius1``, ``radius2``, ``rollingInertia`` and ``optional`` (:yref:`OptionalContactState`: twisting and energy bookkeeping, None when the contact has neither).",
 		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m]."))
 		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]."))
 		((Real,normalDampingCoefficient,0,,"Normal dashpot $c_n$ [N s/m] (0: off)."))
 		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
 		,
 		createIndex();
+		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 	REGISTER_CLASS_INDEX(RollingPhys,RotStiffFrictPhys);
 };
@@ -100,10 +110,11 @@ REGISTER_SERIALIZABLE(RollingPhys);
 class ConstantTorquePhys : public RollingPhys {
 public:
 	virtual ~ConstantTorquePhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ConstantTorquePhys,RollingPhys,"Interaction physics of the type A (directional constant torque) rolling resistance, see :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ConstantTorquePhys,RollingPhys,"Interaction physics of the type A (directional constant torque) rolling resistance, see :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`.",
 		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
+		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 	REGISTER_CLASS_INDEX(ConstantTorquePhys,RollingPhys);
 };
@@ -125,11 +136,12 @@ REGISTER_SERIALIZABLE(ConstantTorquePhys);
 class ViscousRollingPhys : public RollingPhys {
 public:
 	virtual ~ViscousRollingPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ViscousRollingPhys,RollingPhys,"Interaction physics of the type B (viscous) rolling resistance, see :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ViscousRollingPhys,RollingPhys,"Interaction physics of the type B (viscous) rolling resistance, see :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`.",
 		YADE_ROLLING_VISCOUS_ATTRS
 		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
+		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 	REGISTER_CLASS_INDEX(ViscousRollingPhys,RollingPhys);
 };
@@ -138,12 +150,13 @@ REGISTER_SERIALIZABLE(ViscousRollingPhys);
 class EpsdPhys : public RollingPhys {
 public:
 	virtual ~EpsdPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(EpsdPhys,RollingPhys,"Interaction physics of the type C (elastic-plastic spring-dashpot, EPSD) rolling resistance, see :yref:`Law2_ScGeom_EpsdPhys_Epsd`. The spring torque is stored per contact and reset when the contact is created. The dashpot torque of the last step is :yref:`RollingPhys::rollingTorque` minus :yref:`springTorque<EpsdPhys.springTorque>`.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(EpsdPhys,RollingPhys,"Interaction physics of the type C (elastic-plastic spring-dashpot, EPSD) rolling resistance, see :yref:`Law2_ScGeom_EpsdPhys_Epsd`. The spring torque is stored per contact and reset when the contact is created. The dashpot torque of the last step is :yref:`RollingPhys::rollingTorque` minus :yref:`springTorque<EpsdPhys.springTorque>`.",
 		YADE_ROLLING_EPSD_ATTRS
 		YADE_ROLLING_PHYS_COLD_ATTRS
 		YADE_ROLLING_EPSD_COLD_ATTRS
 		,
 		createIndex();
+		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 	REGISTER_CLASS_INDEX(EpsdPhys,RollingPhys);
 };
@@ -152,11 +165,12 @@ REGISTER_SERIALIZABLE(EpsdPhys);
 class ParticleTorquePhys : public RollingPhys {
 public:
 	virtual ~ParticleTorquePhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParticleTorquePhys,RollingPhys,"Interaction physics of the type D (contact-independent, particle-based) rolling resistance, see :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`. :yref:`RollingPhys::rollingTorque` holds the torque on particle 1; particle 2's own torque is in ``torque2``.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ParticleTorquePhys,RollingPhys,"Interaction physics of the type D (contact-independent, particle-based) rolling resistance, see :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`. :yref:`RollingPhys::rollingTorque` holds the torque on particle 1; particle 2's own torque is in ``torque2``.",
 		YADE_ROLLING_PARTICLE_ATTRS
 		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
+		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 	REGISTER_CLASS_INDEX(ParticleTorquePhys,RollingPhys);
 };
@@ -171,11 +185,12 @@ REGISTER_SERIALIZABLE(ParticleTorquePhys);
 class ConstantTorqueMindlinPhys : public MindlinPhys {
 public:
 	virtual ~ConstantTorqueMindlinPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ConstantTorqueMindlinPhys,MindlinPhys,"Type A (directional constant torque) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ConstantTorquePhys`; see :yref:`Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin`.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ConstantTorqueMindlinPhys,MindlinPhys,"Type A (directional constant torque) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ConstantTorquePhys`; see :yref:`Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin`.",
 		YADE_ROLLING_MINDLIN_COMMON_ATTRS
 		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
+		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 	REGISTER_CLASS_INDEX(ConstantTorqueMindlinPhys,MindlinPhys);
 };
@@ -184,12 +199,13 @@ REGISTER_SERIALIZABLE(ConstantTorqueMindlinPhys);
 class ViscousRollingMindlinPhys : public MindlinPhys {
 public:
 	virtual ~ViscousRollingMindlinPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ViscousRollingMindlinPhys,MindlinPhys,"Type B (viscous) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ViscousRollingPhys`; see :yref:`Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin`.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ViscousRollingMindlinPhys,MindlinPhys,"Type B (viscous) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ViscousRollingPhys`; see :yref:`Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin`.",
 		YADE_ROLLING_MINDLIN_COMMON_ATTRS
 		YADE_ROLLING_VISCOUS_ATTRS
 		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
+		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 	REGISTER_CLASS_INDEX(ViscousRollingMindlinPhys,MindlinPhys);
 };
@@ -198,7 +214,7 @@ REGISTER_SERIALIZABLE(ViscousRollingMindlinPhys);
 class EpsdMindlinPhys : public MindlinPhys {
 public:
 	virtual ~EpsdMindlinPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(EpsdMindlinPhys,MindlinPhys,"Type C (EPSD) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`EpsdPhys`. The rolling stiffness follows the contact's current stiffness: at every step $k_r$ = ``krPerKn`` $k_n$ + ``krPerKs`` $k_s$ with the tangent stiffnesses of that step (as LIGGGHTS's epsd models on Hertz), unless the rule is ``'given'``, and $C_r=\\eta_r2\\sqrt{I_rk_r}$ with it; see :yref:`Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin`.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(EpsdMindlinPhys,MindlinPhys,"Type C (EPSD) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`EpsdPhys`. The rolling stiffness follows the contact's current stiffness: at every step $k_r$ = ``krPerKn`` $k_n$ + ``krPerKs`` $k_s$ with the tangent stiffnesses of that step (as LIGGGHTS's epsd models on Hertz), unless the rule is ``'given'``, and $C_r=\\eta_r2\\sqrt{I_rk_r}$ with it; see :yref:`Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin`.",
 		YADE_ROLLING_MINDLIN_COMMON_ATTRS
 		YADE_ROLLING_EPSD_ATTRS
 		((Real,krPerKn,0,,"$k_r/k_n$ of the stiffness rule [m²/rad] ($c\\mu_r^2R_r^2$), 0 for the ``'shear'`` and ``'given'`` rules."))
@@ -207,6 +223,7 @@ public:
 		YADE_ROLLING_EPSD_COLD_ATTRS
 		,
 		createIndex();
+		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 	REGISTER_CLASS_INDEX(EpsdMindlinPhys,MindlinPhys);
 };
@@ -215,12 +232,13 @@ REGISTER_SERIALIZABLE(EpsdMindlinPhys);
 class ParticleTorqueMindlinPhys : public MindlinPhys {
 public:
 	virtual ~ParticleTorqueMindlinPhys() = default;
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(ParticleTorqueMindlinPhys,MindlinPhys,"Type D (contact-independent, reconstructed) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ParticleTorquePhys`; see :yref:`Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin`.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ParticleTorqueMindlinPhys,MindlinPhys,"Type D (contact-independent, reconstructed) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ParticleTorquePhys`; see :yref:`Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin`.",
 		YADE_ROLLING_MINDLIN_COMMON_ATTRS
 		YADE_ROLLING_PARTICLE_ATTRS
 		YADE_ROLLING_PHYS_COLD_ATTRS
 		,
 		createIndex();
+		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
 	);
 	REGISTER_CLASS_INDEX(ParticleTorqueMindlinPhys,MindlinPhys);
 };

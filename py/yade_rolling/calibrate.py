@@ -231,3 +231,11 @@ def interpolate(points, target, target_sigma, scatter=0.0):
                 interval = (pts[0].mu_r, pts[-1].mu_r)
             return res('interpolated', mu, interval, 'between the measured mu_r = %g and %g' % (a.mu_r, b.mu_r))
     return res('not-converged', message='no crossing between measured points')
+
+
+def table_stem(observable, model, family, spheres, strain, seeds, mus):
+    """The name of a search's batch table (and of its SLURM submission directory): everything a job's
+    name holds, so that two searches over one runs directory never share a table."""
+    from yade_rolling import jobs
+    return 'calibrate-%s-%s-%s-n%d%s-seeds%s-mu%s' % (observable, model, family, spheres, '' if strain is None else '-e' + jobs.number(strain),
+                                                      '_'.join(str(s) for s in sorted(set(seeds))), '_'.join(jobs.number(mu) for mu in sorted(mus)))

@@ -102,15 +102,41 @@ def save(workdir, meta, keep=2):
     scene = os.path.join(workdir, name + '.yade.gz')
     tmp = '%s.tmp-%s-%d.yade.gz' % (os.path.join(workdir, name), socket.gethostname(), os.getpid())
     O.save(tmp)
+    files.fault_point('save:scene-written')
     files.commit_file(tmp, scene)
+    files.fault_point('save:scene-renamed')
     meta = dict(meta, iter=O.iter, time=O.time, scene_file=name + '.yade.gz', scene_sha256=sha256(scene))
     side = files.write_json(os.path.join(workdir, name + '.json'), meta)   # the sidecar commits the checkpoint
+    files.fault_point('save:sidecar-written')
     # the older ones by step: resume() has set aside any newer than the step it resumed from
     older = [p for p in checkpoints(workdir) if os.path.abspath(p) != side]
     for old in older[max(0, keep - 1):]:
         for p in (old, old[:-len('.json')] + '.yade.gz'):
             if os.path.exists(p):
                 os.remove(p)
+    _clear_debris(workdir, side)
+
+
+def _clear_debris(workdir, side):
+    """What a kill inside save() leaves: a scene without its sidecar (older than the one just saved),
+    and partial files of this host's processes that are gone."""
+    host = socket.gethostname()
+    it = int(os.path.basename(side)[len('ckpt-'):-len('.json')])
+    for p in glob.glob(os.path.join(workdir, 'ckpt-*')):
+        base = os.path.basename(p)
+        if '.tmp-%s-' % host in base:
+            try:
+                pid = int(base.split('.tmp-%s-' % host, 1)[1].split('.')[0])
+            except ValueError:
+                continue
+            if pid != os.getpid() and files._start_time(pid) is None:
+                os.remove(p)
+        elif base.endswith('.yade.gz') and not os.path.exists(p[:-len('.yade.gz')] + '.json'):
+            try:
+                if int(base[len('ckpt-'):-len('.yade.gz')]) < it:
+                    os.remove(p)
+            except ValueError:
+                pass
 
 
 def installed_commit():

@@ -233,6 +233,36 @@ def status(runs):
     return rows
 
 
+def wait_for_records(job, records, logs, unknown_for=300.0, poll=5.0, sleep=None):
+    """Until every task of the array job (a submission's entry: task k writes records[k]) has its
+    record; RuntimeError naming the tasks once one has ended without it (any state but ALIVE: FAILED,
+    TIMEOUT, PREEMPTED, BOOT_FAIL, DEADLINE, NODE_FAIL, OUT_OF_MEMORY, CANCELLED, and COMPLETED too),
+    or has been unknown to SLURM for `unknown_for` seconds."""
+    import time
+    sleep = sleep or time.sleep
+    unknown = {}
+    while True:
+        queued, waiting, ended = _squeue(job['id']), 0, []
+        for k, rec in enumerate(records):
+            state = task_state(job['id'], k, queued)
+            # (the record read after the state: a task that wrote it and then ended is done)
+            if files.read_json(rec, 'record') is not None:
+                continue
+            base = state.split()[0].rstrip('+')
+            if base in ALIVE:
+                unknown.pop(k, None)
+                waiting += 1
+            elif base == 'UNKNOWN' and time.time() - unknown.setdefault(k, time.time()) < unknown_for:
+                waiting += 1
+            else:
+                ended.append('%s_%d (%s, no %s)' % (job['id'], k, state, rec))
+        if ended:
+            raise RuntimeError('SLURM task(s) ended without their record: %s (logs in %s)' % ('; '.join(ended), logs))
+        if not waiting:
+            return
+        sleep(poll)
+
+
 def records(runs):
     """The finished jobs' records under the submission's jobs directory."""
     sub = read_submission(runs) or {}

@@ -11,6 +11,25 @@ import sys
 import time
 
 
+_PASSED = {}
+
+
+def fault_point(name):
+    """Fault injection for the fault tests: with YADE_ROLLING_FAULT=name:n in the environment, this
+    process kills itself (SIGKILL, as the OOM killer or a pre-empting scheduler would) the n-th time
+    it passes the point `name`. Otherwise nothing (one dictionary look-up)."""
+    spec = os.environ.get('YADE_ROLLING_FAULT')
+    if not spec:
+        return
+    point, _, n = spec.rpartition(':')
+    if point != name:
+        return
+    _PASSED[name] = _PASSED.get(name, 0) + 1
+    if _PASSED[name] >= int(n or 1):
+        import signal
+        os.kill(os.getpid(), signal.SIGKILL)
+
+
 def warn(msg):
     print('[yade-rolling] warning: %s' % msg, file=sys.stderr, flush=True)
 
@@ -35,9 +54,12 @@ def write_bytes(path, data):
     os.makedirs(d, exist_ok=True)
     tmp = '%s.tmp-%s-%d' % (path, socket.gethostname(), os.getpid())
     with open(tmp, 'wb') as f:
-        f.write(data)
+        f.write(data[:len(data) // 2])
+        fault_point('write:half')
+        f.write(data[len(data) // 2:])
         f.flush()
         os.fsync(f.fileno())
+    fault_point('write:before-rename')
     os.replace(tmp, path)
     _fsync_dir(d)
     return path

@@ -293,13 +293,29 @@ def _as_predicted(measured, predicted):
     return ' (as predicted)' if predicted and measured.startswith(predicted.split(':')[0].split(' ')[0]) else ''
 
 
+def _instruction_records(instructions):
+    """Instruction-count records (scripts/bench_instructions.sh; one, or a list of them), newest first."""
+    recs = instructions if isinstance(instructions, list) else ([instructions] if instructions else [])
+    return sorted(recs, key=lambda r: r.get('_provenance', {}).get('date', ''), reverse=True)
+
+
+def counted(instructions, key, base):
+    """The cost of variant `key` against `base` from the newest record that counts both (the ratio of
+    instructions per step, the instructions per contact more, and which record and commit), else None."""
+    for rec in _instruction_records(instructions):
+        for size, d in rec.items():
+            per = d.get('instructions_per_step', {}) if not size.startswith('_') else {}
+            if key in per and base in per:
+                pv = rec.get('_provenance', {})
+                return dict(ratio=per[key] / per[base], extra=(per[key] - per[base]) / d['contacts'] if d.get('contacts') else None,
+                            record=rec.get('_record'), commit=pv.get('commit'), date=pv.get('date'), command=pv.get('command'))
+    return None
+
+
 def scorecard_rows(results, full_facts=None, instructions=None):
     """One dict per class (A-D, linear contact, 3D) and the built-in anchor (YADE's includeMoment on
-    Hertz-Mindlin), each cell from the same results the sections table (the report's summary)."""
-    bench = None
-    if instructions:
-        sizes = [k for k in instructions if not k.startswith('_')]
-        bench = instructions[sizes[0]] if sizes else None
+    Hertz-Mindlin), each cell from the same results the sections table (the report's summary); the
+    cost from the newest of the instruction-count records that counts it (counted())."""
     rows = []
     for model, family in [(m, 'linear') for m in ROLLING_MODELS] + [('moment', 'hertz')]:
         c1, c2, c0 = _pick(results, 'case1', model, family), _pick(results, 'case2', model, family), _pick(results, 'case0', model, family)
@@ -329,12 +345,11 @@ def scorecard_rows(results, full_facts=None, instructions=None):
             h, ai = d['heights'][-1], (d['ai'][-1] if d['ai'] else None)
             if h is not None:
                 row['sandpile'] = '%.3f m' % h + (' vs %.3f (%+.1f %%)' % (ai, 100 * (h - ai) / ai) if ai else '') + ' at %g s' % full_facts['times'][-1]
-        if bench:
-            key, base = (model, 'none') if family == 'linear' else ('hertz-' + model, 'hertz-none')
-            if key in bench['instructions_per_step'] and base in bench['instructions_per_step']:
-                ratio = bench['instructions_per_step'][key] / bench['instructions_per_step'][base]
-                extra = (bench['instructions_per_step'][key] - bench['instructions_per_step'][base]) / bench['contacts']
-                row['cost'] = '%.3f × (%+.0f instr. per contact)' % (ratio, extra)
+        key, base = (model, 'none') if family == 'linear' else ('hertz-' + model, 'hertz-none')
+        c = counted(instructions, key, base)
+        if c is not None:
+            row['cost'] = '%.3f × (%+.0f instr. per contact; %s, commit %s)' % (c['ratio'], c['extra'], c['record'] or 'record', c['commit'])
+            row['cost_source'] = c
         rows.append(row)
     return rows
 
@@ -353,10 +368,15 @@ def scorecard_markdown(rows, instructions=None):
           '| ' + ' | '.join(h for _, h in SCORECARD_COLUMNS) + ' |', '|' + '---|' * len(SCORECARD_COLUMNS)]
     for r in rows:
         md.append('| ' + ' | '.join(r.get(k, '—') for k, _ in SCORECARD_COLUMNS) + ' |')
-    if instructions and '_provenance' in instructions:
-        pv = instructions['_provenance']
-        md.append('\nCost from `records/instructions.json` (`%s`, commit %s, %s): instructions per whole step of a settling packing '
-                  'against the same contact law without rolling resistance (CundallStrack, or Mindlin for the anchor).' % (pv['command'], pv['commit'], pv['date']))
+    used = {}
+    for r in rows:
+        c = r.get('cost_source')
+        if c:
+            used.setdefault((c['record'], c['commit'], c['date'], c['command']), []).append(r['model'])
+    if used:
+        md.append('\nCost: instructions per whole step of a settling packing against the same contact law without rolling resistance '
+                  '(CundallStrack, or Mindlin for the anchor), each from the newest record that counts it: %s.' % '; '.join(
+                      '%s from `%s` (`%s`, commit %s, %s)' % (', '.join(models), rec, cmd, commit, date) for (rec, commit, date, cmd), models in used.items()))
     return '\n'.join(md) + '\n'
 
 
@@ -366,18 +386,15 @@ COST_TARGETS = {'A': 1.05, 'B': 1.05, 'C': 1.10, 'D': 1.05}
 
 def hertz_costs(instructions):
     """{class: ratio of its Hertz-Mindlin step to Law2_ScGeom_MindlinPhys_Mindlin's alone} from the
-    instruction counts (records/instructions.json), with YADE's includeMoment as 'moment'."""
-    if not instructions:
-        return {}
-    d = next((v for k, v in instructions.items() if not k.startswith('_')), {})
-    per = d.get('instructions_per_step', {})
-    if 'hertz-none' not in per:
-        return {}
+    newest instruction counts of each (counted()), with YADE's includeMoment as 'moment'."""
+    keys = {k for rec in _instruction_records(instructions) for size, d in rec.items() if not size.startswith('_')
+            for k in d.get('instructions_per_step', {}) if k.startswith('hertz-')}
     out = {}
-    for k, v in per.items():
+    for k in keys:
         base = 'hertz-none-viscous' if k.endswith('-viscous') else 'hertz-none'   # with Mindlin's damping: against it with damping
-        if k.startswith('hertz-') and k != base and base in per:
-            out[k[len('hertz-'):]] = v / per[base]
+        c = counted(instructions, k, base) if k != base else None
+        if c is not None:
+            out[k[len('hertz-'):]] = c['ratio']
     return out
 
 

@@ -10,14 +10,14 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 args=(--model=C --seed=3 --discs=40 --time=3.0 --checkpoint=0.05 --sample=0.005)
-job=C-seed3-n40-t3
+job=C-seed3-n40-t3-s0.005   # (the sample period in the name: it is not the default)
 run() { YADE_ROLLING_RUNS="$work/$1" "$yade" -n -x "$here/scripts/sandpile_full.py" "${args[@]}" >"$work/$1.log" 2>&1; }
 run straight
 # interrupted: killed once two checkpoints exist, started again
-( YADE_ROLLING_RUNS="$work/killed" "$yade" -n -x "$here/scripts/sandpile_full.py" "${args[@]}" >"$work/killed1.log" 2>&1 ) &
-pid=$!
+YADE_ROLLING_RUNS="$work/killed" "$yade" -n -x "$here/scripts/sandpile_full.py" "${args[@]}" >"$work/killed1.log" 2>&1 &
+pid=$!   # (yade itself: the script's interpreter, no shell between)
 # a failing check below must not leave the job running
-trap 'pkill -9 -P $pid 2>/dev/null || true; kill -9 $pid 2>/dev/null || true; rm -rf "$work"' EXIT
+trap 'kill -9 $pid 2>/dev/null || true; rm -rf "$work"' EXIT
 for _ in $(seq 600); do
   [ "$(ls "$work/killed/$job"/ckpt-*.json 2>/dev/null | wc -l)" -ge 2 ] && break
   sleep 0.1
@@ -27,7 +27,7 @@ if YADE_ROLLING_RUNS="$work/killed" "$yade" -n -x "$here/scripts/sandpile_full.p
   echo "a second process ran the same job beside the first"; exit 1
 fi
 grep -q "in use by another running job" "$work/twin.log" || { echo "the second process did not say why it stopped"; cat "$work/twin.log"; exit 1; }
-pkill -9 -P $pid 2>/dev/null || true; kill -9 $pid 2>/dev/null || true; wait $pid 2>/dev/null || true
+kill -9 $pid 2>/dev/null || true; wait $pid 2>/dev/null || true
 [ ! -f "$work/killed/$job/record.json" ] || { echo "the job ended before it could be killed"; exit 1; }
 # corrupt the newest checkpoint as a kill during O.save would leave it: the newest by step number, as
 # the resume orders them (not by mtime: two checkpoints can share a second, and a partial

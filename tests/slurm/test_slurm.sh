@@ -41,7 +41,7 @@ job=$(sed -n 's/^submitted job \([0-9]*\):.*/\1/p' "$work/submit.out")
 [ -n "$job" ] || { echo "no job id"; echo "0 passed, 1 failed"; exit 1; }
 stamp "submitted job $job (3 tasks)"
 # task 1 (table line 4) killed once its job has two checkpoints, then requeued
-victim="$runs/jobs/A-seed4-n40-t1.2"
+victim="$runs/jobs/A-seed4-n40-t1.2-s0.005"
 ckpts=0 deadline=$((SECONDS + 240))
 while [ $SECONDS -lt $deadline ]; do
   ckpts=$(ls "$victim"/ckpt-*.json 2>/dev/null | wc -l || true)
@@ -84,7 +84,7 @@ series = ('t', 'height', 'kinetic')
 for job in sorted(os.listdir(batch)):
     a = json.load(open(os.path.join(batch, job, 'record.json')))
     b = json.load(open(os.path.join(slurm, job, 'record.json')))
-    if job != 'A-seed4-n40-t1.2':
+    if job != 'A-seed4-n40-t1.2-s0.005':
         # left alone: the record is yade-batch's, bit for bit (wall times, dates and provenance aside)
         same = {k: a[k] == b[k] for k in a if k not in ('wall_time', 'started', 'finished', 'sessions', 'provenance')}
         assert all(same.values()), (job, [k for k, v in same.items() if not v])
