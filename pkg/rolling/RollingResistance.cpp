@@ -121,10 +121,11 @@ namespace {
 
 // ------------------------------------------------------------------------------------------------
 namespace {
-	// The range of each writable attribute of a contact's state, by name (one name, one meaning, in
-	// every phys class): those of the material and functor attributes the value is mixed or derived
-	// from; YADE's own FrictPhys stiffnesses too. infOk: an infinite value is meaningful (an inertia
-	// against a wall).
+	// The range of each writable attribute of a contact's state that this module declares, by name
+	// (one name, one meaning, in every phys class): those of the material and functor attributes the
+	// value is mixed or derived from. infOk: an infinite value is meaningful (an inertia against a
+	// wall). YADE's own (kn, ks, kr, ktw, the forces) stay YADE's: a bad value there makes a
+	// non-finite force, which the laws' test per contact raises at the step.
 	struct AttrRange {
 		const char* name;
 		Real        lo, hi;
@@ -146,18 +147,13 @@ namespace {
 			{ "twistingFriction", 0, maxFrictionCoefficient, false },
 			{ "twistDampingCoefficient", 0, inf, false },
 			{ "twistTorque", -inf, inf, false },
-			{ "kn", 0, inf, false },
-			{ "ks", 0, inf, false },
-			{ "kr", 0, inf, false },
-			{ "ktw", 0, inf, false },
-			{ "tangensOfFrictionAngle", 0, inf, false },
 		};
 		for (const auto& r : ranges)
 			if (name == r.name) return &r;
 		return nullptr;
 	}
 	// the vectors of a contact's state a law integrates: any direction, finite
-	const char* const finiteVectors[] = { "springTorque", "normalForce", "shearForce" };
+	const char* const finiteVectors[] = { "springTorque" };
 } // namespace
 
 void rollingCheckedSetattr(boost::python::object self, const std::string& name, const boost::python::object& value)
