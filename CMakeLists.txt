@@ -123,7 +123,7 @@ if(YADE_BUILD_DIR)
     add_test(NAME "yade.${_name}"
              COMMAND "${YADE_EXE}" -n -x "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade/run_unittest.py" "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade" "${_name}"
              WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade")
-    set_tests_properties("yade.${_name}" PROPERTIES LABELS yade TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1")
+    set_tests_properties("yade.${_name}" PROPERTIES LABELS yade TIMEOUT 900 ENVIRONMENT "OMP_NUM_THREADS=1;YADE_EXE=${YADE_EXE}")
   endforeach()
   # yade-batch and the checkpointed long runs, each YADE a process of its own
   foreach(_t batch resume calibrate)

@@ -11,8 +11,8 @@ cd "$work"
 "${yade}-batch" --jobs=2 --job-threads=1 --log="$work/@.log" "$here/tests/batch/tiny_sandpile.table" "$here/scripts/sandpile.py" >"$work/batch.out" 2>&1 || {
   cat "$work/batch.out"; for f in "$work"/*.log; do echo "== $f"; tail -20 "$f"; done; exit 1; }
 fail=0
-for spec in C_mu0.200 A_mu0.300; do
-  f="$work/results/sandpile/sandpile_${spec}_n30.json"
+for spec in C_mu0.2_n30_t0.2 A_mu0.3_n30_t0.2; do   # (mu_r as given; the flow time, not the default, in the name)
+  f="$work/results/sandpile/sandpile_${spec}.json"
   if [ -s "$f" ] && /usr/bin/python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['steps']>0 and d['measured']['final_height']>=0" "$f"; then
     echo "ok: $f"
   else

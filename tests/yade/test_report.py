@@ -95,6 +95,23 @@ class Report(unittest.TestCase):
         self.assertEqual(seen['first_table_heading'], 'Scorecard')
         self.assertEqual(seen['headings'][:2], ['Scorecard', 'Findings'])
 
+    def test_scorecard_cost_from_the_newest_record(self):
+        # the third review's item 18: a later count of the same quantity supersedes the older one, and
+        # the cell says which record and commit it comes from
+        old = {'3000': dict(instructions_per_step={'none': 100.0, 'A': 104.0, 'C': 117.4}, contacts=10),
+               '_provenance': dict(command='old', commit='29b5010', date='2026-12-16 20:19 UTC'), '_record': 'records/instructions.json'}
+        new = {'3000': dict(instructions_per_step={'none': 100.0, 'C': 115.4}, contacts=10),
+               '_provenance': dict(command='new', commit='1aafe29', date='2026-12-18 05:41 UTC'), '_record': 'records/b.json'}
+        for order in ([old, new], [new, old]):
+            self.assertEqual(report.counted(order, 'C', 'none')['commit'], '1aafe29')
+            self.assertAlmostEqual(report.counted(order, 'C', 'none')['ratio'], 1.154)
+            self.assertEqual(report.counted(order, 'A', 'none')['record'], 'records/instructions.json')   # only the older counts A
+        self.assertIsNone(report.counted([new], 'A', 'none'))
+        rows = report.scorecard_rows([], None, [old, new])
+        self.assertEqual(rows, [])   # (no case results: no rows; the cost cell is tested through counted)
+        md = report.scorecard_markdown([dict(model='C', name='C', cost='x', cost_source=report.counted([old, new], 'C', 'none'))])
+        self.assertIn('C from `records/b.json` (`new`, commit 1aafe29', md)
+
     def test_hertz_cost_finding(self):
         # ratios to Mindlin alone, and whether each class meets its target, stated from the counts
         per = {'none': 10.0, 'hertz-none': 20.0, 'hertz-A': 20.8, 'hertz-B': 21.2, 'hertz-C': 21.9, 'hertz-D': 20.0, 'hertz-moment': 24.0}
