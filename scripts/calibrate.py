@@ -11,6 +11,7 @@
 # --dry: from the records alone, running nothing (the interpolation between measured points).
 import argparse
 import datetime
+from dataclasses import asdict
 import json
 import os
 import subprocess
@@ -21,7 +22,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, '..'))
 sys.path.insert(0, os.path.join(ROOT, 'py'))
 from yade_rolling import calibrate as cal  # noqa: E402
-from yade_rolling import cluster, files, jobs  # noqa: E402
+from yade_rolling import cluster, files, jobs, specs  # noqa: E402
 from yade_rolling.strength import summary  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__)
@@ -72,10 +73,20 @@ def table_line(mu, seed):
     return ("'%s' '%s' %r %d %d" % (a.model, a.family, mu, a.spheres, seed)) if repose else ("'%s' '%s' %r %d %r %d" % (a.model, a.family, mu, a.spheres, a.strain, seed))
 
 
-def same_spec(r):
+def job_spec(mu, seed):
+    """The spec the job script makes for one point (scripts/repose.py, scripts/triaxial.py), whole."""
     if repose:
-        return r['spec'].get('n_spheres') == a.spheres and jobs.family(r) == a.family
-    return r['spec'].get('n_spheres') == a.spheres and abs(r['spec'].get('axial_strain', 0) - a.strain) < 1e-12 and jobs.family(r) == a.family
+        return asdict(specs.ReposeSpec(n_spheres=a.spheres, mu_r=mu, family=a.family, seed=seed))
+    return asdict(specs.TriaxialSpec(n_spheres=a.spheres, mu_r=mu, axial_strain=a.strain, seed=seed, family=a.family))
+
+
+def same_spec(r, model=None):
+    """[] when the run r (a record's or a finished job's) is the job this search asks for at its mu_r
+    and seed, else the fields that differ (jobs.mismatch: the whole spec)."""
+    spec = r.get('spec') or {}
+    if 'mu_r' not in spec:
+        return ['spec.mu_r (none stored)']
+    return jobs.mismatch(r, dict(model=model or r.get('model'), spec=job_spec(spec['mu_r'], spec.get('seed', 1))))
 
 
 def value(d):
@@ -86,7 +97,7 @@ def value(d):
 records = []
 if os.path.exists(a.records):
     with open(a.records) as f:
-        records = [r for r in json.load(f)['runs'] if same_spec(r)]
+        records = [r for r in json.load(f)['runs'] if not same_spec(r)]
 
 
 def made(mu, wanted):
@@ -94,8 +105,14 @@ def made(mu, wanted):
     have = cal.records_store(records, a.model, key)(mu, wanted)
     for s in wanted:
         for m in cal.same_law(a.model, mu):   # (at mu_r = 0 another class's run is the same run)
-            d = None if s in have else files.read_json(os.path.join(a.runs, 'jobs', job_name(mu, s, m), 'record.json'), 'record')
+            path = os.path.join(a.runs, 'jobs', job_name(mu, s, m), 'record.json')
+            d = None if s in have else files.read_json(path, 'record')
             if d is not None:
+                differs = same_spec(d, m)
+                if differs:
+                    # (its job script refuses to run over it too, naming the same fields)
+                    raise SystemExit('calibrate.py: %s was made for another job than this search asks for: it differs in %s; '
+                                     'use another --runs' % (path, '; '.join(differs)))
                 have[s] = value(d)
     return have
 

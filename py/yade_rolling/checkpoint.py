@@ -8,14 +8,13 @@ nodes), so that a second batch or a second submission cannot run the same job be
 import datetime
 import glob
 import hashlib
-import json
 import os
 import socket
 import time
 
 import yade
 
-from yade_rolling import files
+from yade_rolling import files, jobs
 
 O = yade.Omega()
 
@@ -38,26 +37,8 @@ def checkpoints(workdir):
     return sorted(glob.glob(os.path.join(workdir, 'ckpt-*.json')), key=it, reverse=True)
 
 
-def mismatch(have, want):
-    """The fields in which a stored job (its model and spec, from a checkpoint or a record) differs
-    from the job asked for; [] when it is the same job. A spec field the stored one lacks is a field
-    added since it was made, at its default then."""
-    want = json.loads(json.dumps(want))   # as stored: tuples as lists
-    out = []
-    for k in ('kind', 'model'):
-        if k in want and have.get(k, want[k]) != want[k]:
-            out.append('%s (%r stored, %r asked for)' % (k, have.get(k), want[k]))
-    hs, ws = have.get('spec') or {}, want.get('spec') or {}
-    for k in sorted(set(hs) & set(ws)):
-        if hs[k] != ws[k]:
-            out.append('spec.%s (%r stored, %r asked for)' % (k, hs[k], ws[k]))
-    for k in sorted(set(hs) - set(ws)):
-        out.append('spec.%s (%r stored, not in the spec asked for)' % (k, hs[k]))
-    return out
-
-
 def _refuse_other_job(workdir, what, have, want):
-    diff = mismatch(have, want)
+    diff = jobs.mismatch(have, want)
     if diff:
         raise RuntimeError('%s in %s was made for another job: it differs in %s. The job name does not tell the two apart; '
                            'use another runs directory (YADE_ROLLING_RUNS) or move that directory away.' % (what, workdir, '; '.join(diff)))

@@ -4,9 +4,11 @@ the runs already made by them; and the gathering of finished jobs into a record 
 No YADE import: plain Python reads it too."""
 import datetime
 import glob
+import json
 import os
 
 from yade_rolling import files
+from yade_rolling.specs import HOW_NOT_WHAT
 
 
 def number(x):
@@ -65,6 +67,24 @@ def finished(runs_dir, of_kind=None):
             files.warn('%s is a record of a %s job, not of %s: not gathered' % (path, kind(d) or 'unknown', of_kind))
             continue
         yield os.path.basename(os.path.dirname(path)), d
+
+
+def mismatch(have, want):
+    """The fields in which a stored job (its model and spec, from a checkpoint or a record) differs
+    from the job asked for; [] when it is the same job. A spec field the stored one lacks is a field
+    added since it was made, at its default then; the fields of specs.HOW_NOT_WHAT are not compared."""
+    want = json.loads(json.dumps(want))   # as stored: tuples as lists
+    out = []
+    for k in ('kind', 'model'):
+        if k in want and have.get(k, want[k]) != want[k]:
+            out.append('%s (%r stored, %r asked for)' % (k, have.get(k), want[k]))
+    hs, ws = have.get('spec') or {}, want.get('spec') or {}
+    for k in sorted((set(hs) & set(ws)) - HOW_NOT_WHAT):
+        if hs[k] != ws[k]:
+            out.append('spec.%s (%r stored, %r asked for)' % (k, hs[k], ws[k]))
+    for k in sorted(set(hs) - set(ws) - HOW_NOT_WHAT):
+        out.append('spec.%s (%r stored, not in the spec asked for)' % (k, hs[k]))
+    return out
 
 
 def thinned(rows, about):

@@ -12,7 +12,7 @@ import datetime
 import math
 import random
 import time
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 
 import yade
 import yade.wrapper as W
@@ -21,51 +21,17 @@ from yade import geom, utils
 from . import checkpoint, pile_geometry
 from .models import Params, functors, kinetic_energy, material
 from .scenarios import advance
+from .specs import ReposeSpec  # noqa: F401  (the spec of a run: yade_rolling.specs)
 
 O = yade.Omega()
 
-
-@dataclass
-class ReposeSpec:
-    """One repose test. Lengths [m], speeds [m/s], times [s]."""
-    n_spheres: int = 2000            # poured spheres
-    radius: float = 0.0025           # their mean radius [m]
-    polydispersity: float = 0.1      # radii uniform within +-this fraction of the mean [-]
-    cylinder_radius: float = None    # inner radius of the lifted cylinder [m]; None: 35 mm for 2000 spheres, scaled with n^(1/3)
-    base_radius: float = None        # radius of the rough base (fixed spheres of the mean radius) [m]; None: 120 mm for 2000, scaled so
-    mu_r: float = 0.2                # rolling friction coefficient [-]
-    mu_s: float = 0.7                # sliding friction coefficient [-]
-    eta_r: float = 0.3               # rolling damping ratio (type C) [-]
-    young: float = 5e6               # [Pa] (Hertz: Young's modulus; linear: k_n = E r)
-    poisson: float = 0.3             # [-]
-    density: float = 2500.0          # [kg/m^3]
-    normal_damping: float = 0.3      # normal dashpot, fraction of critical (RollingMat.normalDamping; Hertz: Mindlin's betan) [-]
-    lift_speed: float = 0.1          # [m/s]
-    settle_time: float = 0.25        # of the filled column before the lift [s]
-    rest_time: float = 1.0           # at most, after the lift [s]
-    rest_energy: float = 1e-4        # kinetic / potential energy at which the heap is at rest [-]
-    safety: float = 0.2              # time step: this fraction of the P-wave step [-]
-    family: str = 'linear'           # 'linear' or 'hertz'
-    seed: int = 1
-
-    def __post_init__(self):
-        # one shape at every size: the column's height over its width and the heap's foot on the base
-        # stay the same as n changes (a cone's volume goes as its radius cubed)
-        scale = (self.n_spheres / 2000.0) ** (1.0 / 3.0)
-        if self.cylinder_radius is None:
-            self.cylinder_radius = 0.035 * scale
-        if self.base_radius is None:
-            self.base_radius = 0.12 * scale
-
-    def params(self):
-        return Params(radius=self.radius, density=self.density, young=self.young, poisson=self.poisson, mu_s=self.mu_s,
-                      mu_r=self.mu_r, eta_r=self.eta_r, family=self.family)
 
 
 def build(model, spec):
     """The filled cylinder on its base; returns the cylinder's facet ids."""
     O.reset()
-    p = spec.params()
+    p = Params(radius=spec.radius, density=spec.density, young=spec.young, poisson=spec.poisson, mu_s=spec.mu_s,
+               mu_r=spec.mu_r, eta_r=spec.eta_r, family=spec.family)
     hertz = spec.family == 'hertz'
     # the normal dashpot: RollingMat's on the linear family, Mindlin's betan (the same fraction of
     # critical) on Hertz-Mindlin, where RollingMat.normalDamping is refused

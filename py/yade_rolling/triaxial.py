@@ -25,7 +25,7 @@ strain), the largest dilatancy angle.
 import datetime
 import math
 import time
-from dataclasses import dataclass, asdict
+from dataclasses import asdict
 
 import yade
 import yade.wrapper as W
@@ -34,35 +34,11 @@ from yade import pack, utils
 from . import checkpoint
 from .models import Params, functors, fuse_loops, material
 from .scenarios import advance
+from .specs import TriaxialSpec  # noqa: F401  (the spec of a run: yade_rolling.specs)
 from .strength import summary
 
 O = yade.Omega()
 MODELS = ('A', 'B', 'C', 'D', 'cohfrict', 'none')   # none: YADE's linear law alone, the no-rolling baseline
-
-
-@dataclass
-class TriaxialSpec:
-    n_spheres: int = 2000
-    radius: float = 1e-3          # mean radius [m]
-    fuzz: float = 0.3             # radii uniform in radius (1 +- fuzz) [-]
-    young: float = 1e8            # [Pa], k_n = E r
-    poisson: float = 0.3          # k_s/k_n [-]
-    density: float = 2650.0       # [kg/m^3]
-    mu_s: float = 0.5             # sliding friction coefficient [-]
-    mu_r: float = 0.1             # rolling friction coefficient [-]
-    eta_r: float = 0.3            # rolling damping ratio (type C) [-]
-    confining: float = 1e5        # confining stress [Pa]
-    strain_rate: float = 1.0      # axial strain rate [1/s]
-    axial_strain: float = 0.3     # final axial strain [-]
-    damping: float = 0.2          # NewtonIntegrator local damping [-]
-    safety: float = 0.3           # dt as a fraction of utils.PWaveTimeStep() [-]
-    sample_strain: float = 0.002  # axial strain between samples [-]
-    seed: int = 1
-    fused: bool = True            # contacts in FusedInteractionLoop (the same trajectory, cheaper); False: YADE's InteractionLoop
-    family: str = 'linear'        # contact law of A-D and 'none': 'linear' (k_n = E r) or 'hertz' (Hertz-Mindlin, poisson its ratio)
-
-    def inertial_number(self):
-        return self.strain_rate * 2 * self.radius * math.sqrt(self.density / self.confining)
 
 
 def _check(spec, model):

@@ -468,6 +468,35 @@ class Records(unittest.TestCase):
         self.assertEqual(cluster.gather(runs, rec_dir), [])
         self.assertEqual(json.load(open(os.path.join(rec_dir, 'C-seed1-n40-t1.json')))['t'], [2.0])
 
+    def test_a_calibration_reuses_only_runs_of_its_whole_spec(self):
+        # item 9: a record's run or a finished job whose spec differs in a field the job name does not
+        # carry (here mu_s) is not the job the search asks for
+        from dataclasses import asdict
+        from yade_rolling import specs
+
+        def run(mu, angle, **over):
+            spec = dict(asdict(specs.ReposeSpec(mu_r=mu)), **over)
+            return dict(kind='repose', model='C', family='linear', job=jobs.repose('C', 'linear', mu, 2000, 1), spec=spec, angle_deg=angle, rows=[])
+        recs = os.path.join(self.dir, 'repose.json')
+        cmd = [PY, os.path.join(ROOT, 'scripts', 'calibrate.py'), '--model=C', '--observable=repose', '--target=25', '--sigma=0.5', '--seeds=1',
+               '--dry', '--records=' + recs, '--runs=' + self.runs, '--out=' + os.path.join(self.dir, 'out.json')]
+        files.write_json(recs, dict(command='c', commit='0', date='d', runs=[run(0.1, 20.0), run(0.3, 30.0, mu_s=0.5)]))
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn('1 found', p.stderr)   # the mu_s = 0.5 run is another material
+        files.write_json(recs, dict(command='c', commit='0', date='d', runs=[run(0.1, 20.0), run(0.3, 30.0)]))
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertAlmostEqual(json.load(open(os.path.join(self.dir, 'out.json')))['mu_r'], 0.2, places=6)
+        # a finished job under --runs made for another spec: refused, naming the field (the records hold
+        # seed 2 only, so that seed 1's points are looked for under --runs)
+        seed2 = [dict(r, job=r['job'].replace('seed1', 'seed2'), spec=dict(r['spec'], seed=2)) for r in (run(0.1, 20.0), run(0.3, 30.0))]
+        files.write_json(recs, dict(command='c', commit='0', date='d', runs=seed2))
+        files.write_json(os.path.join(self.runs, 'jobs', jobs.repose('C', 'linear', 0.1, 2000, 1), 'record.json'), run(0.1, 21.0, density=1000.0))
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn('was made for another job than this search asks for: it differs in spec.density (1000.0 stored, 2500.0 asked for)', p.stderr)
+
     def test_names_never_collide(self):
         self.assertNotEqual(jobs.triaxial('C', 0.1234561, 2000, 0.3, 1), jobs.triaxial('C', 0.1234564, 2000, 0.3, 1))
         self.assertNotEqual(jobs.repose('C', 'linear', 0.1234561, 2000, 1), jobs.repose('C', 'linear', 0.1234564, 2000, 1))
