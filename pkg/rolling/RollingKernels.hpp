@@ -83,11 +83,17 @@ namespace rolling { namespace kernel {
 	// Type C stiffness rules (reference "Type C"), k_r in N m/rad.
 	enum class StiffnessRule { Ai2D = 0, Aigner3D = 1, ShearStiffness = 2, Factor = 3, Given = 4 };
 
+	// The factor c of the rules k_r = c k_n mu_r^2 R_r^2 that have a fixed one (Ai2D, Aigner3D); NaN otherwise.
+	template <class S> inline S stiffnessRuleFactor(StiffnessRule rule)
+	{
+		return rule == StiffnessRule::Ai2D ? S(3) : rule == StiffnessRule::Aigner3D ? S(2.25) : std::numeric_limits<S>::quiet_NaN();
+	}
+
 	template <class S> inline S rollingStiffness(StiffnessRule rule, S kn, S ks, S mur, S Rr, S factor, S given)
 	{
 		switch (rule) {
-			case StiffnessRule::Ai2D: return 3 * kn * mur * mur * Rr * Rr;
-			case StiffnessRule::Aigner3D: return S(2.25) * kn * mur * mur * Rr * Rr;
+			case StiffnessRule::Ai2D:
+			case StiffnessRule::Aigner3D: return stiffnessRuleFactor<S>(rule) * kn * mur * mur * Rr * Rr;
 			case StiffnessRule::ShearStiffness: return ks * Rr * Rr;
 			case StiffnessRule::Factor: return factor * kn * mur * mur * Rr * Rr;
 			case StiffnessRule::Given: return given;
@@ -99,13 +105,16 @@ namespace rolling { namespace kernel {
 	template <class S> inline S rollingDampingCoefficient(S etaR, S Ir, S kr) { return etaR * 2 * scalar::sqrt(Ir * kr); }
 
 	// Explicit (central-difference) stability limit of a damped oscillator with natural frequency
-	// omega = sqrt(k/I) and damping ratio eta: dt < (2/omega)(sqrt(1+eta^2) - eta). Infinite if k = 0.
+	// omega and damping ratio eta: dt < (2/omega)(sqrt(1+eta^2) - eta); the one formula of the stable
+	// step (the time-step check and Python's stable_dt use it).
+	template <class S> inline S stableTimeStepAt(S omega, S eta) { return 2 / omega * (scalar::sqrt(1 + eta * eta) - eta); }
+	// The same for omega = sqrt(k/I). Infinite if k = 0.
 	template <class S> inline S stableTimeStep(S k, S I, S eta)
 	{
 		if (!(k > 0)) return std::numeric_limits<S>::infinity();
-		const S omega = scalar::sqrt(k / I);
-		return 2 / omega * (scalar::sqrt(1 + eta * eta) - eta);
+		return stableTimeStepAt(scalar::sqrt(k / I), eta);
 	}
+
 
 	// ---------------------------------------------------------------------------------------------
 	// Type A: directional constant torque M = -M^m omega_t/|omega_t|.

@@ -355,6 +355,32 @@ namespace {
 	}
 } // namespace
 
+Real RollingTimeStepCheck::pyStableTimeStep(Real kr_, Real Ir, Real eta)
+{
+	requireRange("RollingTimeStepCheck.stableTimeStep", "kr", kr_, 0, inf);
+	requireRange("RollingTimeStepCheck.stableTimeStep", "Ir", Ir, 0, inf, true);
+	requireRange("RollingTimeStepCheck.stableTimeStep", "eta", eta, 0, inf);
+	return kr::stableTimeStep(kr_, Ir, eta);
+}
+
+boost::python::tuple RollingMat::pyFrictionCoefficientRange() { return boost::python::make_tuple(Real(0), maxFrictionCoefficient); }
+
+Real Ip2_RollingMat_RollingMat_EpsdPhys::pyStiffnessRuleFactor(const std::string& rule)
+{
+	const kr::StiffnessRule r = parseStiffnessRule(rule, false);
+	if (r != kr::StiffnessRule::Ai2D && r != kr::StiffnessRule::Aigner3D)
+		throw std::invalid_argument("Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor: the rule '" + rule + "' has no fixed factor (only 'ai2D' and 'aigner3D' do).");
+	return kr::stiffnessRuleFactor<Real>(r);
+}
+
+boost::python::tuple Law2_ScGeom_RollingPhys_Rolling::pyEnergyKeys()
+{
+	boost::python::list keys;
+	for (const char* k : energyKey::all)
+		keys.append(std::string(k));
+	return boost::python::tuple(keys);
+}
+
 Real RollingTimeStepCheck::stableStep(const Scene& scene, const Interaction& I)
 {
 	return onEpsdPhys(I.phys.get(), [&](const auto& phys) { return stableStep(scene, I, phys); }, inf);
@@ -388,7 +414,7 @@ template <class PhysT> Real RollingTimeStepCheck::stableStep(const Scene& scene,
 	const Real omega2 = phys.kr * invI + phys.ks * (invM + armsOverI);
 	if (!(omega2 > 0)) return inf;
 	const Real omega = math::sqrt(omega2), eta = phys.dampingCoefficient * invI / (2 * omega);
-	return 2 / omega * (math::sqrt(1 + eta * eta) - eta);
+	return kr::stableTimeStepAt(omega, eta);
 }
 
 IntrCallback::FuncPtr RollingTimeStepCheck::stepInit()
@@ -941,13 +967,13 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom
 			const Real dissip = ((1 / phys.ks) * (trial - shearForce)).dot(shearForce); // plastic slip times the force
 			if (traceEnergy) plasticDissipation += dissip;
 			else if (dissip > 0)
-				addEnergy(I, dissip, "plastDissip", plastDissipIx, /*reset*/ false);
+				addEnergy(I, dissip, energyKey::plastDissip, plastDissipIx, /*reset*/ false);
 		} else
 			shearForce *= ratio;
 	}
 	if ((Options && scene->trackEnergy) || traceEnergy) // as the linear law does
 		addEnergy(I, 
-		        0.5 * (phys.normalForce.squaredNorm() / phys.kn + shearForce.squaredNorm() / phys.ks), "elastPotential", elastPotentialIx, /*reset*/ true);
+		        0.5 * (phys.normalForce.squaredNorm() / phys.kn + shearForce.squaredNorm() / phys.ks), energyKey::elastPotential, elastPotentialIx, /*reset*/ true);
 
 	// the body vector read directly: Body::byId is an out-of-line call into libyade (two per contact)
 	const auto& bodies = scene->bodies->body;
@@ -966,7 +992,7 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom
 			if (scene->isPeriodic) relVel += scene->cell->intrShiftVel(I->cellDist);
 			const Real vn        = relVel.dot(geom.normal);
 			c.normalDampingForce = math::max(-phys.normalDampingCoefficient * vn, -c.fn);
-			if (scene->trackEnergy) addEnergy(I, -c.normalDampingForce * vn * scene->dt, "normDampDissip", normDampDissipIx, /*reset*/ false);
+			if (scene->trackEnergy) addEnergy(I, -c.normalDampingForce * vn * scene->dt, energyKey::normDampDissip, normDampDissipIx, /*reset*/ false);
 		}
 	}
 	return true;
@@ -996,8 +1022,8 @@ ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::finish(const Interac
 		if (!Pair) c.moment2 -= torque;
 		if (scene->trackEnergy) {
 			const Real dissip = step.plasticWork - step.dampingTorque * c.rel.twistRate * scene->dt;
-			if (dissip != 0) addEnergy(I, dissip, "twistDissip", twistDissipIx, false);
-			addEnergy(I, state.twistTorque * state.twistTorque / (2 * phys.ktw), "twistElastic", twistElasticIx, /*reset*/ true);
+			if (dissip != 0) addEnergy(I, dissip, energyKey::twistDissip, twistDissipIx, false);
+			addEnergy(I, state.twistTorque * state.twistTorque / (2 * phys.ktw), energyKey::twistElastic, twistElasticIx, /*reset*/ true);
 		}
 	}
 	// The moments of the contact force, as Law2_ScGeom_FrictPhys_CundallStrack computes them, taken
@@ -1075,7 +1101,7 @@ void Law2_ScGeom_RollingPhys_Rolling::addEnergy(const Interaction* I, Real value
 
 void Law2_ScGeom_RollingPhys_Rolling::addRollingDissipation(const Interaction* I, Real work)
 {
-	if (work != 0) addEnergy(I, work, "rollDissip", rollDissipIx, /*reset*/ false);
+	if (work != 0) addEnergy(I, work, energyKey::rollDissip, rollDissipIx, /*reset*/ false);
 }
 
 Real Law2_ScGeom_RollingPhys_Rolling::lastStepWork(const Vector3r& lastTorque, Vector3r& omegaPrev, const Vector3r& omegaNow) const
@@ -1108,7 +1134,7 @@ void Law2_ScGeom_RollingPhys_Rolling::releaseOnOpening(
 			work += lastStepWork(lastDissipativeTorque, optional->omegaPrev, kr::tangentialPart<Real>(w1 - w2, geom.normal));
 		if (phys.ktw > 0) {
 			const Real t = optional->twistTorque;
-			if (t != 0) addEnergy(I, t * t / (2 * phys.ktw), "twistDissip", twistDissipIx, /*reset*/ false);
+			if (t != 0) addEnergy(I, t * t / (2 * phys.ktw), energyKey::twistDissip, twistDissipIx, /*reset*/ false);
 		}
 	}
 	addRollingDissipation(I, work);
@@ -1448,7 +1474,7 @@ ROLLING_PER_CONTACT bool Law2_ScGeom_EpsdPhys_Epsd::goImpl(Family family, shared
 	phys.fullyMobilised = step.fullyMobilised;
 	if (energy) {
 		addPairRollingWork(I, phys, lastDamping, c.rel.omegaRolling, step.plasticWork);
-		addEnergy(I, kr::springEnergy<Real>(phys.springTorque, phys.kr), "rollElastic", rollElasticIx, /*reset*/ true);
+		addEnergy(I, kr::springEnergy<Real>(phys.springTorque, phys.kr), energyKey::rollElastic, rollElasticIx, /*reset*/ true);
 	}
 	if (Dashpot) addTorquePair(phys, c, phys.springTorque - step.dashpot * c.rel.omegaRolling);
 	else

@@ -39,7 +39,8 @@ class RollingMat : public FrictMat {
 public:
 	virtual ~RollingMat() = default;
 	void postLoad(RollingMat&);
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR(RollingMat,FrictMat,"Frictional material carrying the rolling-resistance coefficients of [Ai2011]_ for the yade-rolling laws (types A, B, C, D). Walls, facets and boxes touching such particles must use this material too.\n\nMixing rule for unlike materials: every coefficient below takes the smaller of the two values (the weaker surface governs, as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` does for the friction angle). Negative, NaN or infinite values raise ``ValueError``, and the rejected assignment leaves the material as it was.",
+	static boost::python::tuple pyFrictionCoefficientRange();
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(RollingMat,FrictMat,"Frictional material carrying the rolling-resistance coefficients of [Ai2011]_ for the yade-rolling laws (types A, B, C, D). Walls, facets and boxes touching such particles must use this material too.\n\nMixing rule for unlike materials: every coefficient below takes the smaller of the two values (the weaker surface governs, as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` does for the friction angle). Negative, NaN or infinite values raise ``ValueError``, and the rejected assignment leaves the material as it was.",
 		((Real,rollingFriction,0,Attr::triggerPostLoad,"Coefficient of rolling resistance $\\mu_r=\\tan\\beta$ [-] (types A, C, D); the torque cap is $\\mu_r R_r f_n$. Must be in [0, 1000] (1000 is $\\beta$ = 89.94°; larger values come only from typos, and overflow the rotation of types A and D)."))
 		((Real,viscousRollingFriction,0,Attr::triggerPostLoad,"Viscous rolling coefficient $\\mu_{rv}$ [s/m] (type B): $M_r=-\\mu_{rv} R_r f_n |V_\\omega|\\,\\omega_t/|\\omega_t|$. Must be >= 0."))
 		((Real,rollingDamping,0,Attr::triggerPostLoad,"Rolling damping ratio $\\eta_r$ [-] (type C): $C_r=\\eta_r\\,2\\sqrt{I_r k_r}$. Must be >= 0."))
@@ -50,6 +51,9 @@ public:
 		,
 		createIndex();
 		accepted = checked();
+		, /*py*/
+		.def("frictionCoefficientRange", &RollingMat::pyFrictionCoefficientRange, "frictionCoefficientRange(): the (lowest, highest) value [-] allowed for :yref:`rollingFriction<RollingMat.rollingFriction>` and :yref:`twistingFriction<RollingMat.twistingFriction>` (and for the contacts' mixed values), the range every checked parameter of a test made of them must keep.")
+		.staticmethod("frictionCoefficientRange")
 	);
 	REGISTER_CLASS_INDEX(RollingMat,FrictMat);
 };
@@ -65,6 +69,14 @@ REGISTER_SERIALIZABLE(RollingMat);
 // and functors' attributes these values come from).
 void rollingCheckedSetattr(boost::python::object self, const std::string& name, const boost::python::object& value);
 #define YADE_ROLLING_CHECKED_SETATTR .def("__setattr__", &rollingCheckedSetattr)
+
+// The keys of O.energy the laws add to, the one list of them (Python reads it:
+// Law2_ScGeom_RollingPhys_Rolling.energyKeys()).
+namespace energyKey {
+	constexpr const char plastDissip[] = "plastDissip", elastPotential[] = "elastPotential", normDampDissip[] = "normDampDissip",
+	                     twistDissip[] = "twistDissip", twistElastic[] = "twistElastic", rollDissip[] = "rollDissip", rollElastic[] = "rollElastic";
+	constexpr const char* all[] = { rollDissip, rollElastic, twistDissip, twistElastic, normDampDissip, elastPotential, plastDissip };
+}
 
 class OptionalContactState : public Serializable {
 public:
@@ -314,6 +326,7 @@ public:
 	static constexpr long followingContactsEvery = 100;
 	// stableStep of a contact of the current scene (Python's models.stable_dt reads it: one formula)
 	static Real pyContactStableStep(const shared_ptr<Interaction>& I);
+	static Real pyStableTimeStep(Real kr, Real Ir, Real eta);
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(RollingTimeStepCheck,IntrCallback,"Checks ``O.dt`` against the stable step of the type C contacts (:yref:`Ip2_RollingMat_RollingMat_EpsdPhys.timeStepCheck`, on both contact families): added to the :yref:`InteractionLoop`'s callbacks by the Ip2 when it makes its first contact. On Hertz-Mindlin, where $k_r$ follows the contact's tangent stiffness and so its overlap, it also passes over the contacts every 100 steps. At the start of a step's loop it compares ``O.dt`` with the smallest stable step known (that of the last pass over the contacts, lowered by every contact made since); only when ``O.dt`` is above it, or a contact was made above its limit, does it pass over the contacts, find the one with the smallest stable step and warn (once, until a check passes again) or raise. So a :yref:`GlobalStiffnessTimeStepper` that changes ``O.dt`` at every step costs one comparison per step while ``O.dt`` stays below the bound. A contact's stiffness or a body's mass changed from Python after the contact was made is seen at the next pass. It adds nothing per contact (its per-interaction function is not activated).",
 		((Real,checkedDt,NaN,(Attr::readonly|Attr::noSave),"O.dt of the last check [s]."))
 		((Real,worstStableStep,NaN,(Attr::readonly|Attr::noSave),"Smallest stable step found at the last pass over the contacts [s] (inf: no type C contact)."))
@@ -326,6 +339,8 @@ public:
 		, /* py */
 		.def("contactStableStep", &RollingTimeStepCheck::pyContactStableStep, (boost::python::arg("interaction")), "contactStableStep(interaction): the stable step [s] of one contact of the current scene, the limit this check compares ``O.dt`` with (the rolling spring with the shear spring's coupling, docs/models.md); inf for a contact that is not type C or has no rolling spring. ``yade_rolling.models.stable_dt()['rolling_coupled']`` is its smallest value over the contacts.")
 		.staticmethod("contactStableStep")
+		.def("stableTimeStep", &RollingTimeStepCheck::pyStableTimeStep, (boost::python::arg("kr"), boost::python::arg("Ir"), boost::python::arg("eta")), "stableTimeStep(kr, Ir, eta): the explicit stability limit [s] of a damped oscillator of stiffness ``kr`` [N m/rad], inertia ``Ir`` [kg m²] and damping ratio ``eta`` [-], $(2/\\omega)(\\sqrt{1+\\eta^2}-\\eta)$ with $\\omega=\\sqrt{k_r/I_r}$ (inf for kr = 0): the formula of the contacts' check, for a rolling spring alone.")
+		.staticmethod("stableTimeStep")
 	);
 };
 REGISTER_SERIALIZABLE(RollingTimeStepCheck);
@@ -441,13 +456,17 @@ protected:
 
 public:
 	void postLoad(Ip2_RollingMat_RollingMat_EpsdPhys&);
+	static Real pyStiffnessRuleFactor(const std::string& rule);
 	FUNCTOR2D(RollingMat,RollingMat);
-	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_EpsdPhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create an :yref:`EpsdPhys` (type C) from two :yref:`RollingMat`: rolling stiffness by :yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>`, rolling inertia by the series formula, dashpot $C_r=\\eta_r2\\sqrt{I_rk_r}$.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ip2_RollingMat_RollingMat_EpsdPhys,Ip2_RollingMat_RollingMat_RollingPhys,"Create an :yref:`EpsdPhys` (type C) from two :yref:`RollingMat`: rolling stiffness by :yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>`, rolling inertia by the series formula, dashpot $C_r=\\eta_r2\\sqrt{I_rk_r}$.",
 		((bool,twoD,false,Attr::triggerPostLoad,"The scene is 2D (discs): selects the 2D rule of [Ai2011]_ when :yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>` is ``'auto'``."))
 		((string,stiffnessRule,"auto",Attr::triggerPostLoad,"How $k_r$ [N m/rad] is computed: ``'auto'`` (``'ai2D'`` if :yref:`twoD<Ip2_RollingMat_RollingMat_EpsdPhys.twoD>`, else ``'aigner3D'``), ``'ai2D'`` ($3k_n\\mu_r^2R_r^2$, Ai 2011), ``'aigner3D'`` ($2.25k_n\\mu_r^2R_r^2$, LIGGGHTS epsd), ``'shear'`` ($k_sR_r^2$, Iwashita & Oda, LIGGGHTS epsd2), ``'factor'`` ($c\\,k_n\\mu_r^2R_r^2$ with $c$ = :yref:`stiffnessFactor<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessFactor>`, LIGGGHTS epsd3), ``'given'`` (:yref:`rollingStiffness<Ip2_RollingMat_RollingMat_EpsdPhys.rollingStiffness>`)."))
 		((Real,stiffnessFactor,2.25,Attr::triggerPostLoad,"Factor $c$ [-] of the ``'factor'`` rule. Must be > 0."))
 		((Real,rollingStiffness,0,Attr::triggerPostLoad,"$k_r$ [N m/rad] of the ``'given'`` rule. Must be > 0 when that rule is used."))
 		((string,timeStepCheck,"warn",Attr::triggerPostLoad,"What to do when ``O.dt`` is above a contact's stable step (the rolling spring with the shear spring's coupling, docs/models.md; above it the spring cannot come to rest and chatters at its cap): ``'warn'`` (default: one warning naming the worst contact, its limit and what to change, repeated only after a check has passed again), ``'raise'`` (``ValueError`` from the next ``O.step()``, before anything moves) or ``'off'``. Checked when a contact is made and when ``O.dt`` changes, by :yref:`RollingTimeStepCheck`; nothing per contact and step."))
+		, /*ctor*/, /*py*/
+		.def("stiffnessRuleFactor", &Ip2_RollingMat_RollingMat_EpsdPhys::pyStiffnessRuleFactor, (boost::python::arg("rule")), "stiffnessRuleFactor(rule): the factor $c$ [-] of a rule with a fixed one, $k_r=c\\,k_n\\mu_r^2R_r^2$: 3 for ``'ai2D'``, 2.25 for ``'aigner3D'`` (the rules' one definition, which the scenarios' analytic answers read).")
+		.staticmethod("stiffnessRuleFactor")
 	);
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_EpsdPhys);
@@ -633,6 +652,7 @@ protected:
 
 public:
 	void postLoad(Law2_ScGeom_RollingPhys_Rolling&);
+	static boost::python::tuple pyEnergyKeys();
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
 	// go() with the forces added to the given arrays instead of the scene's ForceContainer
 	// (FusedInteractionLoop); the same arithmetic in the same order (the Hertz-Mindlin family's too; a
@@ -642,13 +662,16 @@ public:
 	// family does not: it turns them as Mindlin's law does, by the geometry's own ScGeom::rotate)
 	virtual bool turnsWithTheLoop() const { return true; }
 	FUNCTOR2D(ScGeom,RollingPhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Normal and shear forces are those of :yref:`Law2_ScGeom_FrictPhys_CundallStrack` (same arithmetic, same attributes :yref:`neverErase<Law2_ScGeom_FrictPhys_CundallStrack.neverErase>`, :yref:`sphericalBodies<Law2_ScGeom_FrictPhys_CundallStrack.sphericalBodies>`, :yref:`traceEnergy<Law2_ScGeom_FrictPhys_CundallStrack.traceEnergy>`, same energy keys ``plastDissip`` and ``elastPotential``), computed in one pass with the rolling torque; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. Optional normal dashpot when :yref:`RollingPhys::normalDampingCoefficient` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``normDampDissip``, ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
+	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_RollingPhys_Rolling,Law2_ScGeom_FrictPhys_CundallStrack,"Base of the yade-rolling laws; not usable by itself. Normal and shear forces are those of :yref:`Law2_ScGeom_FrictPhys_CundallStrack` (same arithmetic, same attributes :yref:`neverErase<Law2_ScGeom_FrictPhys_CundallStrack.neverErase>`, :yref:`sphericalBodies<Law2_ScGeom_FrictPhys_CundallStrack.sphericalBodies>`, :yref:`traceEnergy<Law2_ScGeom_FrictPhys_CundallStrack.traceEnergy>`, same energy keys ``plastDissip`` and ``elastPotential``), computed in one pass with the rolling torque; rolling torque by the derived class; optional twisting when :yref:`RotStiffFrictPhys::ktw` > 0. Optional normal dashpot when :yref:`RollingPhys::normalDampingCoefficient` > 0. With :yref:`O.trackEnergy<Omega.trackEnergy>`: ``normDampDissip``, ``rollDissip`` (energy dissipated by rolling resistance), ``rollElastic`` (energy stored in rolling springs), ``twistDissip``, ``twistElastic``.",
 		((Real,omegaThreshold,1e-12,Attr::triggerPostLoad,"Zero-velocity guard [rad/s]: types A, B and D apply no torque while $|\\omega_t|$ is at most this value (their direction $\\omega_t/|\\omega_t|$ is undefined at rest). Must be >= 0."))
 		((int,rollDissipIx,-1,(Attr::hidden|Attr::noSave),"Energy index (rolling dissipation)"))
 		((int,rollElasticIx,-1,(Attr::hidden|Attr::noSave),"Energy index (rolling spring)"))
 		((int,twistDissipIx,-1,(Attr::hidden|Attr::noSave),"Energy index (twisting dissipation)"))
 		((int,twistElasticIx,-1,(Attr::hidden|Attr::noSave),"Energy index (twisting spring)"))
 		((int,normDampDissipIx,-1,(Attr::hidden|Attr::noSave),"Energy index (normal dashpot)"))
+		, /*ctor*/, /*py*/
+		.def("energyKeys", &Law2_ScGeom_RollingPhys_Rolling::pyEnergyKeys, "energyKeys(): the keys of :yref:`O.energy<Omega.energy>` the yade-rolling laws add to (with :yref:`O.trackEnergy<Omega.trackEnergy>`), those of :yref:`Law2_ScGeom_FrictPhys_CundallStrack` among them.")
+		.staticmethod("energyKeys")
 	);
 };
 REGISTER_SERIALIZABLE(Law2_ScGeom_RollingPhys_Rolling);

@@ -127,7 +127,7 @@ def moment_krot(p):
     from .scenarios import particle_mass_inertia   # (scenarios imports this module)
     m, _ = particle_mass_inertia(p)
     kn = 1.5 * hertz_k_no(p) * math.sqrt(hertz_wall_overlap(p, m * G))
-    return (3.0 if p.dim == '2D' else 2.25) * kn * p.mu_r ** 2 * p.radius ** 2
+    return W.Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor('ai2D' if p.dim == '2D' else 'aigner3D') * kn * p.mu_r ** 2 * p.radius ** 2
 
 
 def label(model, family='linear'):
@@ -204,8 +204,8 @@ def _whole_scene_min(values):
     return {k: mp.comm.allreduce(v, op=mp.MPI.MIN) for k, v in values.items()}
 
 
-# the energy terms the contact laws add (ours, and the linear law's that our linear laws compute)
-CONTACT_ENERGIES = ('rollDissip', 'rollElastic', 'twistDissip', 'twistElastic', 'normDampDissip', 'elastPotential', 'plastDissip')
+# the energy terms the contact laws add (ours, and the linear law's that our linear laws compute): the laws' own list
+CONTACT_ENERGIES = W.Law2_ScGeom_RollingPhys_Rolling.energyKeys()
 
 
 def merged_energy(O=None):
@@ -251,13 +251,9 @@ def coupled_stable_dt(I):
 
 
 def rolling_stable_dt(kr, Ir, eta):
-    """(2/w_r)(sqrt(1+eta^2)-eta), w_r = sqrt(kr/Ir): explicit limit of the rolling oscillator [s]."""
-    for name, v in (('kr', kr), ('Ir', Ir), ('eta', eta)):
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
-            raise ValueError("%s must be a finite number >= 0, got %r" % (name, v))
-    if kr == 0:
-        return float('inf')
-    return 2.0 / math.sqrt(kr / Ir) * (math.sqrt(1 + eta * eta) - eta)
+    """(2/w_r)(sqrt(1+eta^2)-eta), w_r = sqrt(kr/Ir): explicit limit of the rolling oscillator [s]; the
+    laws' formula (RollingTimeStepCheck.stableTimeStep), which refuses negative or non-finite values."""
+    return W.RollingTimeStepCheck.stableTimeStep(kr, Ir, eta)
 
 
 def geometry_functors():

@@ -22,6 +22,7 @@ import shutil
 import subprocess
 
 import numpy as np
+import yade.wrapper as W
 
 # LIGGGHTS model -> (our class, our Ip2 attributes, LIGGGHTS property lines beyond the contact's)
 LIGGGHTS_MODELS = {
@@ -133,7 +134,7 @@ def epsd_rolling(p):
     and eta_r 2 sqrt(I_r k_r), I_r = 1.4 m r^2, as our Ip2 computes them (and LIGGGHTS's epsd)."""
     kn = p.young * p.radius
     m = p.density * 4.0 / 3.0 * math.pi * p.radius ** 3
-    kr = 2.25 * kn * p.mu_r ** 2 * p.radius ** 2
+    kr = W.Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor('aigner3D') * kn * p.mu_r ** 2 * p.radius ** 2
     return kr, p.eta_r * 2 * math.sqrt(1.4 * m * p.radius ** 2 * kr)
 
 

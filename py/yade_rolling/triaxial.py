@@ -32,7 +32,7 @@ import yade.wrapper as W
 from yade import pack, utils
 
 from . import checkpoint
-from .models import Params, functors, fuse_loops, material
+from .models import FAMILIES, Params, functors, fuse_loops, material
 from .scenarios import advance
 from .specs import TriaxialSpec  # noqa: F401  (the spec of a run: yade_rolling.specs)
 from .strength import summary
@@ -48,10 +48,11 @@ def _check(spec, model):
         v = getattr(spec, name)
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > lo):
             raise ValueError('TriaxialSpec.%s must be a finite number > %g, got %r' % (name, lo, v))
-    if not 0 <= spec.mu_r <= 1000:
-        raise ValueError('TriaxialSpec.mu_r must be in [0, 1000], got %r' % (spec.mu_r,))
-    if spec.family not in ('linear', 'hertz'):
-        raise ValueError("TriaxialSpec.family must be 'linear' or 'hertz', got %r" % (spec.family,))
+    lo, hi = W.RollingMat.frictionCoefficientRange()
+    if not lo <= spec.mu_r <= hi:
+        raise ValueError('TriaxialSpec.mu_r must be in [%g, %g], got %r' % (lo, hi, spec.mu_r))
+    if spec.family not in FAMILIES:
+        raise ValueError("TriaxialSpec.family must be one of %s, got %r" % (', '.join("'%s'" % f for f in FAMILIES), spec.family))
     if model == 'cohfrict' and spec.family != 'linear':
         raise ValueError("model 'cohfrict' (YADE's CohesionMoment law) has the linear contact only: TriaxialSpec.family must be 'linear'")
 
@@ -66,7 +67,7 @@ def build(model, spec):
     if model == 'cohfrict':
         mat = O.materials.append(W.CohFrictMat(young=spec.young, poisson=spec.poisson, frictionAngle=math.atan(spec.mu_s),
                                                density=spec.density, isCohesive=False, momentRotationLaw=True,
-                                               etaRoll=spec.mu_r / 2, alphaKr=2.25 * spec.mu_r ** 2 / 4 / spec.poisson))
+                                               etaRoll=spec.mu_r / 2, alphaKr=W.Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor('aigner3D') * spec.mu_r ** 2 / 4 / spec.poisson))
         geom = [W.Ig2_Sphere_Sphere_ScGeom6D()]
         ip2 = W.Ip2_CohFrictMat_CohFrictMat_CohFrictPhys()
         law2 = W.Law2_ScGeom6D_CohFrictPhys_CohesionMoment(useIncrementalForm=True, always_use_moment_law=True)
