@@ -80,7 +80,7 @@ endif()
 
 # plain Debian python, no YADE: the analytic answers, the triaxial record's derived angles, the mu_r
 # calibration's search (synthetic curves and the committed record), the 3D heap's angle on synthetic cones, the gathering of finished jobs into records; the study tooling under faults (a fake SLURM: resubmissions, races, kills, bad files)
-foreach(_t analytic strength calibrate heap_geometry gather faults)
+foreach(_t analytic strength calibrate heap_geometry gather faults installed)
   add_test(NAME python.test_${_t} COMMAND /usr/bin/python3 -m unittest -v test_${_t}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
   set_tests_properties(python.test_${_t} PROPERTIES LABELS python)

@@ -9,4 +9,5 @@ import sys
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
 from yade_rolling.cluster import main  # noqa: E402
 
-sys.exit(main(sys.argv[1:]))
+# (the records of this checkout: where `gather` writes without --record)
+sys.exit(main(sys.argv[1:], records_dir=os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'records')))

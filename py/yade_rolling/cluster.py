@@ -28,7 +28,6 @@ import tempfile
 from yade_rolling import files
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.abspath(os.path.join(HERE, '..', '..'))
 SUBMISSION = 'submission.json'
 # the states in which a task may still write its record; any other ends it (sacct's and squeue's names)
 ALIVE = frozenset(('PENDING', 'CONFIGURING', 'RUNNING', 'COMPLETING', 'REQUEUED', 'REQUEUE_FED', 'REQUEUE_HOLD', 'RESIZING',
@@ -53,10 +52,16 @@ exec {yade} -n -j$threads -x {script} >> "$log" 2>&1
 
 
 def current_commit():
+    """The commit of this code: git's, when the package runs from a checkout (its own directory's
+    repository, with '-dirty' for uncommitted changes), else the stamp scripts/run.sh installed
+    beside it (installed.json), else 'unknown'."""
     try:
-        return subprocess.run(['git', '-C', ROOT, 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=True).stdout.strip()
+        c = subprocess.run(['git', '-C', HERE, 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=True).stdout.strip()
+        dirty = subprocess.run(['git', '-C', HERE, 'diff', '--quiet', 'HEAD', '--'], capture_output=True).returncode != 0
+        return c + ('-dirty' if dirty else '')
     except (OSError, subprocess.CalledProcessError):
-        return 'unknown'
+        stamp = files.read_json(os.path.join(HERE, 'installed.json'), 'install stamp')
+        return (stamp or {}).get('commit') or 'unknown'
 
 
 def table_lines(table, yade):
@@ -146,7 +151,7 @@ def submit(table, script, runs, yade, partition=None, account=None, time_limit=N
         snapshot = os.path.join(here, os.path.basename(table))
         files.write_bytes(snapshot, open(table, 'rb').read())
         files.write_text(os.path.join(here, 'lines'), ''.join('%d\n' % l for l in chosen))
-        command = 'scripts/cluster.py submit %s %s (SLURM array, YADE_BATCH=table:line)' % (os.path.relpath(table, ROOT), os.path.relpath(script, ROOT))
+        command = 'scripts/cluster.py submit %s %s (SLURM array, YADE_BATCH=table:line)' % (table, script)
         task = os.path.join(here, 'task.sh')
         files.write_text(task, TASK_SCRIPT.format(lines=q(os.path.join(here, 'lines')), logs=q(os.path.join(runs, 'logs')), table=q(snapshot),
                                                   runs=q(jobs_dir), commit=q(commit), command=q(command), work=q(os.path.join(runs, 'work')),
@@ -271,32 +276,36 @@ def records(runs):
                   if os.path.exists(os.path.join(jobs, d, 'record.json')))
 
 
-def gather(runs, record=None):
-    """The gather step yade-batch's runs end with (scripts/run.sh), for the submission's job script:
-    triaxial.py -> scripts/gather_triaxial.py (records/triaxial.json), sandpile_full.py -> one record
-    per job in records/sandpile_full/, sandpile.py -> scripts/gather_sweep.py. Returns what it wrote."""
+# the record each job script's table is gathered into, by the script's name, under a records directory
+RECORDS = {'triaxial.py': 'triaxial.json', 'sandpile_full.py': 'sandpile_full', 'sandpile.py': 'sandpile_mu_r.json'}
+
+
+def gather(runs, record=None, records_dir=None):
+    """The gather step yade-batch's runs end with (scripts/run.sh), for the submission's job script
+    (yade_rolling.gather: triaxial.py -> triaxial.json, sandpile_full.py -> one record per job in
+    sandpile_full/, sandpile.py -> sandpile_mu_r.json), into `record` or that name under
+    `records_dir` (scripts/cluster.py gives the checkout's records/). Returns what it wrote."""
+    from yade_rolling import gather as g
     sub = read_submission(runs)
     if sub is None:
         raise ValueError('no submission in %s' % runs)
     name = os.path.basename(sub['script'])
+    if name not in RECORDS:
+        raise ValueError('no gather step is known for %s (%s)' % (name, ', '.join(RECORDS)))
+    if record is None and records_dir is None:
+        raise ValueError('give --record (the record to gather into)')
+    dst = record or os.path.join(records_dir, RECORDS[name])
     jobs_dir = sub.get('jobs_dir') or os.path.join(runs, 'jobs')
-    py = sys.executable or '/usr/bin/python3'
     if name == 'triaxial.py':
-        dst = record or os.path.join(ROOT, 'records', 'triaxial.json')
-        subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_triaxial.py'), jobs_dir, dst, sub['commit']], check=True)
+        g.triaxial(jobs_dir, dst, sub['commit'])
         return [dst]
     if name == 'sandpile_full.py':
-        from yade_rolling import jobs
-        return jobs.copy_records(jobs_dir, record or os.path.join(ROOT, 'records', 'sandpile_full'), 'sandpile-full')
-    if name == 'sandpile.py':
-        dst = record or os.path.join(ROOT, 'records', 'sandpile_mu_r.json')
-        subprocess.run([py, os.path.join(ROOT, 'scripts', 'gather_sweep.py'), os.path.join(runs, 'work', 'results', 'sandpile'), dst,
-                        sub['commit']], check=True)
-        return [dst]
-    raise ValueError('no gather step is known for %s (triaxial.py, sandpile_full.py, sandpile.py)' % name)
+        return g.sandpile_full(jobs_dir, dst)
+    g.sweep(os.path.join(runs, 'work', 'results', 'sandpile'), dst, sub['commit'])
+    return [dst]
 
 
-def main(argv):
+def main(argv, records_dir=None):
     import argparse
     ap = argparse.ArgumentParser(prog='cluster.py', description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sp = ap.add_subparsers(dest='cmd', required=True)
@@ -326,7 +335,7 @@ def main(argv):
             for job, line, desc, state, progress in status(a.runs):
                 print('job %-8s line %-4d %-28s %-11s %s' % (job, line, desc[:28], state, progress))
         else:
-            for p in gather(a.runs, a.record):
+            for p in gather(a.runs, a.record, records_dir):
                 print('wrote %s' % p)
     except (ValueError, RuntimeError, OSError) as e:
         print('cluster.py %s: %s' % (a.cmd, e), file=sys.stderr)

@@ -8,6 +8,8 @@ from dataclasses import dataclass, field, asdict
 
 import yade.wrapper as W
 
+from .analytic import G
+
 def _paired(ip2name, label):
     """(Ip2, its Law2, label): the pairing is the C++ Ip2's own (lawClass), not a second list here."""
     return ip2name, getattr(W, ip2name)().lawClass, label
@@ -107,6 +109,18 @@ def functors(model, p):
     return getattr(W, ip2name)(**ip2kw), getattr(W, law2name)(**law2kw)
 
 
+def particle_mass_inertia(p):
+    """Mass and centroidal inertia: a solid sphere, or a disc of thickness 2r (2D)."""
+    r = p.radius
+    if p.dim == '3D':
+        m = p.density * 4.0 / 3.0 * math.pi * r ** 3
+        return m, 0.4 * m * r * r
+    if p.dim == '2D':
+        m = p.density * math.pi * r * r * (2 * r)
+        return m, 0.5 * m * r * r
+    raise ValueError("Params.dim must be '2D' or '3D', got %r" % (p.dim,))
+
+
 def hertz_wall_overlap(p, weight):
     """Overlap [m] at which a sphere of radius p.radius carries `weight` [N] on a wall with Hertz's
     f_n = k_no u^1.5, k_no = 4/3 E* sqrt(R*) (Ip2_FrictMat_FrictMat_MindlinPhys; against a wall it takes
@@ -123,8 +137,6 @@ def moment_krot(p):
     """The constant k_r [N m/rad] given to YADE's includeMoment anchor: type C's 'auto' rule (3 k_n mu_r^2 r^2
     in 2D, 2.25 k_n mu_r^2 r^2 in 3D) with the Hertz tangent k_n = 3/2 k_no sqrt(u) of the scenarios'
     particle at rest on a flat wall, so that its spring is C's at rest in Cases 1 and 2."""
-    from .analytic import G
-    from .scenarios import particle_mass_inertia   # (scenarios imports this module)
     m, _ = particle_mass_inertia(p)
     kn = 1.5 * hertz_k_no(p) * math.sqrt(hertz_wall_overlap(p, m * G))
     return W.Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor('ai2D' if p.dim == '2D' else 'aigner3D') * kn * p.mu_r ** 2 * p.radius ** 2

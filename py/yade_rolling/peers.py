@@ -24,6 +24,8 @@ import subprocess
 import numpy as np
 import yade.wrapper as W
 
+from .models import hertz_wall_overlap
+
 # LIGGGHTS model -> (our class, our Ip2 attributes, LIGGGHTS property lines beyond the contact's)
 LIGGGHTS_MODELS = {
     'cdt': ('A', {}, []),
@@ -42,7 +44,6 @@ def wall_contact(p, slope_deg):
     m = p.density * 4.0 / 3.0 * math.pi * p.radius ** 3
     a = math.radians(slope_deg)
     if p.family == 'hertz':
-        from .models import hertz_wall_overlap
         return kn, p.poisson * kn, a, p.radius - hertz_wall_overlap(p, m * 9.81 * math.cos(a))
     return kn, p.poisson * kn, a, p.radius - m * 9.81 * math.cos(a) / kn
 

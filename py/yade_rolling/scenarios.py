@@ -15,7 +15,7 @@ import yade.wrapper as W
 from yade import utils
 
 from . import analytic
-from .models import Params, functors, hertz_wall_overlap, material, stable_dt
+from .models import Params, functors, hertz_wall_overlap, material, particle_mass_inertia, stable_dt  # noqa: F401  (particle_mass_inertia: also read from here)
 
 O = yade.Omega()
 
@@ -60,18 +60,6 @@ class Result:
 
 # ---------------------------------------------------------------------------------------------
 # scene helpers
-
-def particle_mass_inertia(p):
-    """Mass and centroidal inertia: a solid sphere, or a disc of thickness 2r (2D)."""
-    r = p.radius
-    if p.dim == '3D':
-        m = p.density * 4.0 / 3.0 * math.pi * r ** 3
-        return m, 0.4 * m * r * r
-    if p.dim == '2D':
-        m = p.density * math.pi * r * r * (2 * r)
-        return m, 0.5 * m * r * r
-    raise ValueError("Params.dim must be '2D' or '3D', got %r" % (p.dim,))
-
 
 def add_particle(p, center, mat):
     """A sphere, or a disc (sphere confined to the x-z plane with disc mass and inertia)."""
