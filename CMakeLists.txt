@@ -28,7 +28,26 @@ include(GoogleTest)
 # With a YADE build, the kernels' tests and benchmark are compiled with exactly the module's flags,
 # so that "bit for bit" and "ns per contact" hold for the code users run.
 set(ROLLING_MODULE_OPTIONS "")
+# The YADE whose routines this module mirrors (their arithmetic copied where a call would cost a
+# virtual dispatch per contact; each copy's comment names the routine and this version), checked
+# against the build it compiles with: another YADE may have changed one of them.
+set(YADE_ROLLING_MIRRORED_YADE 2025.2.0)
+option(YADE_ROLLING_ALLOW_UNCHECKED_YADE "build against a YADE other than the one the mirrored routines were checked against" OFF)
 if(YADE_BUILD_DIR)
+  set(_yade_config "${YADE_BUILD_DIR}/config.py")
+  set(_yade_version "")
+  if(EXISTS "${_yade_config}")
+    file(STRINGS "${_yade_config}" _yade_version_line REGEX "^version='")
+    string(REGEX REPLACE "^version='([^']*)'.*" "\\1" _yade_version "${_yade_version_line}")
+  endif()
+  if(NOT _yade_version STREQUAL YADE_ROLLING_MIRRORED_YADE AND NOT YADE_ROLLING_ALLOW_UNCHECKED_YADE)
+    message(FATAL_ERROR "YADE_BUILD_DIR=${YADE_BUILD_DIR} is YADE '${_yade_version}' (its config.py), but the routines this module "
+                        "mirrors (Ig2_Sphere_Sphere_ScGeom::go, Ig2_Wall_Sphere_ScGeom::go, ScGeom::precompute and rotate, "
+                        "InteractionLoop::action, Law2_ScGeom_FrictPhys_CundallStrack::go, Law2_ScGeom_MindlinPhys_Mindlin::go, "
+                        "Ip2_FrictMat_FrictMat_FrictPhys::go, Scene::moveToNextTimeStep) were checked against YADE ${YADE_ROLLING_MIRRORED_YADE}. "
+                        "Compare them with that YADE's, run the bit-for-bit tests, then raise YADE_ROLLING_MIRRORED_YADE in CMakeLists.txt "
+                        "(or configure with -DYADE_ROLLING_ALLOW_UNCHECKED_YADE=ON to build anyway).")
+  endif()
   # pkg_dem is the YADE target our classes derive from: take its exact compile line.
   set(_flags_make "${YADE_BUILD_DIR}/CMakeFiles/pkg_dem.dir/flags.make")
   if(NOT EXISTS "${_flags_make}")
@@ -85,6 +104,10 @@ foreach(_t analytic strength calibrate heap_geometry gather faults installed)
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
   set_tests_properties(python.test_${_t} PROPERTIES LABELS python)
 endforeach()
+
+# the build's own check of the YADE it compiles against (no YADE needed)
+add_test(NAME build.yade_version COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/build/test_yade_version.sh" "${CMAKE_COMMAND}")
+set_tests_properties(build.yade_version PROPERTIES LABELS kernel)
 
 if(benchmark_FOUND)
   add_executable(kernel_bench bench/kernel_bench.cpp)

@@ -1,4 +1,4 @@
-// FusedInteractionLoop: see FusedInteractionLoop.hpp. Each step follows InteractionLoop::action's
+// FusedInteractionLoop: see FusedInteractionLoop.hpp. Each step follows InteractionLoop::action's (YADE 2025.2.0)
 // sequence per interaction (the same tests, in the same order, the same functor caches), so that
 // anything it does not take a fast path for behaves exactly as there.
 #include "FusedInteractionLoop.hpp"
@@ -96,7 +96,7 @@ ROLLING_KERNEL_INLINE bool FusedInteractionLoop::precomputeOrTurn(
 		geom.precompute(s1, s2, scene, I, normal, isNew, shift2, avoidGranularRatcheting);
 		return false;
 	}
-	// ScGeom::precompute's arithmetic, in its order, for a law that turns its vectors by `turn`
+	// ScGeom::precompute's arithmetic (YADE 2025.2.0), in its order, for a law that turns its vectors by `turn`
 	// instead of ScGeom::rotate (whose own axes, private to ScGeom, are then not updated: no one
 	// reads them before the next precompute)
 	turn[0]          = geom.normal.cross(normal);
@@ -116,7 +116,7 @@ ROLLING_KERNEL_INLINE bool FusedInteractionLoop::precomputeOrTurn(
 bool FusedInteractionLoop::sphereSphere(
         const Ig2_Sphere_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I, Vector3r* turn) const
 {
-	// Ig2_Sphere_Sphere_ScGeom::go's arithmetic after its distance test (done by the caller), in its
+	// Ig2_Sphere_Sphere_ScGeom::go's arithmetic (YADE 2025.2.0) after its distance test (done by the caller), in its
 	// order (the results are the same bits), without its virtual call through shared pointers and its
 	// copy of the geometry's shared pointer
 	const State& s1     = *b1.state;
@@ -140,7 +140,7 @@ bool FusedInteractionLoop::sphereSphere(
 bool FusedInteractionLoop::wallSphere(
         const Ig2_Wall_Sphere_ScGeom& ig2, const Body& b1, const Body& b2, const Vector3r& shift2, const shared_ptr<Interaction>& I, Vector3r* turn) const
 {
-	// Ig2_Wall_Sphere_ScGeom::go's arithmetic after its distance test (done by the caller), in its order
+	// Ig2_Wall_Sphere_ScGeom::go's arithmetic (YADE 2025.2.0) after its distance test (done by the caller), in its order
 	const State& s1     = *b1.state;
 	const State& s2     = *b2.state;
 	const Wall&  wall   = static_cast<const Wall&>(*b1.shape);
@@ -310,7 +310,7 @@ void FusedInteractionLoop::action()
 		InteractionLoop::action();
 		return;
 	}
-	// as InteractionLoop::action: the dispatchers' and functors' scene, then the callbacks' functions
+	// as InteractionLoop::action (YADE 2025.2.0): the dispatchers' and functors' scene, then the callbacks' functions
 	lawDispatcher->scene  = scene;
 	physDispatcher->scene = scene;
 	geomDispatcher->scene = scene;

@@ -229,7 +229,7 @@ RollingInputError& RollingInputError::pending(Scene* scene, const Engine* loop)
 
 // Outside a step (a functor called from Python, as utils.createInteraction calls the Ip2) no engine
 // runs after the functor: the error is raised at once, and nothing enters O.engines, where O.save
-// would keep it. YADE's Scene::moveToNextTimeStep holds subStep at 0 or more while it runs engines.
+// would keep it. YADE's Scene::moveToNextTimeStep (2025.2.0) holds subStep at 0 or more while it runs engines.
 static bool outsideStep(const Scene* scene) { return !scene || scene->subStep < 0; }
 
 void RollingInputError::schedule(Scene* scene, const Engine* loop, const std::string& message)
@@ -659,7 +659,7 @@ template <class PhysT> std::string Ip2_RollingMat_RollingMat_RollingPhys::fillCo
 	const std::string wrong = checkGeometry(I);
 	if (!wrong.empty()) return wrong;
 	const ScGeom* geom = static_cast<const ScGeom*>(I.geom.get());
-	// Normal/shear stiffness and friction exactly as Ip2_FrictMat_FrictMat_FrictPhys, so that the
+	// Normal/shear stiffness and friction exactly as Ip2_FrictMat_FrictMat_FrictPhys::go (YADE 2025.2.0), so that the
 	// comparison against Law2_ScGeom_FrictPhys_CundallStrack differs only by the rolling torque.
 	const Real Ra = geom->refR1 > 0 ? geom->refR1 : geom->refR2;
 	const Real Rb = geom->refR2 > 0 ? geom->refR2 : geom->refR1;
@@ -942,7 +942,7 @@ template <bool Options, class Sink>
 ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c, const Sink& sink)
 {
 	// Normal and shear forces: the same arithmetic, in the same order, as
-	// Law2_ScGeom_FrictPhys_CundallStrack::go, so that with no rolling resistance the trajectory is
+	// Law2_ScGeom_FrictPhys_CundallStrack::go (YADE 2025.2.0), so that with no rolling resistance the trajectory is
 	// bit-for-bit that of YADE's linear law (tested); done here so that the rolling torque joins the
 	// shear torque in a single addTorque per particle.
 	if (geom.penetrationDepth < 0) {
@@ -1216,7 +1216,7 @@ template <class Sink> struct MindlinFamily {
 	{
 		plainHertzMindlin<true>(scene, geom, phys, I, b1, b2, c);
 	}
-	// Law2_ScGeom_MindlinPhys_Mindlin::go's arithmetic for an overlapping contact without adhesion,
+	// Law2_ScGeom_MindlinPhys_Mindlin::go's arithmetic (YADE 2025.2.0) for an overlapping contact without adhesion,
 	// energy or moment, in its order; Damped: its viscous damping (betan/betas or beta) on. c.force
 	// is the force on particle 1, c.fn the magnitude of the elastic normal force (the caps' load;
 	// Mindlin's normalForce keeps its viscous part)

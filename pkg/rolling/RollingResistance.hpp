@@ -569,7 +569,7 @@ struct AccumulatedForces {
 	Vector3r&       rotate(const ScGeom& geom, Vector3r& v) const
 	{
 		if (!turn) return geom.rotate(v);
-		// ScGeom::rotate's arithmetic, in its order
+		// ScGeom::rotate's arithmetic (YADE 2025.2.0), in its order
 		v -= v.cross(turn[0]);
 		v -= v.cross(turn[1]);
 		return v;
