@@ -139,6 +139,12 @@ if(YADE_BUILD_DIR)
     install(TARGETS pile_geometry LIBRARY DESTINATION "${YADE_LIBDIR}/py/yade_rolling")
   endif()
 
+  # our checks beside YADE's own, run by `yade --check` (YADE's checkList.py runs every script there)
+  file(GLOB _yade_checks "${CMAKE_CURRENT_SOURCE_DIR}/tests/checks/checkYadeRolling*.py")
+  install(FILES ${_yade_checks} DESTINATION "${YADE_LIBDIR}/py/yade/tests/checks")
+  add_test(NAME yade.check COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/checks/test_yade_check.sh" "${YADE_EXE}")
+  set_tests_properties(yade.check PROPERTIES LABELS yade TIMEOUT 600 ENVIRONMENT "OMP_NUM_THREADS=1")
+
   # YADE-level tests: each module is a unittest suite run by `yade -n -x`.
   file(GLOB _yade_tests RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade" "${CMAKE_CURRENT_SOURCE_DIR}/tests/yade/test_*.py")
   foreach(_t IN LISTS _yade_tests)
