@@ -121,7 +121,7 @@ def ran(runs, line):
 
 
 class Submissions(unittest.TestCase):
-    """Items 1 and 2: each submission its own line map; none lost to a race; a refused one changes nothing."""
+    """Each submission its own line map; none lost to a race; a refused one changes nothing."""
 
     def setUp(self):
         self.slurm = fake_cluster(self)
@@ -211,7 +211,7 @@ class Submissions(unittest.TestCase):
 
 
 class Waiting(unittest.TestCase):
-    """Item 5: the calibration's wait for SLURM ends on every end state, and on a task SLURM forgot."""
+    """The calibration's wait for SLURM ends on every end state, and on a task SLURM forgot."""
 
     def setUp(self):
         self.slurm = fake_cluster(self)
@@ -274,7 +274,7 @@ class Waiting(unittest.TestCase):
 
 
 class Lock(unittest.TestCase):
-    """Item 4: a lock that holds across nodes, taken over only from a holder that is gone."""
+    """A lock that holds across nodes, taken over only from a holder that is gone."""
 
     def setUp(self):
         self.slurm = fake_cluster(self)
@@ -343,7 +343,7 @@ def kill_inside(code, fault, env=None):
 
 
 class Kills(unittest.TestCase):
-    """Item 8 and the fault list: a kill inside a write or a gather leaves every file whole."""
+    """A kill inside a write or a gather leaves every file whole."""
 
     def setUp(self):
         self.dir = tempfile.mkdtemp()
@@ -384,7 +384,7 @@ class Kills(unittest.TestCase):
 
 
 class Records(unittest.TestCase):
-    """Items 6, 8, 9, 10: gathers that never drop a run, read bad files as what they are, and names that never collide."""
+    """Gathers that never drop a run, read bad files as what they are, and names that never collide."""
 
     def setUp(self):
         self.dir = tempfile.mkdtemp()
@@ -449,7 +449,7 @@ class Records(unittest.TestCase):
         self.assertEqual(open(out).read(), '{"runs": [')
 
     def test_sandpile_gathers(self):
-        # item 3: cluster.py gather on the sandpile table (gather_sweep.py with the commit)
+        # cluster.py gather on the sandpile table (gather_sweep.py with the commit)
         runs = os.path.join(self.dir, 'sub')
         os.makedirs(os.path.join(runs, 'work', 'results', 'sandpile'))
         files.write_json(os.path.join(runs, cluster.SUBMISSION), dict(table='t', script='/x/scripts/sandpile.py', commit='c0ffee', jobs=[]))
@@ -469,7 +469,7 @@ class Records(unittest.TestCase):
         self.assertEqual(json.load(open(os.path.join(rec_dir, 'C-seed1-n40-t1.json')))['t'], [2.0])
 
     def test_a_calibration_reuses_only_runs_of_its_whole_spec(self):
-        # item 9: a record's run or a finished job whose spec differs in a field the job name does not
+        # a record's run or a finished job whose spec differs in a field the job name does not
         # carry (here mu_s) is not the job the search asks for
         from dataclasses import asdict
         from yade_rolling import specs
@@ -510,7 +510,7 @@ class Records(unittest.TestCase):
 
 
 class Scripts(unittest.TestCase):
-    """Items 12, 14, 15 and 11: the shell scripts signal, delete and install only what is theirs."""
+    """The shell scripts signal, delete and install only what is theirs."""
 
     def setUp(self):
         self.dir = tempfile.mkdtemp()
@@ -603,7 +603,7 @@ class Scripts(unittest.TestCase):
         self.assertEqual(subprocess.run(install, capture_output=True).returncode, 0)
 
     def test_no_kill_by_name_or_pattern(self):
-        # item 13: the project's scripts and tests signal processes by pid only
+        # the project's scripts and tests signal processes by pid only
         bad = []
         for top in ('scripts', 'tests', '.ci'):
             for dirpath, _, names in os.walk(os.path.join(ROOT, top)):

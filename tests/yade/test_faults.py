@@ -45,7 +45,7 @@ def pair(model='C', family='linear', twisting=False):
 
 
 class ContactState(unittest.TestCase):
-    """Item 16: every writable attribute of a contact's state refuses NaN, inf and out-of-range values
+    """Every writable attribute of a contact's state refuses NaN, inf and out-of-range values
     with a ValueError naming it and its range, and keeps its value."""
 
     BAD = dict(rollingFriction=(float('nan'), -0.1, 1e4, float('inf')), rollingRadius=(float('nan'), -1e-3), rollingInertia=(float('nan'), -1.0),
@@ -98,7 +98,7 @@ class ContactState(unittest.TestCase):
 
 
 class SavedScene(unittest.TestCase):
-    """Item 17: a contact made from Python between steps leaves nothing in O.engines that O.save keeps."""
+    """A contact made from Python between steps leaves nothing in O.engines that O.save keeps."""
 
     def scene(self, family='linear', ip2=None):
         """Two spheres apart (no contact in the first step), one step made."""
@@ -153,7 +153,7 @@ def tiny_scene():
 
 
 class Checkpoints(unittest.TestCase):
-    """Items 7, 8, 9: what cannot be used is set aside, never deleted, and the run's own saves are kept."""
+    """What cannot be used is set aside, never deleted, and the run's own saves are kept."""
 
     def setUp(self):
         self.dir = tempfile.mkdtemp()
@@ -208,7 +208,7 @@ def yade_exe():
 
 
 class KilledJob(unittest.TestCase):
-    """The fault list's first item: a checkpointed job (the tiny sandpile of tests/batch/test_resume.sh)
+    """A checkpointed job (the tiny sandpile of tests/batch/test_resume.sh)
     killed inside each step of its checkpoint saves and at random moments, started again after each
     kill, ends with a complete record: the uninterrupted run's, bit for bit up to its first resume, and
     the same trajectory to round-off just after it."""

@@ -1,4 +1,4 @@
-"""FusedInteractionLoop (issue 17): the same trajectory as InteractionLoop with the same functors.
+"""FusedInteractionLoop: the same trajectory as InteractionLoop with the same functors.
 With one thread and no engine adding forces before the loop, every sum is taken in the same order,
 so the trajectories must agree bit for bit: positions, spins, forces, energies."""
 import math

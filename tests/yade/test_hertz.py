@@ -1,4 +1,4 @@
-"""The four classes on Hertz-Mindlin contacts (issue 14): the contact family is a choice of its own
+"""The four classes on Hertz-Mindlin contacts: the contact family is a choice of its own
 (Params.family), the rolling arithmetic the linear family's (one goImpl per class over the family).
 
 Tolerances as for the linear family (tests/yade/test_cases.py: 0.5 % on Case 1/2 stop time and

@@ -1,4 +1,4 @@
-"""Parameters that overflow or make a contact unstable are named, not a silent NaN (issue 15):
+"""Parameters that overflow or make a contact unstable are named, not a silent NaN:
 derived quantities checked at contact creation, O.dt against the type C contacts' measured stable
 step ('warn', 'raise', 'off'), and a non-finite force caught with the scene left at its last good step."""
 import math

@@ -52,7 +52,7 @@ class LiggghtsInput(unittest.TestCase):
 
 class HertzInLiggghts(unittest.TestCase):
     """The Hertz-Mindlin family beside LIGGGHTS's `model hertz` (reduced scripts/peers_hertz.py,
-    records/peers_hertz.json): the review's sphere, no dashpots."""
+    records/peers_hertz.json): the sphere of Cases 1 and 2, no dashpots."""
     base = dict(radius=0.005, density=1056, young=4e7, poisson=0.3, mu_s=0.8, mu_r=0.2, family='hertz')
 
     def test_input_is_hertz_with_the_wall_corrected(self):

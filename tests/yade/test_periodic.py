@@ -1,4 +1,4 @@
-"""Periodic cells (issue 18, part 1): every class, the normal dashpot and twisting in a cell whose
+"""Periodic cells: every class, the normal dashpot and twisting in a cell whose
 velocity gradient is not zero. A pair across the periodic boundary must behave as the same pair
 inside the cell: its image moves with the cell's velocity (Cell.intrShiftVel), which the shear
 increment gets from YADE's ScGeom and the normal dashpot's approach speed must add too."""

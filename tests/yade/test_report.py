@@ -96,7 +96,7 @@ class Report(unittest.TestCase):
         self.assertEqual(seen['headings'][:2], ['Scorecard', 'Findings'])
 
     def test_scorecard_cost_from_the_newest_record(self):
-        # the third review's item 18: a later count of the same quantity supersedes the older one, and
+        # a later count of the same quantity supersedes the older one, and
         # the cell says which record and commit it comes from
         old = {'3000': dict(instructions_per_step={'none': 100.0, 'A': 104.0, 'C': 117.4}, contacts=10),
                '_provenance': dict(command='old', commit='29b5010', date='2026-12-16 20:19 UTC'), '_record': 'records/instructions.json'}

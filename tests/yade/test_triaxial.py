@@ -1,4 +1,4 @@
-"""The periodic triaxial test at a reduced size (issue 18): 300 spheres to 10 % axial strain. What is
+"""The periodic triaxial test at a reduced size: 300 spheres to 10 % axial strain. What is
 asserted is the trend the literature reports and that survives this size: the critical-state friction
 angle rises with mu_r (measured for C: 16.2 deg at mu_r = 0, 19.7 deg at 0.2; the scatter of a 300-sphere
 cell is about a degree). The full-size record (2000 spheres, 30 %, every class and mu_r) is made by

@@ -1,6 +1,7 @@
-"""What the review (issue 13) found untested: unlike materials, B's speeds between two spheres, A's
-limiter, C's f > 0, the normal dashpot's restitution, save/load with energy and non-default options,
-and GlobalStiffnessTimeStepper reading k_r. Each against numbers computed by hand or independently."""
+"""The laws in the cases a scene meets beside the benchmarks: unlike materials, B's speeds between two
+spheres, A's limiter, C's f > 0, the normal dashpot's restitution, save/load with energy and
+non-default options, the derived quantities' checks, and GlobalStiffnessTimeStepper reading k_r. Each
+against numbers computed by hand or independently."""
 import math
 import os
 import tempfile
@@ -190,7 +191,7 @@ class SaveLoadWithOptions(unittest.TestCase):
 
 
 class DerivedQuantitiesChecked(unittest.TestCase):
-    """(issue 15, first part) Parameters inside their documented ranges whose derived quantities
+    """Parameters inside their documented ranges whose derived quantities
     overflow: the contact is refused once, when it is made, with the quantity, its value and its inputs
     named, before any NaN reaches the bodies."""
 

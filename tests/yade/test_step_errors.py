@@ -1,7 +1,7 @@
-"""The second review's defects, each pinned by a test that failed before its fix: an error met inside
-the loop leaves nothing behind (no dead integrator, no engine, nothing saved); the Hertz family's
-scene after O.load and its cap on the elastic force; the time-step check without a pass per change of
-O.dt; a non-finite test that no cancellation or zero torque can slip through."""
+"""An error met inside a step, and the Hertz family's edge cases: the error leaves nothing behind (no
+dead integrator, no engine, nothing saved); the Hertz family's scene after O.load and its cap on the
+elastic force; the time-step check without a pass per change of O.dt; a non-finite test that no
+cancellation or zero torque can slip through."""
 import math
 import os
 import tempfile
@@ -45,8 +45,8 @@ def mean_vz():
 
 
 class NothingLeftBehind(unittest.TestCase):
-    """Review item 1: a checkpoint taken after a non-finite step used to resume as a scene that never
-    moved (NewtonIntegrator left dead, the raiser saved in O.engines)."""
+    """A step that met a non-finite force leaves the scene as it was: NewtonIntegrator alive, no raiser
+    in O.engines, so a checkpoint taken after it resumes as a scene that moves."""
 
     def clean(self):
         self.assertEqual(engine_names(), ENGINE_NAMES)
@@ -131,8 +131,8 @@ class NothingLeftBehind(unittest.TestCase):
 
 
 class HertzSceneAfterLoad(unittest.TestCase):
-    """Review item 5: after O.load, law.hertz read the scene that was current while the law was
-    loaded (freed since): invalid reads under valgrind, and normElastEnergy() returned 0."""
+    """After O.load, law.hertz reads the loaded scene (not the one current while the law was loaded,
+    freed since): its energy methods return the loaded contacts' energies."""
 
     def test_energy_methods_read_the_loaded_scene(self):
         law2 = falling_pair('C', family='hertz')
@@ -157,8 +157,8 @@ class HertzSceneAfterLoad(unittest.TestCase):
 
 
 class HertzCapOnTheElasticForce(unittest.TestCase):
-    """Review item 3: with Mindlin's dashpot on (betan) the cap followed normalForce, which carries the
-    viscous part; the linear family and the docs use the elastic force."""
+    """With Mindlin's dashpot on (betan) the rolling cap follows the elastic normal force, as on the
+    linear family and in the docs, not normalForce, which carries the viscous part."""
 
     def test_cap_is_mu_r_R_r_k_no_u_1p5(self):
         for model in ('A', 'C'):
@@ -194,7 +194,7 @@ class HertzCapOnTheElasticForce(unittest.TestCase):
 
 
 class TimeStepCheckOnHertz(unittest.TestCase):
-    """Review item 4: timeStepCheck was settable on the Hertz family's type C and never checked."""
+    """The Hertz family's type C checks O.dt as its timeStepCheck says."""
 
     def scene(self, mode, mu_r):
         O.reset()
@@ -238,8 +238,8 @@ class TimeStepCheckOnHertz(unittest.TestCase):
 
 
 class HoldNearTheCriticalSlope(unittest.TestCase):
-    """Review item 2: on Hertz-Mindlin, type C at eta_r = 0.3 slipped by a large fraction of a millimetre
-    just below arctan mu_r (the rolling spring, 60 x softer there than on the linear contact, overshoots
+    """On Hertz-Mindlin, type C just below arctan mu_r comes to rest; at eta_r = 0.3 it first slips
+    by a large fraction of a millimetre (the rolling spring, 60 x softer there than on the linear contact, overshoots
     its cap while the load comes on). Measured (records/hold_threshold.json): it comes to rest at every
     eta_r 0.05 and 0.01 deg below; how far it slips first falls with eta_r, to the spring's own
     deflection (3.9 um on Hertz, 0.08 um linear) from eta_r = 1."""
@@ -255,8 +255,8 @@ class HoldNearTheCriticalSlope(unittest.TestCase):
 
 
 class HertzRefusals(unittest.TestCase):
-    """Weak spots of the first review's tests: the normal dashpot's refusal on Hertz-Mindlin was never
-    run, and the linear law's attributes the Hertz laws inherited were exposed and did nothing."""
+    """The refusals on Hertz-Mindlin: the normal dashpot is refused there, and the linear law's
+    attributes the Hertz laws inherit are not exposed as if they did something."""
 
     def test_normal_dashpot_refused_on_hertz(self):
         falling_pair('C', family='hertz')
@@ -286,8 +286,8 @@ class HertzRefusals(unittest.TestCase):
 
 
 class TimeStepCheckWithoutPasses(unittest.TestCase):
-    """Review item 4: under GlobalStiffnessTimeStepper, which changes O.dt at nearly every step, every
-    change made the check pass over every contact (1.6 ms per step at 10,927 contacts)."""
+    """Under GlobalStiffnessTimeStepper, which changes O.dt at nearly every step, the time-step check
+    answers from its bound and passes over the contacts only when O.dt is above it."""
 
     def test_dt_changing_at_every_step(self):
         O.reset()
@@ -370,8 +370,8 @@ def scene_state():
 
 
 class FusedLoopAlignedWithInteractionLoop(unittest.TestCase):
-    """Review item 8: what YADE's InteractionLoop does between steps and on odd input, the fused loop
-    must do the same, bit for bit with one thread."""
+    """What YADE's InteractionLoop does between steps and on odd input, the fused loop does the same,
+    bit for bit with one thread."""
 
     def same(self, story, **kw):
         runs = []
@@ -433,9 +433,8 @@ class FusedLoopAlignedWithInteractionLoop(unittest.TestCase):
 
 
 class NonFiniteTestHasNoBlindSpot(unittest.TestCase):
-    """Review item 7: the test summed torque1's components: a huge finite force with no torque (an
-    axis-aligned wall, no shear) or components that cancel passed, and so did the force Mindlin's
-    own go() applies."""
+    """The non-finite test sees a huge finite force with no torque (an axis-aligned wall, no shear),
+    components that cancel, and the force Mindlin's own go() applies."""
 
     def wall_contact(self, model, family, fused, calc_energy=False):
         O.reset()

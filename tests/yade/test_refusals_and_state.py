@@ -1,4 +1,6 @@
-"""The defects of the code review (issue 13), each with a test that failed before its fix."""
+"""What the laws refuse and what state they keep: a rejected value leaves the object as it was; an
+Ip2 paired with another class's Law2, and a contact that is not a sphere contact, are refused; clumps;
+the stored spring torque is objective and its energy is not lost when the contact opens."""
 import math
 import unittest
 
@@ -221,7 +223,7 @@ class SpringEnergyIsNotLost(unittest.TestCase):
             self.assertAlmostEqual((after - before) / stored, 1.0, places=9, msg='twisting=%s' % twisting)
 
 
-# 6. The normal dashpot in a periodic cell (refused until issue 18) now adds the cell's velocity across
+# 6. The normal dashpot in a periodic cell adds the cell's velocity across
 # the boundary to its approach speed: tests/yade/test_periodic.py
 
 
