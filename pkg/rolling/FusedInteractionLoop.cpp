@@ -86,8 +86,8 @@ FusedInteractionLoop::Fast FusedInteractionLoop::findFast() const
 	return fast;
 }
 
-// (always inlined into both geometries: out of line, its call with nine arguments cost the fused step
-// of C 1.4 % more instructions, bench_instructions.sh at 3,000 spheres)
+// (always inlined into both geometries: a call with nine arguments per contact costs more than the
+// copy; docs/performance.md)
 ROLLING_KERNEL_INLINE bool FusedInteractionLoop::precomputeOrTurn(
         ScGeom& geom, const State& s1, const State& s2, const Vector3r& shift2, const shared_ptr<Interaction>& I, const Vector3r& normal, bool isNew, bool avoidGranularRatcheting, Vector3r* turn) const
 {

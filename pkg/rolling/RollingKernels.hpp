@@ -16,8 +16,8 @@
 #endif
 
 // The per-step kernels are inlined into each law's pass over a contact whatever GCC's growth limits
-// decide (out of line, epsdUpdate cost type C 62 instructions per contact, callgrind; the laws have
-// one copy per force slot and option set, and GCC stops inlining into the larger ones).
+// decide: the laws have one copy per force slot and option set, GCC stops inlining into the larger
+// ones, and a call per contact costs more than the kernel (docs/performance.md).
 #if defined(__GNUC__)
 #define ROLLING_KERNEL_INLINE inline __attribute__((always_inline))
 #else

@@ -398,8 +398,8 @@ template <class PhysT> Real RollingTimeStepCheck::stableStep(const Scene& scene,
 	if (!(phys.kr > 0)) return inf;
 	// Explicit limit of the contact's tangential oscillator: rolling spring on the relative rotation
 	// and shear spring on the contact point's relative displacement, coupled through the arms. The
-	// trace of M^-1 K bounds its largest eigenvalue from above (the measured line is within 3 % of
-	// it, docs/models.md); the rolling dashpot's rate C_r/I damps the rotation.
+	// trace of M^-1 K bounds its largest eigenvalue from above (docs/models.md, "Time step"); the
+	// rolling dashpot's rate C_r/I damps the rotation.
 	Real invI = 0, invM = 0, armsOverI = 0;
 	for (const Body::id_t id : { I.getId1(), I.getId2() }) {
 		const Body& b    = *scene.bodies->body[id];
@@ -1165,10 +1165,8 @@ template <class Sink> struct LinearFamily {
 // Hertz-Mindlin. For an overlapping contact without adhesion, energy terms or Mindlin's own moment,
 // the family computes Law2_ScGeom_MindlinPhys_Mindlin's normal and shear forces itself, viscous
 // damping included, in its order (bit for bit with mu_r = 0, tested), and applies them with the
-// rolling torque: one addForce and one addTorque per particle. Mindlin's own go() followed by two more
-// addTorque calls (about 60 instructions each) made the rolling classes 12-20 % dearer than Mindlin
-// alone; fused, with one pow() less than Mindlin takes and no incident velocity when undamped, they
-// are cheaper than it (docs/performance.md). The other cases (adhesion, calcEnergy, includeMoment, a
+// rolling torque: one addForce and one addTorque per particle, instead of Mindlin's own go() and two
+// more addTorque calls (docs/performance.md). The other cases (adhesion, calcEnergy, includeMoment, a
 // contact apart) go to Mindlin's own go(), the one implementation of those options, and only the
 // rolling torques are added after it.
 void refuseOnHertz(const char* what, const char* instead)
@@ -1209,9 +1207,8 @@ template <class Sink> struct MindlinFamily {
 			plainHertzMindlin<false>(law.scene, geom, phys, I, b1, b2, c);
 		return true;
 	}
-	// the damped case out of line: inlined beside the undamped one, it cost the undamped contact 85
-	// instructions (callgrind, 1000 spheres, type A: register pressure in the one pass); the call costs
-	// the damped one a few
+	// the damped case out of line: inlined beside the undamped one, its registers would be the
+	// undamped contact's cost too (docs/performance.md)
 	static __attribute__((noinline)) void dampedHertzMindlin(const Scene* scene, ScGeom& geom, MindlinPhys& phys, const Interaction* I, const Body& b1, const Body& b2, Law2_ScGeom_RollingPhys_Rolling::Contact& c)
 	{
 		plainHertzMindlin<true>(scene, geom, phys, I, b1, b2, c);

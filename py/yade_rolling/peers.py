@@ -1,4 +1,4 @@
-"""The benchmarks in other codes (issue 16): one sphere on a flat wall in LIGGGHTS 3.8.0 (Debian's
+"""The benchmarks in other codes: one sphere on a flat wall in LIGGGHTS 3.8.0 (Debian's
 `liggghts`) with its rolling models, beside our classes and the analytic answers.
 
 The same law in both codes: a linear normal spring k_n = E r and tangential spring k_t = (k_s/k_n) k_n

@@ -571,14 +571,14 @@ def bench_markdown(bench, title='', explained=False):
 
 
 def fused_markdown(steps, scenarios=None, saved_states=None):
-    """The fused contact loop (issue 17) from its committed records: `steps` {threads: bench_step.py
+    """The fused contact loop from its committed records: `steps` {threads: bench_step.py
     --scaling output with variants none, C and C-fused}, `scenarios` (scripts/fused_scenarios.py) and
     `saved_states` {threads: scripts/fused_ab.py output}."""
     md = ['## Fused contact loop (FusedInteractionLoop) — record\n',
           'Whole YADE steps of bench_step.py\'s settling packing at each size: YADE\'s linear law under `InteractionLoop` (no rolling), '
           'type C under `InteractionLoop`, and type C with the same functors under `FusedInteractionLoop` (the same trajectory, bit for '
           'bit with one thread, tested). Ratios are medians over rounds of the ratio within a round, as in the cost tables. The target '
-          'of issue 17 is C fused at most 0.5 x the no-rolling step at 10,000 spheres.\n']
+          'is C fused at most 0.5 x the no-rolling step at 10,000 spheres.\n']
     for threads, rec in sorted(steps.items()):
         pv = rec.get('_provenance', {})
         md.append('**%s thread(s)** (`%s`, commit %s, %s, load average %.1f while measured)\n'

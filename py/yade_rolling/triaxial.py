@@ -1,4 +1,4 @@
-"""Drained triaxial compression of a periodic packing of spheres (issue 18): the macroscopic strength
+"""Drained triaxial compression of a periodic packing of spheres: the macroscopic strength
 and dilatancy that rolling resistance gives, per class and mu_r.
 
 The test: a periodic cell of polydisperse spheres (a random cloud, radii uniform in r(1 +- fuzz)),
