@@ -106,7 +106,7 @@ foreach(_t analytic strength calibrate heap_geometry gather faults installed)
 endforeach()
 
 # the build's own check of the YADE it compiles against (no YADE needed)
-add_test(NAME build.yade_version COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/build/test_yade_version.sh" "${CMAKE_COMMAND}")
+add_test(NAME build.yade_version COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/cmake/test_yade_version.sh" "${CMAKE_COMMAND}")
 set_tests_properties(build.yade_version PROPERTIES LABELS kernel)
 
 if(benchmark_FOUND)
