@@ -111,19 +111,14 @@ public:
 };
 REGISTER_SERIALIZABLE(RollingPhys);
 
-// The attributes of every rolling phys that few steps read (see above), for the attribute list of
-// each class derived from RollingPhys, after the class's own.
-#define YADE_ROLLING_PHYS_COLD_ATTRS \
-		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made.")) \
-		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made.")) \
-		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²].")) \
-		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
-
 class ConstantTorquePhys : public RollingPhys {
 public:
 	virtual ~ConstantTorquePhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ConstantTorquePhys,RollingPhys,"Interaction physics of the type A (directional constant torque) rolling resistance, see :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`.",
-		YADE_ROLLING_PHYS_COLD_ATTRS
+		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made."))
+		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
+		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
 		,
 		createIndex();
 		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
@@ -132,25 +127,16 @@ public:
 };
 REGISTER_SERIALIZABLE(ConstantTorquePhys);
 
-// Each class's own attributes, for its phys in every contact family (linear here, Hertz-Mindlin below).
-#define YADE_ROLLING_VISCOUS_ATTRS \
-		((Real,viscousRollingFriction,0,,"Mixed $\\mu_{rv}$ [s/m]."))
-#define YADE_ROLLING_EPSD_ATTRS \
-		((Vector3r,springTorque,Vector3r::Zero(),,"Stored elastic rolling torque $M^k$ acting on particle 1, kept in the tangent plane [N m].")) \
-		((Real,dampingCoefficient,0,,"Rolling dashpot coefficient $C_r=\\eta_r 2\\sqrt{I_rk_r}$ [N m s/rad].")) \
-		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation.")) \
-		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
-#define YADE_ROLLING_EPSD_COLD_ATTRS \
-		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
-#define YADE_ROLLING_PARTICLE_ATTRS \
-		((Vector3r,torque2,Vector3r::Zero(),(Attr::readonly),"Torque applied to particle 2 at the last step [N m]."))
 
 class ViscousRollingPhys : public RollingPhys {
 public:
 	virtual ~ViscousRollingPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ViscousRollingPhys,RollingPhys,"Interaction physics of the type B (viscous) rolling resistance, see :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`.",
-		YADE_ROLLING_VISCOUS_ATTRS
-		YADE_ROLLING_PHYS_COLD_ATTRS
+		((Real,viscousRollingFriction,0,,"Mixed $\\mu_{rv}$ [s/m]."))
+		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made."))
+		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
+		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
 		,
 		createIndex();
 		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
@@ -163,9 +149,15 @@ class EpsdPhys : public RollingPhys {
 public:
 	virtual ~EpsdPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(EpsdPhys,RollingPhys,"Interaction physics of the type C (elastic-plastic spring-dashpot, EPSD) rolling resistance, see :yref:`Law2_ScGeom_EpsdPhys_Epsd`. The spring torque is stored per contact and reset when the contact is created. The dashpot torque of the last step is :yref:`RollingPhys::rollingTorque` minus :yref:`springTorque<EpsdPhys.springTorque>`.",
-		YADE_ROLLING_EPSD_ATTRS
-		YADE_ROLLING_PHYS_COLD_ATTRS
-		YADE_ROLLING_EPSD_COLD_ATTRS
+		((Vector3r,springTorque,Vector3r::Zero(),,"Stored elastic rolling torque $M^k$ acting on particle 1, kept in the tangent plane [N m]."))
+		((Real,dampingCoefficient,0,,"Rolling dashpot coefficient $C_r=\\eta_r 2\\sqrt{I_rk_r}$ [N m s/rad]."))
+		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation."))
+		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
+		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made."))
+		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
+		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
+		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
 		,
 		createIndex();
 		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
@@ -178,8 +170,11 @@ class ParticleTorquePhys : public RollingPhys {
 public:
 	virtual ~ParticleTorquePhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ParticleTorquePhys,RollingPhys,"Interaction physics of the type D (contact-independent, particle-based) rolling resistance, see :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`. :yref:`RollingPhys::rollingTorque` holds the torque on particle 1; particle 2's own torque is in ``torque2``.",
-		YADE_ROLLING_PARTICLE_ATTRS
-		YADE_ROLLING_PHYS_COLD_ATTRS
+		((Vector3r,torque2,Vector3r::Zero(),(Attr::readonly),"Torque applied to particle 2 at the last step [N m]."))
+		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made."))
+		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
+		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
 		,
 		createIndex();
 		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
@@ -190,16 +185,17 @@ REGISTER_SERIALIZABLE(ParticleTorquePhys);
 
 // The Hertz-Mindlin family: MindlinPhys (normal and shear as Law2_ScGeom_MindlinPhys_Mindlin) plus
 // the same rolling attributes as the linear family's classes (kr, ktw: RotStiffFrictPhys, its base).
-#define YADE_ROLLING_MINDLIN_COMMON_ATTRS \
-		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m].")) \
-		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]; the cap is $\\mu_rR_rf_n$ with $f_n$ the elastic Hertz normal force $k_{no}u_n^{3/2}$ (without the viscous part of ``betan``/``en`` and without adhesion, as on the linear family; 0 while the particles are apart).")) \
-		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
 class ConstantTorqueMindlinPhys : public MindlinPhys {
 public:
 	virtual ~ConstantTorqueMindlinPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ConstantTorqueMindlinPhys,MindlinPhys,"Type A (directional constant torque) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ConstantTorquePhys`; see :yref:`Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin`.",
-		YADE_ROLLING_MINDLIN_COMMON_ATTRS
-		YADE_ROLLING_PHYS_COLD_ATTRS
+		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m]."))
+		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]; the cap is $\\mu_rR_rf_n$ with $f_n$ the elastic Hertz normal force $k_{no}u_n^{3/2}$ (without the viscous part of ``betan``/``en`` and without adhesion, as on the linear family; 0 while the particles are apart)."))
+		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
+		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made."))
+		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
+		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
 		,
 		createIndex();
 		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
@@ -212,9 +208,14 @@ class ViscousRollingMindlinPhys : public MindlinPhys {
 public:
 	virtual ~ViscousRollingMindlinPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ViscousRollingMindlinPhys,MindlinPhys,"Type B (viscous) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ViscousRollingPhys`; see :yref:`Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin`.",
-		YADE_ROLLING_MINDLIN_COMMON_ATTRS
-		YADE_ROLLING_VISCOUS_ATTRS
-		YADE_ROLLING_PHYS_COLD_ATTRS
+		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m]."))
+		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]; the cap is $\\mu_rR_rf_n$ with $f_n$ the elastic Hertz normal force $k_{no}u_n^{3/2}$ (without the viscous part of ``betan``/``en`` and without adhesion, as on the linear family; 0 while the particles are apart)."))
+		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
+		((Real,viscousRollingFriction,0,,"Mixed $\\mu_{rv}$ [s/m]."))
+		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made."))
+		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
+		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
 		,
 		createIndex();
 		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
@@ -227,12 +228,20 @@ class EpsdMindlinPhys : public MindlinPhys {
 public:
 	virtual ~EpsdMindlinPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(EpsdMindlinPhys,MindlinPhys,"Type C (EPSD) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`EpsdPhys`. The rolling stiffness follows the contact's current stiffness: at every step $k_r$ = ``krPerKn`` $k_n$ + ``krPerKs`` $k_s$ with the tangent stiffnesses of that step (as LIGGGHTS's epsd models on Hertz), unless the rule is ``'given'``, and $C_r=\\eta_r2\\sqrt{I_rk_r}$ with it; see :yref:`Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin`.",
-		YADE_ROLLING_MINDLIN_COMMON_ATTRS
-		YADE_ROLLING_EPSD_ATTRS
+		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m]."))
+		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]; the cap is $\\mu_rR_rf_n$ with $f_n$ the elastic Hertz normal force $k_{no}u_n^{3/2}$ (without the viscous part of ``betan``/``en`` and without adhesion, as on the linear family; 0 while the particles are apart)."))
+		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
+		((Vector3r,springTorque,Vector3r::Zero(),,"Stored elastic rolling torque $M^k$ acting on particle 1, kept in the tangent plane [N m]."))
+		((Real,dampingCoefficient,0,,"Rolling dashpot coefficient $C_r=\\eta_r 2\\sqrt{I_rk_r}$ [N m s/rad]."))
+		((Real,plasticDamping,0,,"Mixed factor $f$ [-] on the dashpot at full mobilisation."))
+		((bool,fullyMobilised,false,(Attr::readonly),"Whether $|M^k|$ reached $\\mu_rR_rf_n$ at the last step."))
 		((Real,krPerKn,0,,"$k_r/k_n$ of the stiffness rule [m²/rad] ($c\\mu_r^2R_r^2$), 0 for the ``'shear'`` and ``'given'`` rules."))
 		((Real,krPerKs,0,,"$k_r/k_s$ of the stiffness rule [m²/rad] ($R_r^2$ for ``'shear'``), 0 otherwise."))
-		YADE_ROLLING_PHYS_COLD_ATTRS
-		YADE_ROLLING_EPSD_COLD_ATTRS
+		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made."))
+		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
+		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
+		((Real,rollingDamping,0,,"Mixed damping ratio $\\eta_r$ [-] (kept for the stable time step)."))
 		,
 		createIndex();
 		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
@@ -245,9 +254,14 @@ class ParticleTorqueMindlinPhys : public MindlinPhys {
 public:
 	virtual ~ParticleTorqueMindlinPhys() = default;
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(ParticleTorqueMindlinPhys,MindlinPhys,"Type D (contact-independent, reconstructed) on Hertz-Mindlin contacts: :yref:`MindlinPhys` plus the attributes of :yref:`ParticleTorquePhys`; see :yref:`Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin`.",
-		YADE_ROLLING_MINDLIN_COMMON_ATTRS
-		YADE_ROLLING_PARTICLE_ATTRS
-		YADE_ROLLING_PHYS_COLD_ATTRS
+		((Real,rollingRadius,0,,"Rolling radius $R_r=r_1r_2/(r_1+r_2)$, or the particle's radius against a wall [m]."))
+		((Real,rollingFriction,0,,"Mixed $\\mu_r$ [-]; the cap is $\\mu_rR_rf_n$ with $f_n$ the elastic Hertz normal force $k_{no}u_n^{3/2}$ (without the viscous part of ``betan``/``en`` and without adhesion, as on the linear family; 0 while the particles are apart)."))
+		((Vector3r,rollingTorque,Vector3r::Zero(),(Attr::readonly),"Rolling-resistance torque applied to particle 1 at the last step (particle 2 receives the opposite, except for type D) [N m]."))
+		((Vector3r,torque2,Vector3r::Zero(),(Attr::readonly),"Torque applied to particle 2 at the last step [N m]."))
+		((Real,radius1,0,(Attr::readonly),"Radius of particle 1, 0 if it is not a sphere (wall, facet, box) [m]; found by the Ip2 when the contact is made."))
+		((Real,radius2,0,(Attr::readonly),"Radius of particle 2, 0 if it is not a sphere [m]; found by the Ip2 when the contact is made."))
+		((Real,rollingInertia,0,,"Rolling inertia $I_r=[1/(I_1+m_1r_1^2)+1/(I_2+m_2r_2^2)]^{-1}$, a single term against a wall or a non-dynamic body [kg m²]."))
+		((shared_ptr<OptionalContactState>,optional,,,"State of the contact's optional effects (twisting, energy bookkeeping), None while it has neither; see :yref:`OptionalContactState`."))
 		,
 		createIndex();
 		, /*py*/ YADE_ROLLING_CHECKED_SETATTR
@@ -485,8 +499,6 @@ REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ParticleTorquePhys);
 // The Hertz-Mindlin family's Ip2s: each is its class's Ip2 (same rolling attributes and checks) with
 // the normal and shear part made by YADE's own Ip2_FrictMat_FrictMat_MindlinPhys, held in `hertz`
 // (its attributes: betan, betas, en, es, gamma...), so that the stiffnesses are exactly YADE's.
-#define YADE_ROLLING_HERTZ_IP2_ATTRS \
-		((shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>,hertz,shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>(new Ip2_FrictMat_FrictMat_MindlinPhys),,"YADE's Hertz-Mindlin Ip2 that computes the normal and shear part of the phys (set its damping, ``betan``/``en``..., there). Its rolling-moment attributes (``krot``, ``eta``) must stay 0: the rolling resistance is this class's."))
 
 class Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys : public Ip2_RollingMat_RollingMat_ConstantTorquePhys {
 	const char* lawName() const override { return "Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin"; }
@@ -495,7 +507,7 @@ class Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys : public Ip2_RollingMa
 public:
 	FUNCTOR2D(RollingMat,RollingMat);
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys,Ip2_RollingMat_RollingMat_ConstantTorquePhys,"Create a :yref:`ConstantTorqueMindlinPhys` (type A on Hertz-Mindlin) from two :yref:`RollingMat`: the Hertz-Mindlin part by :yref:`hertz<Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys.hertz>` (YADE's :yref:`Ip2_FrictMat_FrictMat_MindlinPhys`, where ``poisson`` is Poisson's ratio), the rolling part as :yref:`Ip2_RollingMat_RollingMat_ConstantTorquePhys`. Twisting and ``RollingMat.normalDamping`` are not available on this family (Hertz-Mindlin has its own damping).",
-		YADE_ROLLING_HERTZ_IP2_ATTRS
+		((shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>,hertz,shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>(new Ip2_FrictMat_FrictMat_MindlinPhys),,"YADE's Hertz-Mindlin Ip2 that computes the normal and shear part of the phys (set its damping, ``betan``/``en``..., there). Its rolling-moment attributes (``krot``, ``eta``) must stay 0: the rolling resistance is this class's."))
 	);
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys);
@@ -507,7 +519,7 @@ class Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys : public Ip2_RollingMa
 public:
 	FUNCTOR2D(RollingMat,RollingMat);
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys,Ip2_RollingMat_RollingMat_ViscousRollingPhys,"Create a :yref:`ViscousRollingMindlinPhys` (type B on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part.",
-		YADE_ROLLING_HERTZ_IP2_ATTRS
+		((shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>,hertz,shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>(new Ip2_FrictMat_FrictMat_MindlinPhys),,"YADE's Hertz-Mindlin Ip2 that computes the normal and shear part of the phys (set its damping, ``betan``/``en``..., there). Its rolling-moment attributes (``krot``, ``eta``) must stay 0: the rolling resistance is this class's."))
 	);
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys);
@@ -519,7 +531,7 @@ class Ip2_RollingMat_RollingMat_EpsdMindlinPhys : public Ip2_RollingMat_RollingM
 public:
 	FUNCTOR2D(RollingMat,RollingMat);
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_EpsdMindlinPhys,Ip2_RollingMat_RollingMat_EpsdPhys,"Create an :yref:`EpsdMindlinPhys` (type C on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part. The stiffness rules (:yref:`stiffnessRule<Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule>`) use the contact's current tangent stiffnesses, updated at every step by the law.",
-		YADE_ROLLING_HERTZ_IP2_ATTRS
+		((shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>,hertz,shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>(new Ip2_FrictMat_FrictMat_MindlinPhys),,"YADE's Hertz-Mindlin Ip2 that computes the normal and shear part of the phys (set its damping, ``betan``/``en``..., there). Its rolling-moment attributes (``krot``, ``eta``) must stay 0: the rolling resistance is this class's."))
 	);
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_EpsdMindlinPhys);
@@ -531,7 +543,7 @@ class Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys : public Ip2_RollingMa
 public:
 	FUNCTOR2D(RollingMat,RollingMat);
 	YADE_CLASS_BASE_DOC_ATTRS(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys,Ip2_RollingMat_RollingMat_ParticleTorquePhys,"Create a :yref:`ParticleTorqueMindlinPhys` (type D on Hertz-Mindlin); see :yref:`Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys` for the Hertz-Mindlin part.",
-		YADE_ROLLING_HERTZ_IP2_ATTRS
+		((shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>,hertz,shared_ptr<Ip2_FrictMat_FrictMat_MindlinPhys>(new Ip2_FrictMat_FrictMat_MindlinPhys),,"YADE's Hertz-Mindlin Ip2 that computes the normal and shear part of the phys (set its damping, ``betan``/``en``..., there). Its rolling-moment attributes (``krot``, ``eta``) must stay 0: the rolling resistance is this class's."))
 	);
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys);
@@ -805,9 +817,6 @@ inline void pyHertzSetTraceEnergy(Law2_ScGeom_RollingPhys_Rolling&, bool) { refu
 inline bool pyHertzSphericalBodies(const Law2_ScGeom_RollingPhys_Rolling&) { refuseOnHertz("sphericalBodies", "is the linear law's; Mindlin's moments are taken from the contact point"); }
 inline void pyHertzSetSphericalBodies(Law2_ScGeom_RollingPhys_Rolling&, bool) { refuseOnHertz("sphericalBodies", "is the linear law's; Mindlin's moments are taken from the contact point"); }
 #define YADE_ROLLING_HERTZ_DOC "YADE's Hertz-Mindlin law whose normal and shear forces this law applies, with its options (set ``neverErase``, ``calcEnergy``, ``includeAdhesion`` there; its energy methods, e.g. ``hertz.normElastEnergy()``, read the current scene). Without adhesion, ``calcEnergy`` and ``includeMoment`` this law computes those forces itself, with Mindlin's arithmetic in its order (the same numbers, viscous damping included) and applied with the rolling torque; with any of them it calls this law's ``go()``, then adds the rolling torque. Its ``includeMoment`` must stay False: the rolling resistance is this class's."
-// the Hertz-Mindlin laws' own attribute (their `hertz`, shown to Python by the property below)
-#define YADE_ROLLING_HERTZ_LAW2_ATTRS \
-		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,YADE_ROLLING_HERTZ_DOC))
 // what Python sees of a Hertz-Mindlin law beyond its attributes: `hertz` with its scene set, and the
 // linear family's attributes that do not apply, refused
 #define YADE_ROLLING_HERTZ_LAW2_PY(Name) \
@@ -827,7 +836,7 @@ public:
 	bool turnsWithTheLoop() const override { return false; }
 	FUNCTOR2D(ScGeom,ConstantTorqueMindlinPhys);
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,"Type A of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`'s torque, with $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin.hertz>`).",
-		YADE_ROLLING_HERTZ_LAW2_ATTRS
+		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,"The Hertz-Mindlin law this law applies the normal and shear forces of (shown to Python by the ``hertz`` property, with its scene set)."))
 		, /* ctor */ adoptCurrentScene(hertz.get());
 		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin)
 	);
@@ -844,7 +853,7 @@ public:
 	bool turnsWithTheLoop() const override { return false; }
 	FUNCTOR2D(ScGeom,ViscousRollingMindlinPhys);
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin,Law2_ScGeom_ViscousRollingPhys_ViscousRolling,"Type B of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`'s torque added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin.hertz>`).",
-		YADE_ROLLING_HERTZ_LAW2_ATTRS
+		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,"The Hertz-Mindlin law this law applies the normal and shear forces of (shown to Python by the ``hertz`` property, with its scene set)."))
 		, /* ctor */ adoptCurrentScene(hertz.get());
 		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin)
 	);
@@ -861,7 +870,7 @@ public:
 	bool turnsWithTheLoop() const override { return false; }
 	FUNCTOR2D(ScGeom,EpsdMindlinPhys);
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin,Law2_ScGeom_EpsdPhys_Epsd,"Type C of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_EpsdPhys_Epsd`'s spring-dashpot, with $k_r$ and $C_r$ from the contact's current tangent stiffnesses (:yref:`EpsdMindlinPhys`) and $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin.hertz>`).",
-		YADE_ROLLING_HERTZ_LAW2_ATTRS
+		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,"The Hertz-Mindlin law this law applies the normal and shear forces of (shown to Python by the ``hertz`` property, with its scene set)."))
 		, /* ctor */ adoptCurrentScene(hertz.get());
 		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin)
 	);
@@ -878,7 +887,7 @@ public:
 	bool turnsWithTheLoop() const override { return false; }
 	FUNCTOR2D(ScGeom,ParticleTorqueMindlinPhys);
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin,Law2_ScGeom_ParticleTorquePhys_ParticleTorque,"Type D (reconstructed) on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`'s torques added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin.hertz>`).",
-		YADE_ROLLING_HERTZ_LAW2_ATTRS
+		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,"The Hertz-Mindlin law this law applies the normal and shear forces of (shown to Python by the ``hertz`` property, with its scene set)."))
 		, /* ctor */ adoptCurrentScene(hertz.get());
 		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin)
 	);
