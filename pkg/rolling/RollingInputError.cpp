@@ -1,0 +1,177 @@
+// RollingInputError: an input error met inside a step raised from the step (RollingResistance.hpp).
+#include "RollingCommon.hpp"
+#include <core/Cell.hpp>
+#include <core/InteractionLoop.hpp>
+#include <core/Omega.hpp>
+#include <core/Scene.hpp>
+#include <core/State.hpp>
+#include <pkg/dem/NewtonIntegrator.hpp>
+#include <pkg/common/Box.hpp>
+#include <pkg/common/Facet.hpp>
+#include <pkg/common/Sphere.hpp>
+#include <pkg/common/Wall.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+namespace yade {
+
+// ------------------------------------------------------------------------------------------------
+InteractionLoop* RollingInputError::loopHolding(const Scene* scene, const Functor* functor)
+{
+	for (const auto& e : scene->engines)
+		if (auto* loop = dynamic_cast<InteractionLoop*>(e.get())) {
+			for (const auto& f : loop->physDispatcher->functors)
+				if (f.get() == functor) return loop;
+			for (const auto& f : loop->lawDispatcher->functors)
+				if (f.get() == functor) return loop;
+		}
+	return nullptr;
+}
+
+RollingInputError& RollingInputError::pending(Scene* scene, const Engine* loop)
+{
+	auto& engines = scene->engines;
+	size_t at     = engines.size();
+	for (size_t i = 0; i < engines.size() && at == engines.size(); i++)
+		if (engines[i].get() == loop || (!loop && dynamic_cast<const InteractionLoop*>(engines[i].get()))) at = i + 1;
+	// already there: this step has an error (or an install) for this loop
+	if (at < engines.size())
+		if (auto* r = dynamic_cast<RollingInputError*>(engines[at].get())) return *r;
+	if (at >= engines.size() && !scene->_nextEngines.empty())
+		if (auto* r = dynamic_cast<RollingInputError*>(scene->_nextEngines.front().get())) return *r;
+	auto raiser = shared_ptr<RollingInputError>(new RollingInputError);
+	if (at < engines.size()) {
+		// the loop is running: its own element of the vector is not touched, and the vector is not
+		// resized, so Scene::moveToNextTimeStep's iteration over it meets the raiser at the next place
+		raiser->slot      = at;
+		raiser->displaced = engines[at];
+		engines[at]       = raiser;
+	} else {
+		// nothing after the loop in this step: the front of the next one
+		raiser->nextStep = true;
+		std::vector<shared_ptr<Engine>> next = scene->_nextEngines.empty() ? engines : scene->_nextEngines;
+		next.insert(next.begin(), raiser);
+		scene->_nextEngines = next;
+	}
+	return *raiser;
+}
+
+// Outside a step (a functor called from Python, as utils.createInteraction calls the Ip2) no engine
+// runs after the functor: the error is raised at once, and nothing enters O.engines, where O.save
+// would keep it. YADE's Scene::moveToNextTimeStep (2025.2.0) holds subStep at 0 or more while it runs engines.
+static bool outsideStep(const Scene* scene) { return !scene || scene->subStep < 0; }
+
+void RollingInputError::schedule(Scene* scene, const Engine* loop, const std::string& message)
+{
+	if (outsideStep(scene)) throw std::invalid_argument("yade-rolling: " + message);
+#pragma omp critical(yade_rolling_input_error)
+	{
+		RollingInputError& r = pending(scene, loop);
+		if (r.message.empty()) r.message = message; // the first error is kept
+	}
+}
+
+void RollingInputError::scheduleNonFinite(Scene* scene, const Engine* loop, const std::string& message)
+{
+	if (outsideStep(scene)) throw std::invalid_argument("yade-rolling: " + message);
+#pragma omp critical(yade_rolling_input_error)
+	{
+		RollingInputError& r = pending(scene, loop);
+		if (r.nonFinite) ++r.moreContacts;
+		else {
+			r.nonFinite = true;
+			r.message   = r.message.empty() ? message : r.message + " Also: " + message; // an input error found earlier in this step
+		}
+	}
+}
+
+void RollingInputError::scheduleInstall(Scene* scene, InteractionLoop* loop, const shared_ptr<IntrCallback>& cb)
+{
+	if (outsideStep(scene)) {
+		// no loop is iterating its callbacks: added now
+		for (const auto& c : loop->callbacks)
+			if (c == cb) return;
+		loop->callbacks.push_back(cb);
+		return;
+	}
+#pragma omp critical(yade_rolling_input_error)
+	pending(scene, loop).installs.emplace_back(loop, cb);
+}
+
+void RollingInputError::abandonStep(Scene* scene, const std::string& message)
+{
+	if (scene->isPeriodic) {
+		// this step's prologue has moved the cell: hSize = F prevHSize and trsf = F trsf_before with one F
+		Cell& cell = *scene->cell;
+		cell.trsf  = cell.prevHSize * cell.hSize.inverse() * cell.trsf;
+		cell.hSize = cell.prevHSize;
+		cell.integrateAndUpdate(0); // its derived quantities
+	}
+	// outside the engine loop again: O.engines set by the user applies at once, and the next step
+	// starts with its prologue (a subStep left at 0 would make YADE skip it)
+	scene->subStep = -1;
+#ifdef YADE_MPI
+	// A scene split over yade.mpy's ranks: the other ranks would wait for this one at the next exchange
+	// of states until mpy's timeout, and the job would end as a hang. End every rank now, the message
+	// printed first (what LAMMPS's error->one does for an error met on one rank).
+	// (the class by its name: core/Subdomain.hpp would bring mpi4py's headers into the build's longest compile)
+	if (scene->subD && scene->subD->getClassName() == "Subdomain") {
+		int initialised = 0, finalised = 0;
+		MPI_Initialized(&initialised);
+		MPI_Finalized(&finalised);
+		if (initialised && !finalised) {
+			const MPI_Comm comm = MPI_COMM_WORLD; // (mpy's communicator under mpiexec; spawned workers are one job with the master)
+			int            size = 1, rank = 0;
+			MPI_Comm_size(comm, &size);
+			MPI_Comm_rank(comm, &rank);
+			if (size > 1) {
+				std::cerr << "yade-rolling, rank " << rank << " of " << size << ": " << message
+				          << " [yade.mpy: the error of one rank ends every rank (MPI_Abort, error code 2)]" << std::endl;
+				MPI_Abort(comm, 2);
+			}
+		}
+	}
+#endif
+	throw std::invalid_argument("yade-rolling: " + message);
+}
+
+void RollingInputError::action()
+{
+	// out of the engines first (kept alive until this returns)
+	shared_ptr<Engine> self;
+	if (nextStep) {
+		std::vector<shared_ptr<Engine>> rest;
+		for (const auto& e : scene->engines)
+			if (e.get() != this) rest.push_back(e);
+			else
+				self = e;
+		scene->_nextEngines = rest;
+	} else if (slot < scene->engines.size() && scene->engines[slot].get() == this) {
+		self                 = scene->engines[slot];
+		scene->engines[slot] = displaced;
+	}
+	for (auto& [loop, cb] : installs) {
+		bool present = false;
+		for (const auto& c : loop->callbacks)
+			present = present || c == cb;
+		if (!present) loop->callbacks.push_back(cb);
+	}
+	installs.clear();
+	if (message.empty()) {
+		// only an install: the step goes on with the engine whose place this was
+		if (displaced && !displaced->dead && displaced->isActivated()) {
+			displaced->scene = scene;
+			displaced->action();
+		}
+		return;
+	}
+	std::string text = message;
+	if (moreContacts > 0) text += " (" + std::to_string(moreContacts) + " more contact(s) of the same step were non-finite too.)";
+	// (at the front of a step, nextStep, only that step's prologue has run: undone the same way)
+	abandonStep(scene, text);
+}
+
+} // namespace yade
