@@ -11,6 +11,7 @@
 #include <pkg/common/Sphere.hpp>
 #include <pkg/common/Wall.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -66,6 +67,46 @@ std::vector<std::string> Ip2_RollingMat_RollingMat_RollingPhys::acceptedGeometry
 	for (const auto& g : acceptedGeometries())
 		names.push_back(g.ig2);
 	return names;
+}
+
+void Ip2_RollingMat_RollingMat_RollingPhys::pyCheckEngines(const std::vector<shared_ptr<Engine>>& engines)
+{
+	auto joined = [](const std::vector<std::string>& names) {
+		std::string out;
+		for (const auto& n : names)
+			out += (out.empty() ? "" : ", ") + n;
+		return out.empty() ? std::string("none") : out;
+	};
+	for (const auto& e : engines) {
+		const auto* loop = dynamic_cast<const InteractionLoop*>(e.get());
+		if (!loop) continue;
+		std::vector<std::string> laws, ours;
+		for (const auto& f : loop->lawDispatcher->functors) {
+			laws.push_back(f->getClassName());
+			if (typeid(*f) == typeid(Law2_ScGeom_RollingPhys_Rolling))
+				throw std::invalid_argument("InteractionLoop: Law2_ScGeom_RollingPhys_Rolling is a base class; use the Law2 of one of the classes A-D.");
+			if (dynamic_cast<const Law2_ScGeom_RollingPhys_Rolling*>(f.get())) ours.push_back(f->getClassName());
+		}
+		for (const auto& f : loop->physDispatcher->functors) {
+			const auto* ip2 = dynamic_cast<const Ip2_RollingMat_RollingMat_RollingPhys*>(f.get());
+			if (!ip2) continue;
+			if (typeid(*f) == typeid(Ip2_RollingMat_RollingMat_RollingPhys))
+				throw std::invalid_argument("InteractionLoop: Ip2_RollingMat_RollingMat_RollingPhys is a base class; use the Ip2 of one of the classes A-D.");
+			ours.push_back(f->getClassName());
+			if (std::find(laws.begin(), laws.end(), ip2->lawName()) == laws.end())
+				throw std::invalid_argument(
+				        "InteractionLoop: " + f->getClassName() + " makes phys that only " + ip2->lawName() + " handles, and the loop's Law2 functors are "
+				        + joined(laws) + ". Pair each Ip2 with its own Law2 (its lawClass).");
+		}
+		if (ours.empty()) continue;
+		const std::vector<std::string> allowed = acceptedGeometryFunctors();
+		std::vector<std::string>       bad;
+		for (const auto& f : loop->geomDispatcher->functors)
+			if (std::find(allowed.begin(), allowed.end(), f->getClassName()) == allowed.end()) bad.push_back(f->getClassName());
+		if (!bad.empty())
+			throw std::invalid_argument("InteractionLoop: the yade-rolling functors (" + joined(ours) + ") cannot use the geometry of " + joined(bad)
+			                            + "; allowed Ig2 functors: " + joined(allowed));
+	}
 }
 
 InteractionLoop* Ip2_RollingMat_RollingMat_RollingPhys::ownLoop() const { return RollingInputError::loopHolding(scene, this); }

@@ -417,6 +417,8 @@ public:
 	static const std::vector<AcceptedGeometry>& acceptedGeometries();
 	static std::vector<std::string>             acceptedGeometryFunctors();
 	std::string                                 pyLawClass() const { return lawName(); }
+	// the refusals of a contact, made for the loops of `engines` before any step (ValueError)
+	static void pyCheckEngines(const std::vector<shared_ptr<Engine>>& engines);
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Ip2_RollingMat_RollingMat_RollingPhys,IPhysFunctor,"Base of the yade-rolling Ip2 functors; not usable by itself (use one of Ip2_RollingMat_RollingMat_ConstantTorquePhys, _ViscousRollingPhys, _EpsdPhys, _ParticleTorquePhys). Normal and shear stiffness and friction as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` (harmonic average of $E_iR_i$, of $E_i\\nu_iR_i$, minimum friction angle). A contact is refused (no force; ``ValueError`` from the next ``O.step()``) when its geometry is not one of :yref:`geometryFunctors<Ip2_RollingMat_RollingMat_RollingPhys.geometryFunctors>`, when the loop has no Law2 of the same class for the phys made, or when a derived quantity is out of range. Clump members take the clump's mass and inertia.",
 		((bool,twisting,false,,"Add the optional twisting resistance (3D; not part of [Ai2011]_): elastic-plastic spring about the normal with $k_{tw}$ = :yref:`twistStiffnessFactor<Ip2_RollingMat_RollingMat_RollingPhys.twistStiffnessFactor>` $k_sR_r^2$, cap $\\mu_{tw}R_rf_n$ and damping ratio :yref:`RollingMat::twistingDamping`. Off by default: a sphere spinning about the contact normal is then not slowed at all."))
 		((Real,twistStiffnessFactor,0.5,Attr::triggerPostLoad,"Factor $c_{tw}$ [-] in $k_{tw}=c_{tw}k_sR_r^2$ (used only with twisting). Must be > 0."))
@@ -425,6 +427,8 @@ public:
 		geometryFunctors = acceptedGeometryFunctors();
 		, /* py */
 		.add_property("lawClass", &Ip2_RollingMat_RollingMat_RollingPhys::pyLawClass, "The name of the Law2 class that handles this Ip2's phys (the only pairing: ``yade_rolling.models`` and the loop's check when a contact is made read it).")
+		.def("checkEngines", &Ip2_RollingMat_RollingMat_RollingPhys::pyCheckEngines, (boost::python::arg("engines")), "checkEngines(engines): ``ValueError`` now for what the functors would refuse at the step: in each :yref:`InteractionLoop` of ``engines``, a base class (this one, :yref:`Law2_ScGeom_RollingPhys_Rolling`), a yade-rolling Ip2 whose phys no Law2 of the loop handles, or an Ig2 whose geometry the yade-rolling functors cannot use (:yref:`geometryFunctors<Ip2_RollingMat_RollingMat_RollingPhys.geometryFunctors>`). ``yade_rolling.models.check_engines()`` calls it with ``O.engines``.")
+		.staticmethod("checkEngines")
 	);
 };
 REGISTER_SERIALIZABLE(Ip2_RollingMat_RollingMat_RollingPhys);

@@ -313,31 +313,7 @@ def check_engines(O=None):
     - pairs a yade-rolling law with an Ig2 functor whose geometry it cannot use.
     The same mistakes met during the run are raised from O.step()/O.run() at the step after they are
     met (the functors put the contact aside and schedule RollingInputError); this finds them before
-    any step."""
+    any step, by the functors' own rules (Ip2_RollingMat_RollingMat_RollingPhys.checkEngines)."""
     import yade
     O = O or yade.Omega()
-    ours = set(t[k][1] for t in FAMILIES.values() for k in ROLLING_MODELS)
-    law_of_ip2 = dict((t[k][0], t[k][1]) for t in FAMILIES.values() for k in ROLLING_MODELS)
-    bases = ('Ip2_RollingMat_RollingMat_RollingPhys', 'Law2_ScGeom_RollingPhys_Rolling')
-    allowed = geometry_functors()
-    for e in O.engines:
-        if not isinstance(e, W.InteractionLoop):
-            continue
-        laws = [f.__class__.__name__ for f in e.lawDispatcher.functors]
-        ip2s = [f.__class__.__name__ for f in e.physDispatcher.functors]
-        for base in bases:
-            if base in laws + ip2s:
-                raise ValueError("InteractionLoop: %s is a base class; use one of the classes A-D: %s"
-                                 % (base, ', '.join(MODELS[k][0 if base.startswith('Ip2') else 1] for k in ROLLING_MODELS)))
-        for ip2 in ip2s:
-            law = law_of_ip2.get(ip2)
-            if law is not None and law not in laws:
-                pairs = '; '.join('%s with %s' % (MODELS[k][0], MODELS[k][1]) for k in ROLLING_MODELS)
-                raise ValueError("InteractionLoop: %s makes phys that only %s handles, and the loop's Law2 functors are %s. "
-                                 "Pair each Ip2 with its own Law2: %s" % (ip2, law, ', '.join(laws) or 'none', pairs))
-        if not (ours.intersection(laws) or set(law_of_ip2).intersection(ip2s)):
-            continue
-        bad = [f.__class__.__name__ for f in e.geomDispatcher.functors if f.__class__.__name__ not in allowed]
-        if bad:
-            raise ValueError("InteractionLoop: the yade-rolling functors (%s) cannot use the geometry of %s; allowed Ig2 functors: %s"
-                             % (', '.join(sorted(ours.intersection(laws)) + sorted(set(law_of_ip2).intersection(ip2s))), ', '.join(bad), ', '.join(allowed)))
+    W.Ip2_RollingMat_RollingMat_RollingPhys.checkEngines(list(O.engines))
