@@ -110,7 +110,7 @@ def _clear_debris(workdir, side):
                 pid = int(base.split('.tmp-%s-' % host, 1)[1].split('.')[0])
             except ValueError:
                 continue
-            if pid != os.getpid() and files._start_time(pid) is None:
+            if pid != os.getpid() and files.process_start_time(pid) is None:
                 os.remove(p)
         elif base.endswith('.yade.gz') and not os.path.exists(p[:-len('.yade.gz')] + '.json'):
             try:
@@ -120,16 +120,10 @@ def _clear_debris(workdir, side):
                 pass
 
 
-def installed_commit():
-    """The commit of the module this process runs, as scripts/run.sh installed it (None if unknown)."""
-    d = files.read_json(os.path.join(os.path.dirname(os.path.abspath(__file__)), 'installed.json'), 'install stamp')
-    return d.get('commit') if d else None
-
-
 def start_segment(meta):
     """Note in meta['provenance']['segments'] the code, host and date of the part of the run starting now."""
     prov = meta.setdefault('provenance', {})
-    prov.setdefault('segments', []).append(dict(commit=installed_commit(), commit_env=prov.get('commit'), host=socket.gethostname(),
+    prov.setdefault('segments', []).append(dict(commit=files.installed_commit(), commit_env=prov.get('commit'), host=socket.gethostname(),
                                                 from_iter=O.iter, from_time=O.time,
                                                 date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z'))
 

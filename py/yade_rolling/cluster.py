@@ -60,8 +60,7 @@ def current_commit():
         dirty = subprocess.run(['git', '-C', HERE, 'diff', '--quiet', 'HEAD', '--'], capture_output=True).returncode != 0
         return c + ('-dirty' if dirty else '')
     except (OSError, subprocess.CalledProcessError):
-        stamp = files.read_json(os.path.join(HERE, 'installed.json'), 'install stamp')
-        return (stamp or {}).get('commit') or 'unknown'
+        return files.installed_commit() or 'unknown'
 
 
 def table_lines(table, yade):
@@ -266,14 +265,6 @@ def wait_for_records(job, records, logs, unknown_for=300.0, poll=5.0, sleep=None
         if not waiting:
             return
         sleep(poll)
-
-
-def records(runs):
-    """The finished jobs' records under the submission's jobs directory."""
-    sub = read_submission(runs) or {}
-    jobs = sub.get('jobs_dir') or os.path.join(runs, 'jobs')
-    return sorted(os.path.join(jobs, d, 'record.json') for d in (os.listdir(jobs) if os.path.isdir(jobs) else [])
-                  if os.path.exists(os.path.join(jobs, d, 'record.json')))
 
 
 # the record each job script's table is gathered into, by the script's name, under a records directory

@@ -30,6 +30,13 @@ def fault_point(name):
         os.kill(os.getpid(), signal.SIGKILL)
 
 
+def installed_commit():
+    """The commit scripts/run.sh stamped on this package when it installed it (installed.json beside
+    it), None when there is no stamp (a checkout's copy)."""
+    d = read_json(os.path.join(os.path.dirname(os.path.abspath(__file__)), 'installed.json'), 'install stamp')
+    return d.get('commit') if d else None
+
+
 def warn(msg):
     print('[yade-rolling] warning: %s' % msg, file=sys.stderr, flush=True)
 
@@ -117,7 +124,7 @@ def set_aside(path, reason):
 # runs is decided on its own host from the pid and the pid's start time (a reused pid is not the
 # holder), and from another host by the scheduler (the holder's SLURM job still running), never guessed.
 
-def _start_time(pid):
+def process_start_time(pid):
     """The start time of process pid in clock ticks since boot (field 22 of /proc/pid/stat), None if gone."""
     try:
         with open('/proc/%d/stat' % pid) as f:
@@ -129,7 +136,7 @@ def _start_time(pid):
 def holder():
     """This process, as a lock file describes its holder."""
     job = os.environ.get('SLURM_JOB_ID')
-    return dict(host=socket.gethostname(), pid=os.getpid(), start=_start_time(os.getpid()), slurm_job=job,
+    return dict(host=socket.gethostname(), pid=os.getpid(), start=process_start_time(os.getpid()), slurm_job=job,
                 date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z')
 
 
@@ -154,7 +161,7 @@ def held_by_other(info):
     if info.get('host') == me['host']:
         if info.get('pid') == me['pid'] and info.get('start') == me['start']:
             return None   # this process
-        start = _start_time(int(info.get('pid', -1)))
+        start = process_start_time(int(info.get('pid', -1)))
         if start is None or (info.get('start') is not None and start != info['start']):
             return None
         return 'process %s on this host (%s)' % (info['pid'], info['host'])

@@ -37,10 +37,10 @@ def repose(src, dst, commit, replace=False):
                                order=lambda r: (r['family'], r['model'], r['spec']['mu_r'], r['spec']['seed']))
 
 
-def sweep(src, dst, commit):
-    """The reduced sandpiles of the mu_r sweep (scripts/sandpile.py's result files in src) into dst;
-    the record keeps every row whose job (model, mu_r, discs, flow time) is not among these. Returns
-    the number of rows."""
+def sweep(src, dst, commit, replace=False):
+    """The reduced sandpiles of the mu_r sweep (scripts/sandpile.py's result files in src) into dst,
+    each job (model, mu_r, discs, flow time) one row; the record keeps every row it has, a changed one
+    replaced only with replace (jobs.merged). Returns the number of rows."""
     rows = []
     for path in sorted(glob.glob(os.path.join(src, 'sandpile_*_mu*_n*.json'))):
         d = files.read_json(path, 'job result')
@@ -50,19 +50,18 @@ def sweep(src, dst, commit):
                          height=d['measured']['final_height'], angle_deg=d['measured']['angle_deg'],
                          angle_alpha_deg=d['measured'].get('angle_alpha_deg'), packing_fraction_core=d['measured'].get('packing_fraction_core'),
                          height_drift=d['measured']['height_drift'], kinetic=d['measured']['kinetic'], wall_time=d['wall_time']))
-
-    def job(r):
-        return (r['model'], r['mu_r'], r['discs'], r['t_flow'])
+    kept = []
     if os.path.exists(dst):
         have = files.read_json(dst, 'record')
         if have is None or not isinstance(have.get('rows'), list):
             raise ValueError('%s exists but is not a sweep record: not overwritten (move it away first)' % dst)
-        new = {job(r) for r in rows}
-        rows += [r for r in have['rows'] if job(r) not in new]
+        rows, _, _, kept = jobs.merged(have['rows'], rows, replace, key=lambda r: (r['model'], r['mu_r'], r['discs'], r['t_flow']))
     rows.sort(key=lambda r: (r['model'], r['mu_r'], r['discs'], r['t_flow']))
     files.write_json(dst, dict(command=SWEEP_COMMAND, commit=commit, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', rows=rows),
                      indent=1)
-    print('%d jobs gathered into %s' % (len(rows), dst))
+    for job in kept:
+        files.warn('%s: job %s differs from the recorded row; the record keeps its row (--replace takes the new one)' % (dst, job))
+    print('%d jobs in %s' % (len(rows), dst))
     return len(rows)
 
 

@@ -98,14 +98,14 @@ def thinned(rows, about):
 _GATHER_VOLATILE = ('provenance',)
 
 
-def merged(have, new, replace=False):
+def merged(have, new, replace=False, key=lambda r: r.get('job')):
     """The runs of a record after a gather: every run it had, each finished job of `new` added; a job
-    in both keeps the record's run unless replace, with a warning when the two differ. Returns
-    (runs, added, replaced, kept)."""
-    by_job = {r.get('job'): r for r in new}
+    (by `key`) in both keeps the record's run unless replace, with a warning when the two differ.
+    Returns (runs, added, replaced, kept), the last three as keys."""
+    by_job = {key(r): r for r in new}
     out, replaced, kept = [], [], []
     for r in have:
-        n = by_job.pop(r.get('job'), None)
+        n = by_job.pop(key(r), None)
         if n is None:
             out.append(r)
             continue
@@ -113,12 +113,12 @@ def merged(have, new, replace=False):
         if same or replace:
             out.append(n)
             if not same:
-                replaced.append(r['job'])
+                replaced.append(key(r))
         else:
             out.append(r)
-            kept.append(r['job'])
-    added = [r for r in new if r.get('job') in by_job]
-    return out + added, [r['job'] for r in added], replaced, kept
+            kept.append(key(r))
+    added = [r for r in new if key(r) in by_job]
+    return out + added, [key(r) for r in added], replaced, kept
 
 
 def write_gathered(path, command, commit, runs, order=None, replace=False):

@@ -234,7 +234,6 @@ class Waiting(unittest.TestCase):
                 cluster.wait_for_records(dict(id='7'), self.recs, 'logs', sleep=lambda s: None)
 
     def test_ends_on_a_task_unknown_too_long(self):
-        os.remove(os.path.join(self.slurm, 'sacct.7_1')) if os.path.exists(os.path.join(self.slurm, 'sacct.7_1')) else None
         self.states(t0='RUNNING')
         t = [0]
         with self.assertRaisesRegex(RuntimeError, r'7_1 \(UNKNOWN'):
@@ -352,16 +351,13 @@ class Kills(unittest.TestCase):
     def test_a_write_killed_anywhere_leaves_the_old_file_or_the_new(self):
         path = os.path.join(self.dir, 'record.json')
         files.write_json(path, dict(v=0, pad='x' * 100000))
-        tried = 0
         for n, fault in enumerate(('write:half:1', 'write:before-rename:1', 'write:half:1', 'write:before-rename:1'), 1):
             code = 'import sys; sys.path.insert(0, %r)\nfrom yade_rolling import files\nfiles.write_json(%r, dict(v=%d, pad="y" * 100000))' % (
                 os.path.join(ROOT, 'py'), path, n)
             kill_inside(code, fault)
-            tried += 1
             self.assertEqual(json.load(open(path))['v'], 0)   # the old file, whole
         files.write_json(path, dict(v=9))
         self.assertEqual(json.load(open(path)), dict(v=9))
-        self.assertEqual(tried, 4)
 
     def test_a_gather_killed_inside_its_write_loses_no_run(self):
         runs = os.path.join(self.dir, 'runs')
@@ -460,6 +456,16 @@ class Records(unittest.TestCase):
         self.assertEqual(cluster.gather(runs, dst), [dst])
         d = json.load(open(dst))
         self.assertEqual((d['commit'], len(d['rows']), d['rows'][0]['angle_deg']), ('c0ffee', 1, 25.0))
+        # the same job measured again: the record keeps its row unless asked to replace it
+        files.write_json(os.path.join(runs, 'work', 'results', 'sandpile', 'sandpile_C_mu0.3_n300.json'),
+                         dict(model='C', params=dict(mu_r=0.3, n_discs=300, t_flow=4.0), wall_time=2.0,
+                              measured=dict(final_height=0.1, angle_deg=26.0, height_drift=0.0, kinetic=0.0)))
+        cluster.gather(runs, dst)
+        self.assertEqual([r['angle_deg'] for r in json.load(open(dst))['rows']], [25.0])
+        p = subprocess.run([PY, os.path.join(ROOT, 'scripts', 'gather_sweep.py'), os.path.join(runs, 'work', 'results', 'sandpile'), dst, 'c0ffee',
+                            '--replace'], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertEqual([r['angle_deg'] for r in json.load(open(dst))['rows']], [26.0])
         # the full-size piles: a committed record that differs is kept
         files.write_json(os.path.join(runs, cluster.SUBMISSION), dict(table='t', script='/x/scripts/sandpile_full.py', commit='c0ffee', jobs=[]))
         files.write_json(os.path.join(runs, 'jobs', 'C-seed1-n40-t1', 'record.json'), dict(model='C', spec=dict(seed=1), t=[1.0]))
