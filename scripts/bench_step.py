@@ -10,9 +10,11 @@
 #     hertz-* + '-viscous', e.g. hertz-C-viscous: with Mindlin's viscous damping on (betan = betas = 0.3);
 #     *-bare: the law with its optional effects compiled out, against A and C-nodashpot with them off;
 #     any variant + '-fused', e.g. C-fused, none-fused: the same functors in FusedInteractionLoop;
+#     C-arrays: in FusedInteractionLoop with its contact arrays (contactArrays);
 #     then + '-scattered' or '-compacted': the contacts' objects reallocated in a shuffled order (a long
 #     run's heap), or shuffled then compacted again (yade_rolling.models.compact_contacts))
 #   --scaling --variants=none,C,C-fused  the sizes with these variants
+#   --in-run: each round's steps as one O.run (what a script's run does), not O.step() calls
 #   --instructions: count instructions per step instead of timing (repeatable on a noisy machine); run
 #     under callgrind, see scripts/bench_instructions.sh (--cache there: simulated cache misses too)
 import json
@@ -37,6 +39,9 @@ N = int(opt.get('n', 10000))
 STEPS = None
 def steps_for(n):
     return int(opt['steps']) if 'steps' in opt else max(2, round(5 * 10000 / n))
+# --in-run: the steps as one O.run(steps) instead of O.step() calls (each of which ends a run: a
+# FusedInteractionLoop with contactArrays then writes its contacts' objects at every step)
+IN_RUN = 'in-run' in opt
 REPEATS = int(opt.get('repeats', 1))     # a variant's time in a round: the best of this many
 OUT = opt.get('out', 'results/bench_step.json')
 # the commit measured, named when the bench starts: a commit made while it runs is not what it measured
@@ -62,9 +67,13 @@ def build(variant, pts, width):
     for layout in ('-scattered', '-compacted'):
         if variant.endswith(layout):
             variant = variant[:-len(layout)]
-    # '<variant>-fused': the same functors in yade-rolling's FusedInteractionLoop instead of InteractionLoop
-    fused = variant.endswith('-fused')
-    if fused:
+    # '<variant>-fused': the same functors in yade-rolling's FusedInteractionLoop instead of InteractionLoop;
+    # '<variant>-arrays': in it with its contact arrays (FusedInteractionLoop.contactArrays)
+    arrays = variant.endswith('-arrays')
+    if arrays:
+        variant = variant[:-len('-arrays')]
+    fused = arrays or variant.endswith('-fused')
+    if fused and not arrays:
         variant = variant[:-len('-fused')]
     p = Params(mu_r=0.2, eta_r=0.0 if variant in ('C-nodashpot', 'C-bare') else 0.3, twisting=(variant == 'C-twist'), mu_tw=0.1,
                limiter=(variant == 'A-limiter'))
@@ -114,7 +123,7 @@ def build(variant, pts, width):
     O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb(), W.Bo1_Box_Aabb()], verletDist=0.1 * R),
                  W.InteractionLoop(ig, [ip2], [law2]), W.NewtonIntegrator(damping=0.2, gravity=(0, 0, -9.81))]
     if fused:
-        fuse_loops()
+        fuse_loops(arrays=arrays)
     O.dt = 0.3 * utils.PWaveTimeStep()
     O.trackEnergy = (variant == 'C-energy')
 
@@ -194,8 +203,13 @@ def timed_steps(loop):
     for _ in range(REPEATS):
         t_loop = loop.execTime
         t0 = time.perf_counter()
-        for _ in range(STEPS):
-            O.step()
+        if IN_RUN:
+            O.run(STEPS)
+            while O.running:   # (polled without sleeping: O.wait() would round to its 40 ms)
+                pass
+        else:
+            for _ in range(STEPS):
+                O.step()
         samples.append((time.perf_counter() - t0) / STEPS)
         loops.append((loop.execTime - t_loop) * 1e-9 / STEPS)   # execTime is in ns
     return min(samples), min(loops)
@@ -257,6 +271,13 @@ def main():
             for v in variants:
                 O.switchToScene(scene[v])
                 engine_ms[v] = {type(e).__name__: 1e-6 * e.execTime / (rounds * STEPS * REPEATS) for e in O.engines}
+        # what FusedInteractionLoop did at the last step: geometries it computed, through functors, from its arrays
+        loop_counts = {}
+        for v in variants:
+            O.switchToScene(scene[v])
+            e = [e for e in O.engines if isinstance(e, W.InteractionLoop)][0]
+            if isinstance(e, W.FusedInteractionLoop):
+                loop_counts[v] = dict(interactions=len(O.interactions.all(onlyReal=False)), fused=e.fusedContacts, functor=e.functorContacts, arrays=e.arrayContacts)
         O.switchToScene(scene['none'])
         contacts = O.interactions.countReal()
         print('[bench] n=%d contacts: %s' % (n, ', '.join('%s %d' % (v, c) for v, c in contact_counts(scene, variants).items())), flush=True)
@@ -285,7 +306,7 @@ def main():
             # says how bad the worst moment of the machine was
             out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_quartiles=iqr,
                           loop_ms_per_step={v: 1e3 * median(ts) for v, ts in res_loop.items()}, loop_ratio_to_none=loop_ratio,
-                          engine_ms_per_step=engine_ms,
+                          engine_ms_per_step=engine_ms, fused_loop_counts=loop_counts,
                           contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds, steps=STEPS, repeats=REPEATS)
         print(json.dumps(out[n], indent=1), flush=True)
     # provenance, so that the file can be committed as a measured record (records/README.md); the load

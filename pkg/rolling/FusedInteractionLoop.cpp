@@ -2,6 +2,7 @@
 // sequence per interaction (the same tests, in the same order, the same functor caches), so that
 // anything it does not take a fast path for behaves exactly as there.
 #include "FusedInteractionLoop.hpp"
+#include "RollingCommon.hpp"
 
 #include <core/Cell.hpp>
 #include <core/Omega.hpp>
@@ -13,6 +14,14 @@
 #include <pkg/dem/Ig2_Sphere_Sphere_ScGeom.hpp>
 #include <pkg/dem/ScGeom.hpp>
 
+#include <pkg/common/ForceResetter.hpp>
+#include <pkg/common/InsertionSortCollider.hpp>
+#include <pkg/common/PyRunner.hpp>
+#include <pkg/dem/NewtonIntegrator.hpp>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <chrono>
 #include <random>
 #include <typeinfo>
 
@@ -42,6 +51,7 @@ namespace {
 long FusedInteractionLoop::compactContacts(long shuffleSeed)
 {
 	if (Omega::instance().isRunning()) throw std::runtime_error("FusedInteractionLoop.compactContacts: the scene is running; call it between steps (after O.pause() or O.wait()).");
+	writeRowsOfEveryLoop(); // (the copies are made of the objects)
 	const shared_ptr<Scene>& current = Omega::instance().getScene();
 	struct Copy {
 		Interaction*      I;
@@ -165,7 +175,7 @@ bool FusedInteractionLoop::wallSphere(
 
 template <bool Periodic>
 inline void FusedInteractionLoop::contact(
-        const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3])
+        const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[4])
 {
 	Interaction* I = Ip.get();
 	// (InteractionLoop queues these for an erasure it never carries out; only colliders that set
@@ -270,17 +280,365 @@ inline void FusedInteractionLoop::contact(
 		if (callbackPtrs[j]) (*callbackPtrs[j])(callbacks[j].get(), I);
 }
 
-template <bool Periodic>
+template <bool Periodic, bool Arrays>
 void FusedInteractionLoop::share(
-        InteractionContainer& intrs, long size, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3])
+        InteractionContainer& intrs, long size, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[4])
 {
 	// (called inside the parallel region: the threads share the interactions as InteractionLoop's do)
 #ifdef YADE_OPENMP
 #pragma omp for schedule(guided)
 #endif
 	for (long i = 0; i < size; i++) {
+		if (Arrays) {
+			if (i + 8 < size) __builtin_prefetch(intrs[i + 8].get()); // (the one object of the contact a row still reads)
+			if (arrayStep(i, intrs[i], fast, sink)) {
+				++counts[0];
+				++counts[2];
+				++counts[3];
+				continue;
+			}
+			if (!removeUnseen && outOfReach(*intrs[i], fast)) {
+				++counts[0];
+				continue;
+			}
+		}
 		contact<Periodic>(intrs[i], fast, sink, cellHsize, removeUnseen, counts);
+		if (Arrays) takeRow(i, intrs[i], fast);
 	}
+}
+
+const LawFunctor* FusedInteractionLoop::arrayLaw(const Fast& fast) const
+{
+	// what the law's go() would decide for every contact at once (no option on: the copy compiled
+	// without them, goImpl<Options = false>); per contact only the phys's own options remain (takeRow)
+	if (!contactArrays || scene->isPeriodic || scene->trackEnergy || !fast.sphereSphere || !fast.sphereSphere->avoidGranularRatcheting) return nullptr;
+#ifdef YADE_MPI
+	if (scene->subD && scene->subD->getClassName() == "Subdomain") return nullptr; // (yade.mpy: the subdomains' tests stay in the fallback path)
+#endif
+	for (const auto& l : fast.laws)
+		if (typeid(*l.law) == typeid(Law2_ScGeom_EpsdPhys_Epsd) && l.turns && !l.law->neverErase && l.law->sphericalBodies && !l.law->traceEnergy) return l.functor;
+	return nullptr;
+}
+
+void FusedInteractionLoop::gatherBodies()
+{
+	const auto& bodies = scene->bodies->body;
+	bodyRows.resize(bodies.size());
+	for (size_t id = 0; id < bodies.size(); id++) {
+		const Body* b  = bodies[id].get();
+		BodyRow&    r  = bodyRows[id];
+		const auto* sp = b && b->shape && b->state && !b->isClump() ? dynamic_cast<const Sphere*>(b->shape.get()) : nullptr;
+		r.sphere       = sp != nullptr;
+		if (!sp) continue;
+		r.pos    = b->state->se3.position;
+		r.vel    = b->state->vel;
+		r.angVel = b->state->angVel;
+		r.radius = sp->radius;
+	}
+}
+
+void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, const Fast& fast)
+{
+	ArrayRow&          row = rows[i];
+	const Interaction* I   = Ip.get();
+	row.I = rowIntr[i] = nullptr;
+	row.geomOwner.reset();
+	row.physOwner.reset();
+	if (!fast.arrayLaw || !I->isReal() || I->functorCache.constLaw.get() != fast.arrayLaw || I->functorCache.geom.get() != fast.sphereSphere) return;
+	if (typeid(*I->geom) != typeid(ScGeom) || typeid(*I->phys) != typeid(EpsdPhys)) return;
+	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
+	if (size_t(std::max(id1, id2)) >= bodyRows.size() || !bodyRows[id1].sphere || !bodyRows[id2].sphere) return;
+	auto& geom = static_cast<ScGeom&>(*I->geom);
+	auto& phys = static_cast<EpsdPhys&>(*I->phys);
+	if (Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.normalDampingCoefficient, phys.ktw)) return; // (the law's optionsOn)
+	row.I = rowIntr[i]   = I;
+	row.geomOwner        = I->geom;
+	row.physOwner        = I->phys;
+	row.geom             = &geom;
+	row.phys             = &phys;
+	row.law              = fast.arrayLaw;
+	row.writes           = rollingPythonWrites;
+	row.madeReal         = I->iterMadeReal;
+	row.id1              = id1;
+	row.id2              = id2;
+	row.behind           = false;
+	row.dashpot          = Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.dampingCoefficient);
+	row.fullyMobilised   = phys.fullyMobilised;
+	row.normal           = geom.normal;
+	row.contactPoint     = geom.contactPoint;
+	row.shearInc         = geom.shearInc;
+	row.penetrationDepth = geom.penetrationDepth;
+	row.radius1          = geom.radius1;
+	row.radius2          = geom.radius2;
+	row.normalForce      = phys.normalForce;
+	row.shearForce       = phys.shearForce;
+	row.springTorque     = phys.springTorque;
+	row.rollingTorque    = phys.rollingTorque;
+	row.kn               = phys.kn;
+	row.ks               = phys.ks;
+	row.tanPhiSquared    = math::pow(phys.tangensOfFrictionAngle, 2);
+	row.capPerForce      = phys.rollingFriction * phys.rollingRadius; // (the law's cap is (mu_r R_r) f_n: the same product first)
+	row.kr               = phys.kr;
+	row.Cr               = phys.dampingCoefficient;
+	row.f                = phys.plasticDamping;
+}
+
+void FusedInteractionLoop::writeBack(ArrayRow& row)
+{
+	if (!row.behind) return;
+	ScGeom&   g        = *row.geom;
+	EpsdPhys& p        = *row.phys;
+	g.contactPoint     = row.contactPoint;
+	g.penetrationDepth = row.penetrationDepth;
+	g.radius1          = row.radius1;
+	g.radius2          = row.radius2;
+	g.normal           = row.normal;
+	g.shearInc         = row.shearInc;
+	p.normalForce      = row.normalForce;
+	p.shearForce       = row.shearForce;
+	p.springTorque     = row.springTorque;
+	p.rollingTorque    = row.rollingTorque;
+	p.fullyMobilised   = row.fullyMobilised;
+	row.behind         = false;
+}
+
+void FusedInteractionLoop::reconcileRows(long size)
+{
+	// (an erasure moves the container's last interaction into the hole, and the collider appends: a
+	// moved contact's row is elsewhere, and written before the pass reads its objects)
+	const InteractionContainer& intrs = *scene->interactions;
+	for (size_t i = 0; i < rowIntr.size(); i++) {
+		if (!rowIntr[i] || (long(i) < size && intrs[i].get() == rowIntr[i])) continue;
+		ArrayRow& row = rows[i];
+		writeBack(row);
+		row.I = rowIntr[i] = nullptr;
+		row.geomOwner.reset();
+		row.physOwner.reset();
+	}
+	rows.resize(size);
+	rowIntr.resize(size, nullptr);
+}
+
+bool FusedInteractionLoop::outOfReach(const Interaction& I, const Fast& fast) const
+{
+	// contact()'s tests in its order for such an interaction (no clump, both bodies there, the functor
+	// known, not real), then Ig2_Sphere_Sphere_ScGeom's distance test on the gathered positions
+	if (I.isReal() || !I.functorCache.geomExists || I.functorCache.geom.get() != fast.sphereSphere) return false;
+	const Body::id_t id1 = I.getId1(), id2 = I.getId2();
+	if (size_t(std::max(id1, id2)) >= bodyRows.size()) return false;
+	const BodyRow& b1 = bodyRows[id1];
+	const BodyRow& b2 = bodyRows[id2];
+	if (!b1.sphere || !b2.sphere) return false;
+	const Vector3r shift2 = Vector3r::Zero();
+	const Real     d      = fast.sphereSphere->interactionDetectionFactor * (b1.radius + b2.radius);
+	return math::pow(d, 2) - ((b2.pos + shift2) - b1.pos).squaredNorm() < 0;
+}
+
+void FusedInteractionLoop::writeRows()
+{
+	if (!rowsBehind) return;
+	for (auto& row : rows)
+		if (row.I) writeBack(row);
+	rowsBehind = false;
+}
+
+bool FusedInteractionLoop::readerMayRun() const
+{
+	const auto& engines = scene->engines;
+	const auto  me      = std::find_if(engines.begin(), engines.end(), [this](const shared_ptr<Engine>& e) { return e.get() == this; });
+	for (auto e = engines.begin(); e != engines.end(); ++e) {
+		if (e == me || (*e)->dead) continue;
+		const Engine& x = **e;
+		if (typeid(x) == typeid(ForceResetter) || typeid(x) == typeid(InsertionSortCollider) || typeid(x) == typeid(NewtonIntegrator)
+		    || typeid(x) == typeid(RollingInputError))
+			continue;
+		if (typeid(x) != typeid(PyRunner)) return true;
+		// PeriodicEngine::isActivated's test (YADE 2025.2.0) for the PyRunner's next call: later in this step,
+		// or (before the loop) in the next one; a wall-clock period or a first call may always fire
+		const auto& p       = static_cast<const PyRunner&>(x);
+		const bool  later   = e > me;
+		const long  iterNow = later ? scene->iter : scene->iter + 1;
+		const Real  virtNow = later ? scene->time : scene->time + scene->dt;
+		if (p.realPeriod > 0 || p.nDone == 0 || iterNow < p.iterLast) return true;
+		if ((p.nDo < 0 || p.nDone < p.nDo)
+		    && ((p.virtPeriod > 0 && virtNow - p.virtLast >= p.virtPeriod) || (p.iterPeriod > 0 && iterNow - p.iterLast >= p.iterPeriod)))
+			return true;
+	}
+	return false;
+}
+
+namespace {
+	// the loops whose rows are ahead of their objects, for Python's reads
+	std::mutex                      behindMutex;
+	std::set<FusedInteractionLoop*> behindLoops;
+	std::atomic<bool>               anyBehind { false };
+	std::atomic<bool>               hookInstalled { false };
+}
+
+FusedInteractionLoop::~FusedInteractionLoop()
+{
+	const std::lock_guard<std::mutex> lock(behindMutex);
+	behindLoops.erase(this);
+	anyBehind = !behindLoops.empty();
+}
+
+void FusedInteractionLoop::writeRowsOfEveryLoop()
+{
+	const std::lock_guard<std::mutex> lock(behindMutex);
+	for (auto it = behindLoops.begin(); it != behindLoops.end();) {
+		FusedInteractionLoop* loop = *it;
+		if (!loop->scene || __atomic_load_n(&loop->scene->subStep, __ATOMIC_ACQUIRE) < 0) loop->writeRows();
+		it = loop->rowsBehind ? std::next(it) : behindLoops.erase(it);
+	}
+	anyBehind = !behindLoops.empty();
+}
+
+boost::python::object FusedInteractionLoop::pyReadHook(boost::python::object self, boost::python::object name)
+{
+	if (anyBehind && !Omega::instance().isRunning()) {
+		// paused while a step ran: that step is let end first (Python's lock released meanwhile; the
+		// step's own thread never waits here, its loop having written its rows before any Python runs)
+		const Scene* scene  = Omega::instance().getScene().get();
+		bool         behind = false;
+		{
+			const std::lock_guard<std::mutex> lock(behindMutex);
+			for (const auto* loop : behindLoops)
+				behind = behind || loop->scene == scene;
+		}
+		Py_BEGIN_ALLOW_THREADS;
+		for (int k = 0; k < 100000 && behind && scene && __atomic_load_n(&scene->subStep, __ATOMIC_ACQUIRE) >= 0; k++)
+			std::this_thread::sleep_for(std::chrono::microseconds(100));
+		Py_END_ALLOW_THREADS;
+		writeRowsOfEveryLoop();
+	}
+	PyObject* value = PyObject_GenericGetAttr(self.ptr(), name.ptr());
+	if (!value) boost::python::throw_error_already_set();
+	return boost::python::object(boost::python::handle<>(value));
+}
+
+void FusedInteractionLoop::installPythonReadHook()
+{
+	// Interaction's attributes (geom, phys) and EpsdPhys's read from Python go through the hook (once per process)
+	if (hookInstalled || !Py_IsInitialized() || !PyGILState_Check()) return;
+	namespace py       = boost::python;
+	py::object wrapper = py::import("yade.wrapper");
+	const py::object hook = py::make_function(&FusedInteractionLoop::pyReadHook);
+	for (const char* cls : { "Interaction", "EpsdPhys" })
+		if (PyObject_HasAttrString(wrapper.ptr(), cls)) py::setattr(wrapper.attr(cls), "__getattribute__", hook);
+	hookInstalled = true;
+}
+
+void FusedInteractionLoop::postLoad(FusedInteractionLoop&)
+{
+	if (contactArrays) installPythonReadHook();
+}
+
+void FusedInteractionLoop::preSave(FusedInteractionLoop&)
+{
+	// (O.engines is saved before O.interactions)
+	writeRows();
+}
+
+bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink)
+{
+	ArrayRow&          row = rows[i];
+	const Interaction* I   = Ip.get();
+	if (row.I != I) return false;
+	// the contact's own objects still the row's (a reset, a phys set from Python, another law), its
+	// bodies spheres: else back to the functors, its objects written first
+	if (row.law != fast.arrayLaw || row.writes != rollingPythonWrites || I->iterMadeReal != row.madeReal || I->geom.get() != row.geom || I->phys.get() != row.phys
+	    || I->functorCache.constLaw.get() != row.law || I->functorCache.geom.get() != fast.sphereSphere || !bodyRows[row.id1].sphere || !bodyRows[row.id2].sphere) {
+		writeBack(row);
+		row.I = rowIntr[i] = nullptr;
+		return false;
+	}
+	const BodyRow& b1 = bodyRows[row.id1];
+	const BodyRow& b2 = bodyRows[row.id2];
+	const Real     dt = scene->dt;
+	row.behind        = true;
+
+	// the geometry: Ig2_Sphere_Sphere_ScGeom::go's arithmetic (YADE 2025.2.0), then ScGeom::precompute's turn
+	// and shear increment as precomputeOrTurn computes them, in their order (the zero shifts too: the
+	// same bits, signed zeros included)
+	const Vector3r shift2 = Vector3r::Zero();
+	const Real     r1 = b1.radius, r2 = b2.radius;
+	Vector3r       normal = (b2.pos + shift2) - b1.pos;
+	const Real     norm   = normal.norm();
+	normal /= norm;
+	const Real penetrationDepth = r1 + r2 - norm;
+	row.contactPoint            = b1.pos + (r1 - 0.5 * penetrationDepth) * normal;
+	row.penetrationDepth        = penetrationDepth;
+	row.radius1                 = r1;
+	row.radius2                 = r2;
+	Vector3r turn[2];
+	turn[0]          = row.normal.cross(normal);
+	const Real angle = dt * 0.5 * row.normal.dot(b1.angVel + b2.angVel);
+	turn[1]          = angle * row.normal;
+	row.normal       = normal;
+	const Real alpha = (r1 + r2) / (r1 + r2 - penetrationDepth);
+	Vector3r   relativeVelocity = (b2.vel - b1.vel) * alpha + b2.angVel.cross(-r2 * normal) - b1.angVel.cross(r1 * normal);
+	relativeVelocity += alpha * shift2;
+	relativeVelocity = relativeVelocity - normal.dot(relativeVelocity) * normal;
+	row.shearInc     = relativeVelocity * dt;
+	if (penetrationDepth < 0) { // the law's opening (neverErase is off for a row's law)
+		writeBack(row); // (as a Python reference to them would have them)
+		row.I = rowIntr[i] = nullptr;
+		scene->interactions->requestErase(Ip);
+		return true;
+	}
+
+	// the normal and shear forces: Law2_ScGeom_RollingPhys_Rolling::linearContact's (with no option)
+	Vector3r& shearForce = row.shearForce;
+	shearForce -= shearForce.cross(turn[0]); // ScGeom::rotate's arithmetic, as AccumulatedForces::rotate
+	shearForce -= shearForce.cross(turn[1]);
+	const Real     un          = math::max(penetrationDepth, Real(0));
+	const Real     fn          = row.kn * un;
+	const Vector3r normalForce = fn * normal;
+	shearForce -= row.ks * row.shearInc;
+	const Real maxFs = normalForce.squaredNorm() * row.tanPhiSquared;
+	if (shearForce.squaredNorm() > maxFs) {
+		const Real ratio = math::sqrt(maxFs) / shearForce.norm();
+		shearForce *= ratio;
+	}
+	const Vector3r force = -normalForce - shearForce;
+
+	// type C: Law2_ScGeom_EpsdPhys_Epsd::goImpl's (no option)
+	kr::carryWithContact<Real>(row.springTorque, normal, (Real(0.5) * dt) * normal.dot(b1.angVel + b2.angVel));
+	const auto rel    = kr::splitRelativeRotation<Real>(b1.angVel - b2.angVel, normal);
+	const Real cap    = row.capPerForce * fn;
+	Vector3r   moment1;
+	bool       fullyMobilised;
+	if (row.dashpot) {
+		const auto step = kr::epsdUpdate<Real, true>(row.springTorque, rel.omegaRolling, row.kr, cap, row.Cr, row.f, dt);
+		fullyMobilised  = step.fullyMobilised;
+		moment1         = row.springTorque - step.dashpot * rel.omegaRolling;
+	} else {
+		const auto step = kr::epsdUpdate<Real, false>(row.springTorque, rel.omegaRolling, row.kr, cap, row.Cr, row.f, dt);
+		fullyMobilised  = step.fullyMobilised;
+		moment1         = row.springTorque;
+	}
+	row.normalForce    = normalForce;
+	row.rollingTorque  = moment1;
+	row.fullyMobilised = fullyMobilised;
+
+	// the moments and the one test per contact: Law2_ScGeom_RollingPhys_Rolling::finish's (sphericalBodies, no option)
+	const Vector3r torque1 = (r1 - 0.5 * penetrationDepth) * normal.cross(force) + moment1;
+	Vector3r       torque2 = (r2 - 0.5 * penetrationDepth) * normal.cross(force);
+	torque2 -= moment1;
+	const Vector3r force1 = force, force2 = -force1;
+	const Real     sum    = force1.squaredNorm() + torque1.squaredNorm();
+	if (nonFiniteSum(sum)) {
+		writeBack(row);
+		const auto* law = static_cast<const Law2_ScGeom_RollingPhys_Rolling*>(row.law);
+		law->nonFinite(I, *row.phys, *row.geom, fn);
+		row.I = rowIntr[i] = nullptr;
+		scene->interactions->requestErase(Ip);
+		return true;
+	}
+	sink.apply(row.id1, row.id2, force1, force2, torque1, torque2);
+	for (size_t j = 0; j < callbacks.size(); j++)
+		if (callbackPtrs[j]) (*callbackPtrs[j])(callbacks[j].get(), const_cast<Interaction*>(I));
+	return true;
 }
 
 void FusedInteractionLoop::flush(int threads)
@@ -304,6 +662,18 @@ void FusedInteractionLoop::flush(int threads)
 }
 
 void FusedInteractionLoop::action()
+{
+	ownPending.reset(); // (only an exception out of a step of YADE's can have left one)
+	loopStep();
+	if (ownPending) {
+		if (!ownPending->message.empty()) writeRows(); // (the step raises: Python may read what it did)
+		const shared_ptr<RollingInputError> pending = std::move(ownPending);
+		pending->scene                              = scene;
+		pending->action(); // the callbacks added, then the error raised if there is one
+	}
+}
+
+void FusedInteractionLoop::loopStep()
 {
 	// the sorted order (a debugging aid for parallel runs, slow by design) is InteractionLoop's own
 	if (loopOnSortedInteractions) {
@@ -350,11 +720,20 @@ void FusedInteractionLoop::action()
 			std::fill(threadForce[k].begin(), threadForce[k].end(), Vector3r::Zero());
 			std::fill(threadTorque[k].begin(), threadTorque[k].end(), Vector3r::Zero());
 		}
-	sumsPending     = true;
-	const Fast fast = findFast();
-	long       fused = 0, functor = 0, turnedHere = 0;
+	sumsPending = true;
+	Fast fast   = findFast();
+	fast.arrayLaw = arrayLaw(fast);
+	if (fast.arrayLaw) {
+		gatherBodies();
+		reconcileRows(size);
+	} else if (!rows.empty()) {
+		writeRows();
+		rows.clear();
+		rowIntr.clear();
+	}
+	long fused = 0, functor = 0, turnedHere = 0, inArrays = 0;
 #ifdef YADE_OPENMP
-#pragma omp parallel num_threads(threads) reduction(+ : fused, functor, turnedHere)
+#pragma omp parallel num_threads(threads) reduction(+ : fused, functor, turnedHere, inArrays)
 #endif
 	{
 #ifdef YADE_OPENMP
@@ -363,19 +742,36 @@ void FusedInteractionLoop::action()
 		const int thread = 0;
 #endif
 		const AccumulatedForces sink { threadForce[thread].data(), threadTorque[thread].data() };
-		long                    counts[3] = { 0, 0, 0 };
-		if (scene->isPeriodic) share<true>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
+		long                    counts[4] = { 0, 0, 0, 0 };
+		if (scene->isPeriodic) share<true, false>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
+		else if (fast.arrayLaw)
+			share<false, true>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
 		else
-			share<false>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
+			share<false, false>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
 		fused += counts[0];
 		functor += counts[1];
 		turnedHere += counts[2];
+		inArrays += counts[3];
 	}
 	flush(threads);
 	sumsPending     = false;
 	fusedContacts   = fused;
 	functorContacts = functor;
 	turnedContacts  = turnedHere;
+	arrayContacts   = inArrays;
+	if (inArrays > 0) {
+		rowsBehind = true;
+		// the objects written now if anything may read them before this loop's next step: an engine, or
+		// Python once this step ends the run (the last step of O.run(n), O.step(), O.pause() already asked)
+		const bool lastStep = !Omega::instance().isRunning() || (scene->stopAtIter > 0 && scene->iter + 1 >= scene->stopAtIter)
+		        || (scene->stopAtTime > 0 && scene->time + scene->dt >= scene->stopAtTime);
+		if (lastStep || readerMayRun()) writeRows();
+		else {
+			const std::lock_guard<std::mutex> lock(behindMutex);
+			behindLoops.insert(this);
+			anyBehind = true;
+		}
+	}
 }
 
 } // namespace yade

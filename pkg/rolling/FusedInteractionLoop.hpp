@@ -24,6 +24,12 @@ class FusedInteractionLoop : public InteractionLoop {
 	std::vector<std::vector<Vector3r>> threadForce, threadTorque;
 	bool                               sumsPending = false; // between the loop's start and the flush
 	std::vector<IntrCallback::FuncPtr> callbackPtrs; // this step's functions of the callbacks (null: inactive)
+	// this step's errors and callback installs from the functors of this loop: delivered when its own
+	// step ends (RollingInputError::action), never put in O.engines, with or without an engine after it
+	shared_ptr<RollingInputError> ownPending;
+	friend class RollingInputError;
+	// the loop's step (action() is it, then the delivery of ownPending)
+	void loopStep();
 	// this step's functors of the fast paths, found once per step in the dispatchers
 	struct Fast {
 		const Ig2_Sphere_Sphere_ScGeom*                                  sphereSphere = nullptr; // exactly that class (not ScGeom6D's)
@@ -35,6 +41,7 @@ class FusedInteractionLoop : public InteractionLoop {
 		};
 		std::vector<RollingLaw>                                          laws;                  // the loop's rolling laws
 		std::vector<const IPhysFunctor*>                                 ip2s;                  // the loop's yade-rolling Ip2s
+		const LawFunctor*                                                arrayLaw = nullptr;    // arrayLaw(): the law of this step's rows
 		// the entry of laws for a contact's law functor, null if it is not one of ours
 		const RollingLaw* rollingLaw(const LawFunctor* f) const
 		{
@@ -44,6 +51,69 @@ class FusedInteractionLoop : public InteractionLoop {
 		}
 	};
 	Fast findFast() const;
+
+	// contactArrays: each type C contact of the linear family between two spheres kept in a row of
+	// the loop's own, at its index in the interaction container, and stepped from it. Its ScGeom and
+	// EpsdPhys are written from the row (writeBack) only when something may read them: before an
+	// engine other than ForceResetter, the collider, NewtonIntegrator runs (a PyRunner: when it will
+	// fire), at the last step of a run or an O.step(), before O.save (preSave), when Python reads an
+	// interaction or a yade-rolling phys, and before the contact goes back to the functors. A row is
+	// used only while its interaction, geometry, phys and law are the ones it was taken from and no
+	// yade-rolling object has been written from Python since.
+	struct ArrayRow {
+		const Interaction* I = nullptr; // (null: no row)
+		shared_ptr<IGeom>  geomOwner;   // (held: a row never writes to freed memory)
+		shared_ptr<IPhys>  physOwner;
+		ScGeom*            geom;
+		EpsdPhys*          phys;
+		const LawFunctor*  law;
+		long               writes;   // rollingPythonWrites when taken
+		long               madeReal; // the interaction's iterMadeReal (another one at the same address has another)
+		Body::id_t         id1, id2;
+		bool               behind;   // its objects not written since its last step
+		bool               dashpot;  // C_r is not +0 (the law's own choice of copy)
+		bool               fullyMobilised;
+		// the state (what the objects hold after the row's last step)
+		Vector3r normal, contactPoint, shearInc, normalForce, shearForce, springTorque, rollingTorque;
+		Real     penetrationDepth, radius1, radius2;
+		// the phys constants (capPerForce: mu_r R_r, tanPhiSquared: tan(phi)^2, as the law takes them)
+		Real kn, ks, tanPhiSquared, capPerForce, kr, Cr, f;
+	};
+	struct BodyRow {
+		Vector3r pos, vel, angVel;
+		Real     radius;
+		bool     sphere; // a sphere that is not a clump, with a state: a row may use it
+	};
+	std::vector<ArrayRow>           rows;
+	std::vector<const Interaction*> rowIntr; // rows[i].I, apart: the check of every row before the pass reads only these
+	std::vector<BodyRow>            bodyRows;
+	bool                  rowsBehind = false; // some row's objects not written
+	// the law whose contacts take rows this step (one Law2_ScGeom_EpsdPhys_Epsd with no option on), or null
+	const LawFunctor* arrayLaw(const Fast& fast) const;
+	void              gatherBodies();
+	// row i's step, if it has a usable row (true), as the fallback path would compute it
+	bool arrayStep(long i, const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink);
+	// a potential sphere-sphere interaction whose spheres are out of reach, as contact() finds it (true: nothing to do)
+	bool outOfReach(const Interaction& I, const Fast& fast) const;
+	// after the fallback path: row i taken from the contact's objects if it qualifies, else cleared
+	void takeRow(long i, const shared_ptr<Interaction>& I, const Fast& fast);
+	static void writeBack(ArrayRow& row);
+	// rows whose interaction is no longer at their index (erased, or moved by an erasure) written and
+	// dropped; the rows resized to the container
+	void reconcileRows(long size);
+	// whether an engine other than those known not to read contacts may run before this loop's next step
+	bool readerMayRun() const;
+	// the moment at which the objects must hold the rows' state: every row written
+	void writeRows();
+	// (the scenes' loops with rows behind: Python's reads write them first)
+	static void writeRowsOfEveryLoop();
+	static void installPythonReadHook();
+	static boost::python::object pyReadHook(boost::python::object self, boost::python::object name);
+public:
+	virtual ~FusedInteractionLoop();
+	void preSave(FusedInteractionLoop&);
+	void postLoad(FusedInteractionLoop&);
+private:
 	// the geometry of a sphere-sphere contact within reach (the distance test done), as
 	// Ig2_Sphere_Sphere_ScGeom::go computes it; with `turn` (an existing contact whose law turns with
 	// the loop) the turn of ScGeom::precompute into turn[0], turn[1] instead of the geometry: true if so
@@ -55,12 +125,12 @@ class FusedInteractionLoop : public InteractionLoop {
 	bool precomputeOrTurn(ScGeom& geom, const State& s1, const State& s2, const Vector3r& shift2, const shared_ptr<Interaction>& I, const Vector3r& normal, bool isNew,
 	                      bool avoidGranularRatcheting, Vector3r* turn) const;
 	// one interaction of the loop; counts[0] and [1]: contacts on the fast path and through YADE's
-	// functors, counts[2]: those of [0] whose turn the loop computed
+	// functors, counts[2]: those of [0] whose turn the loop computed, counts[3]: those of [0] from rows
 	template <bool Periodic>
-	void contact(const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3]);
+	void contact(const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[4]);
 	// this thread's share of the interactions (an OpenMP worksharing loop, inside the parallel region)
-	template <bool Periodic>
-	void share(InteractionContainer& intrs, long size, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[3]);
+	template <bool Periodic, bool Arrays>
+	void share(InteractionContainer& intrs, long size, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize, bool removeUnseen, long (&counts)[4]);
 	// the per-thread sums added to the ForceContainer and zeroed
 	void flush(int threads);
 
@@ -73,6 +143,8 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(FusedInteractionLoop,InteractionLoop,"Opt-in replacement of :yref:`InteractionLoop` for scenes with the yade-rolling laws, constructed and configured exactly as it (the three functor lists, :yref:`callbacks<InteractionLoop.callbacks>`, ``ompThreads``) and a subclass of it, so that :yref:`O.interactions<Omega.interactions>`, ``I.geom``/``I.phys``, ``O.save``/``O.load``, ``O.trackEnergy``, periodic cells and the collider work as with it. Per contact it computes the :yref:`Ig2_Sphere_Sphere_ScGeom` and :yref:`Ig2_Wall_Sphere_ScGeom` geometries itself (the functors' arithmetic, the same results), does not call an existing contact's yade-rolling Ip2 (which would only test that the phys exists), and sums the linear family's forces and torques per thread, adding them to the ForceContainer once per body. Every other contact (facets, boxes, other functors, the Hertz-Mindlin family) goes through YADE's functors as in :yref:`InteractionLoop`; with :yref:`loopOnSortedInteractions<InteractionLoop.loopOnSortedInteractions>` it runs :yref:`InteractionLoop`'s own loop. The trajectory is :yref:`InteractionLoop`'s bit for bit with one thread when no engine before the loop adds forces, and to round-off otherwise (the sums are taken in another order).",
 		((long,fusedContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry was computed in the loop at the last step (sphere-sphere through :yref:`Ig2_Sphere_Sphere_ScGeom`, wall-sphere through :yref:`Ig2_Wall_Sphere_ScGeom`)."))
 		((long,functorContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry went through an Ig2 functor at the last step (facet, box, ...)."))
+		((bool,contactArrays,false,Attr::triggerPostLoad,"Keep the state of every type C contact of the linear family between two spheres (:yref:`Law2_ScGeom_EpsdPhys_Epsd` with no normal dashpot, twisting or energy tracing, a non-periodic scene) in arrays of the loop's own and step it from them; the contact's ``I.geom`` and ``I.phys`` are written at every step, so that Python, ``O.save`` and other engines see the same values as without. Values set from Python on a yade-rolling object between steps are taken (every row is taken again from the objects); a value set on ``I.geom`` (a :yref:`ScGeom`) from Python is not. The same trajectory bit for bit. Off: the loop as without this mode."))
+		((long,arrayContacts,0,(Attr::readonly|Attr::noSave),"Contacts stepped from the loop's arrays at the last step (:yref:`contactArrays<FusedInteractionLoop.contactArrays>`)."))
 		((long,turnedContacts,0,(Attr::readonly|Attr::noSave),"Contacts among :yref:`fusedContacts<FusedInteractionLoop.fusedContacts>` whose turn (the rotation of the tangent plane, ScGeom::precompute's) the loop computed itself at the last step, for a yade-rolling law of the linear family; the others (new contacts, other laws, the Hertz-Mindlin family) use ScGeom::precompute."))
 		,/*ctor*/
 		,/*py*/ .def("compactContacts",&FusedInteractionLoop::compactContacts,(boost::python::arg("shuffleSeed")=-1),"Reallocate the geometry and phys of every real contact of the current scene, copies made in the order of :yref:`O.interactions<Omega.interactions>` (the order the loops visit) before any is swapped in, so that they lie in memory in that order, as after ``O.save`` then ``O.load``. Contacts made and broken over a long run leave these objects scattered over the heap and the step waits on memory (measured in docs/performance.md: 1.6-1.9 x at 10,000 spheres on a loaded machine). Known types only (ScGeom, ScGeom6D, FrictPhys, MindlinPhys and the yade-rolling phys classes); others stay where they are. The trajectory does not change (tested). A Python reference to an old ``I.geom`` or ``I.phys`` held across the call keeps the old object, which no longer follows the contact. Call it between steps (RuntimeError while the scene runs). Returns the number of contacts moved; works whichever loop the scene uses. With ``shuffleSeed`` >= 0 the copies are made in a shuffled order instead (a scattered heap, to measure what scatter costs).")

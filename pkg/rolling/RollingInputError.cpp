@@ -1,5 +1,6 @@
 // RollingInputError: an input error met inside a step raised from the step (RollingResistance.hpp).
 #include "RollingCommon.hpp"
+#include "FusedInteractionLoop.hpp"
 #include <core/Cell.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Omega.hpp>
@@ -33,10 +34,21 @@ InteractionLoop* RollingInputError::loopHolding(const Scene* scene, const Functo
 
 RollingInputError& RollingInputError::pending(Scene* scene, const Engine* loop)
 {
+	if (!loop)
+		for (const auto& e : scene->engines)
+			if (dynamic_cast<const InteractionLoop*>(e.get())) {
+				loop = e.get();
+				break;
+			}
+	// a FusedInteractionLoop delivers its own at the end of its step
+	if (auto* fused = dynamic_cast<FusedInteractionLoop*>(const_cast<Engine*>(loop))) {
+		if (!fused->ownPending) fused->ownPending = shared_ptr<RollingInputError>(new RollingInputError);
+		return *fused->ownPending;
+	}
 	auto& engines = scene->engines;
 	size_t at     = engines.size();
 	for (size_t i = 0; i < engines.size() && at == engines.size(); i++)
-		if (engines[i].get() == loop || (!loop && dynamic_cast<const InteractionLoop*>(engines[i].get()))) at = i + 1;
+		if (engines[i].get() == loop) at = i + 1;
 	// already there: this step has an error (or an install) for this loop
 	if (at < engines.size())
 		if (auto* r = dynamic_cast<RollingInputError*>(engines[at].get())) return *r;

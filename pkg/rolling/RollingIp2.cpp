@@ -1,5 +1,6 @@
 // RollingMat's checks and the Ip2 functors of both contact families (RollingResistance.hpp).
 #include "RollingCommon.hpp"
+#include "FusedInteractionLoop.hpp"
 #include <core/Cell.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Omega.hpp>
@@ -77,8 +78,8 @@ void Ip2_RollingMat_RollingMat_RollingPhys::pyCheckEngines(const std::vector<sha
 			out += (out.empty() ? "" : ", ") + n;
 		return out.empty() ? std::string("none") : out;
 	};
-	for (const auto& e : engines) {
-		const auto* loop = dynamic_cast<const InteractionLoop*>(e.get());
+	for (size_t at = 0; at < engines.size(); at++) {
+		const auto* loop = dynamic_cast<const InteractionLoop*>(engines[at].get());
 		if (!loop) continue;
 		std::vector<std::string> laws, ours;
 		for (const auto& f : loop->lawDispatcher->functors) {
@@ -99,6 +100,11 @@ void Ip2_RollingMat_RollingMat_RollingPhys::pyCheckEngines(const std::vector<sha
 				        + joined(laws) + ". Pair each Ip2 with its own Law2 (its lawClass).");
 		}
 		if (ours.empty()) continue;
+		// nothing after the loop would let an error of its step stop that step (RollingInputError): raised
+		// at the start of the next one, it would sit in O.engines in between
+		if (at + 1 == engines.size() && !dynamic_cast<const FusedInteractionLoop*>(loop))
+			throw std::invalid_argument("InteractionLoop: the loop with the yade-rolling functors (" + joined(ours)
+			                            + ") is the last engine; put NewtonIntegrator (or any engine) after it, or use FusedInteractionLoop, which raises its errors itself.");
 		const std::vector<std::string> allowed = acceptedGeometryFunctors();
 		std::vector<std::string>       bad;
 		for (const auto& f : loop->geomDispatcher->functors)

@@ -176,6 +176,9 @@ __attribute__((noinline, cold)) bool Law2_ScGeom_RollingPhys_Rolling::nonFinite(
 	return false;
 }
 
+// (FusedInteractionLoop's contact arrays report type C's through it)
+template bool Law2_ScGeom_RollingPhys_Rolling::nonFinite<EpsdPhys>(const Interaction*, const EpsdPhys&, const ScGeom&, Real) const;
+
 void Law2_ScGeom_RollingPhys_Rolling::addEnergy(const Interaction* I, Real value, const char* name, int& index, bool reset)
 {
 #ifdef YADE_MPI

@@ -67,8 +67,11 @@ namespace {
 	const char* const finiteVectors[] = { "springTorque" };
 } // namespace
 
+std::atomic<long> rollingPythonWrites { 0 };
+
 void rollingCheckedSetattr(boost::python::object self, const std::string& name, const boost::python::object& value)
 {
+	++rollingPythonWrites;
 	namespace py = boost::python;
 	const std::string cls = py::extract<std::string>(self.attr("__class__").attr("__name__"));
 	if (const AttrRange* r = attrRange(name)) {

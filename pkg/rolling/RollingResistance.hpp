@@ -4,6 +4,7 @@
 // Law2_ScGeom_FrictPhys_CundallStrack (the same arithmetic, bit for bit, in the base Law2), so the
 // only difference between the classes, and against YADE's own linear law, is the rolling resistance.
 #pragma once
+#include <atomic>
 
 #include <core/Dispatching.hpp>
 #include <core/Callbacks.hpp>
@@ -68,6 +69,9 @@ REGISTER_SERIALIZABLE(RollingMat);
 // the classes' __setattr__ (the attributes stay as declared; the ranges are those of the materials'
 // and functors' attributes these values come from).
 void rollingCheckedSetattr(boost::python::object self, const std::string& name, const boost::python::object& value);
+// attribute writes from Python to yade-rolling objects so far: FusedInteractionLoop's contact arrays
+// take their rows again when it changes
+extern std::atomic<long> rollingPythonWrites;
 #define YADE_ROLLING_CHECKED_SETATTR .def("__setattr__", &rollingCheckedSetattr)
 
 // The keys of O.energy the laws add to, the one list of them (Python reads it:
@@ -287,6 +291,7 @@ template <class PhysT> OptionalContactState& optionalState(PhysT& phys)
 // that engine back and raises, so that the step stops before anything (NewtonIntegrator first) acts on
 // the loop's forces. The error lives only until then: no flag, no engine, no rewind is left in the
 // scene, in O.engines or in a saved simulation, whatever the user does after the exception.
+// A FusedInteractionLoop holds it itself and delivers it at the end of its own step.
 class RollingInputError : public GlobalEngine {
 	shared_ptr<Engine> displaced;        // the engine whose place this one holds for the rest of the step
 	size_t             slot         = 0; // its index in scene->engines
@@ -313,7 +318,7 @@ public:
 	// the InteractionLoop (or FusedInteractionLoop) whose dispatchers hold functor, null if none
 	static InteractionLoop* loopHolding(const Scene* scene, const Functor* functor);
 	void                    action() override;
-	YADE_CLASS_BASE_DOC_ATTRS(RollingInputError,GlobalEngine,"Raises an input error found by a yade-rolling functor inside :yref:`InteractionLoop` (for instance a rolling law given a contact geometry it cannot use, or a contact whose force came out infinite or NaN) as a Python ``ValueError`` from the ``O.step()`` that met it (``RuntimeError`` with the same message from ``O.run(..., wait=True)``/``O.wait()``, which is how YADE reports errors of a running simulation). Never needed in a script, and not seen in ``O.engines`` between steps while an engine follows the loop: the functor puts it in the place of the engine that follows the loop for the rest of the step; when the step reaches that place it puts the engine back and raises, so that no engine after the loop (:yref:`NewtonIntegrator`) runs in that step and ``O.iter``, ``O.time``, the bodies and a periodic cell stay as at the end of the last good step. A functor called from Python between steps (the Ip2 by ``utils.createInteraction``) raises at once instead. (A loop with no engine after it: raised at the start of the next step; until then it is the first of the scene's next engines, which ``O.engines`` shows and ``O.save`` keeps, and an assignment to ``O.engines`` in between is replaced by them at that step.)",
+	YADE_CLASS_BASE_DOC_ATTRS(RollingInputError,GlobalEngine,"Raises an input error found by a yade-rolling functor inside :yref:`InteractionLoop` (for instance a rolling law given a contact geometry it cannot use, or a contact whose force came out infinite or NaN) as a Python ``ValueError`` from the ``O.step()`` that met it (``RuntimeError`` with the same message from ``O.run(..., wait=True)``/``O.wait()``, which is how YADE reports errors of a running simulation). Never needed in a script, and not seen in ``O.engines`` between steps while an engine follows the loop: the functor puts it in the place of the engine that follows the loop for the rest of the step; when the step reaches that place it puts the engine back and raises, so that no engine after the loop (:yref:`NewtonIntegrator`) runs in that step and ``O.iter``, ``O.time``, the bodies and a periodic cell stay as at the end of the last good step. A functor called from Python between steps (the Ip2 by ``utils.createInteraction``) raises at once instead. A :yref:`FusedInteractionLoop` raises its functors' errors itself at the end of its own step, and never puts this engine in ``O.engines``. (YADE's :yref:`InteractionLoop` with no engine after it: raised at the start of the next step; until then it is the first of the scene's next engines, which ``O.engines`` shows and ``O.save`` keeps, and an assignment to ``O.engines`` in between is replaced by them at that step. ``Ip2_RollingMat_RollingMat_RollingPhys.checkEngines`` refuses that order.)",
 		((string,message,"",(Attr::readonly|Attr::noSave),"The error to raise."))
 	);
 };
@@ -603,6 +608,7 @@ class Law2_ScGeom_RollingPhys_Rolling : public Law2_ScGeom_FrictPhys_CundallStra
 	Real acceptedOmegaThreshold = 1e-12;
 	template <class Sink> friend struct LinearFamily;
 	template <class Sink> friend struct MindlinFamily;
+	friend class FusedInteractionLoop; // (its contact arrays report a non-finite result as the law does)
 
 protected:
 	struct Contact {

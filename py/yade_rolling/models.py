@@ -274,10 +274,11 @@ def geometry_functors():
     return list(W.Ip2_RollingMat_RollingMat_RollingPhys().geometryFunctors)
 
 
-def fuse_loops(O=None):
+def fuse_loops(O=None, arrays=False):
     """Replace every InteractionLoop of O.engines by a FusedInteractionLoop with the same functors,
-    callbacks and thread count (the same trajectory, at a lower cost per contact; docs/performance.md).
-    Returns the new engines. A loop that is already fused is kept."""
+    callbacks and thread count (the same trajectory, at a lower cost per contact; docs/performance.md),
+    with its contactArrays mode if `arrays`. Returns the new engines. A loop that is already fused is
+    kept."""
     import yade
     O = O or yade.Omega()
     engines, fused = list(O.engines), []
@@ -285,7 +286,7 @@ def fuse_loops(O=None):
         if type(e) is W.InteractionLoop:
             f = W.FusedInteractionLoop(list(e.geomDispatcher.functors), list(e.physDispatcher.functors), list(e.lawDispatcher.functors))
             f.callbacks, f.ompThreads, f.loopOnSortedInteractions, f.label = list(e.callbacks), e.ompThreads, e.loopOnSortedInteractions, e.label
-            f.dead = e.dead
+            f.dead, f.contactArrays = e.dead, arrays
             engines[i] = f
             fused.append(f)
     O.engines = engines

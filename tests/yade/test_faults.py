@@ -141,6 +141,38 @@ class SavedScene(unittest.TestCase):
         O.load(path)
         self.assertEqual(self.names(), ENGINES)
 
+    def test_an_error_of_a_fused_loop_without_an_engine_after_it(self):
+        # the loop is the last engine: nothing of the step runs after it, and it raises the error itself
+        p = Params(young=4e7, mu_s=0.8, mu_r=0.2, eta_r=0.3)
+        for loop, after in ((W.FusedInteractionLoop, []), (W.FusedInteractionLoop, [W.NewtonIntegrator()]), (W.InteractionLoop, [W.NewtonIntegrator()])):
+            O.reset()
+            mat = O.materials.append(material(p))
+            O.bodies.append([utils.sphere((0, 0, 0), p.radius, material=mat), utils.sphere((0, 0, 2 * p.radius - 1e-5), p.radius, material=mat)])
+            _, law2 = functors('C', p)
+            O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()], verletDist=0),
+                         loop([W.Ig2_Sphere_Sphere_ScGeom()], [W.Ip2_RollingMat_RollingMat_RollingPhys()], [law2])] + after
+            O.dt = 1e-6
+            names = self.names()
+            with self.assertRaisesRegex(ValueError, 'is a base class'):
+                O.step()
+            self.assertEqual((O.iter, self.names()), (0, names), loop)
+            path = os.path.join(tempfile.mkdtemp(), 'scene.yade.gz')
+            O.save(path)
+            O.load(path)
+            self.assertEqual(self.names(), names)
+            with self.assertRaisesRegex(ValueError, 'is a base class'):
+                O.step()   # (the same contact, refused again: nothing was kept of the last attempt)
+
+    def test_a_plain_loop_without_an_engine_after_it_is_refused_by_the_check(self):
+        p = Params(young=4e7, mu_s=0.8, mu_r=0.2, eta_r=0.3)
+        ip2, law2 = functors('C', p)
+        engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()]), W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [ip2], [law2])]
+        with self.assertRaisesRegex(ValueError, r'\(.*Law2_ScGeom_EpsdPhys_Epsd.*\) is the last engine; put NewtonIntegrator'):
+            W.Ip2_RollingMat_RollingMat_RollingPhys.checkEngines(engines)
+        W.Ip2_RollingMat_RollingMat_RollingPhys.checkEngines(engines + [W.NewtonIntegrator()])
+        fused = W.FusedInteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [ip2], [law2])
+        W.Ip2_RollingMat_RollingMat_RollingPhys.checkEngines(engines[:2] + [fused])
+
 
 def tiny_scene():
     O.reset()
