@@ -8,6 +8,8 @@ import unittest
 from yade_rolling import report, sandpile, scenarios
 from yade_rolling.models import Params
 
+ROOT = os.path.abspath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+
 
 class Sandpile(unittest.TestCase):
     def test_reduced_pile_C_rests_A_creeps_B_flattens(self):
@@ -370,6 +372,18 @@ class Report(unittest.TestCase):
         self.assertEqual([numbers(r) for r in rows], [[1, 3125, 4560, 1.3, 1.2, 0.92, 0.9, 0.95, 0.87],
                                                       [2, 3125, 4560, 1.0, 0.8, 0.8, 0.78, 0.83, 0.75]])
         self.assertIn('commit abc1234', md)
+
+    def test_contact_arrays_table(self):
+        # the committed record tabled as recorded: the committed one itself
+        rec = json.load(open(os.path.join(ROOT, 'records', 'bench_step_arrays.json')))
+        md = report.contact_arrays_markdown(rec)
+        d = rec['10000']
+        row = table_rows(md)['type C, FusedInteractionLoop with contactArrays'][0]
+        self.assertEqual(numbers(row), [round(d['ms_per_step']['C-arrays'], 3), round(d['ratio_to_none']['C-arrays'], 3),
+                                        round(d['ratio_quartiles']['C-arrays'][0], 3), round(d['ratio_quartiles']['C-arrays'][1], 3),
+                                        round(d['loop_ratio_to_none']['C-arrays'], 3)])
+        self.assertIn('commit %s' % rec['_provenance']['commit'], md)
+        self.assertIn('%d of them stepped from rows' % d['fused_loop_counts']['C-arrays']['arrays'], md)
 
     def test_sweep_record_facts(self):
         rows = [dict(model=m, mu_r=mu, discs=300, t_flow=4.0, height=0.05 + 0.1 * mu, angle_deg=10 + 40 * mu, height_drift=0.0,
