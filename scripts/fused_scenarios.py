@@ -4,6 +4,8 @@
 # whole-run wall times are recorded.
 #   yade -n -j1 -x scripts/fused_scenarios.py [--repeats=2] [--discs=300] [--flow=1.0 (simulated s)] [--spheres=300] [--strain=0.03]
 #       [--models=C,A] [--out=records/fused_scenarios.json]
+#   --arrays=1: the sandpile only, FusedInteractionLoop without and with its contact arrays (contactArrays)
+#       instead of InteractionLoop and FusedInteractionLoop (the record's "interaction_loop" and "fused" are then those two)
 import json
 import os
 import subprocess
@@ -16,6 +18,7 @@ opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '
 REPEATS = int(opt.get('repeats', 2))
 MODELS = opt.get('models', 'C,A').split(',')
 OUT = opt.get('out', 'records/fused_scenarios.json')
+ARRAYS = opt.get('arrays', '0') == '1'
 
 
 def runs(name, fn):
@@ -33,8 +36,9 @@ def runs(name, fn):
 
 
 def pile(model):
-    def fn(fused):
-        spec = sandpile.SandpileSpec(n_discs=int(opt.get('discs', 300)), t_flow=float(opt.get('flow', 1.0)), fused=fused)
+    def fn(on):
+        loop = dict(fused=True, arrays=on) if ARRAYS else dict(fused=on, arrays=False)
+        spec = sandpile.SandpileSpec(n_discs=int(opt.get('discs', 300)), t_flow=float(opt.get('flow', 1.0)), **loop)
         t0 = time.time()
         r = sandpile.run(model, spec, progress=False)
         return (r.series['t'], r.series['height'], r.series['final']), time.time() - t0
@@ -53,10 +57,12 @@ def cell(model):
 out = dict(_provenance=dict(command='yade -n -j1 -x scripts/fused_scenarios.py ' + ' '.join(sys.argv[1:]),
                             commit=subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown',
                             date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()), load_average=os.getloadavg()[0]),
+           compared='FusedInteractionLoop without and with contactArrays' if ARRAYS else 'InteractionLoop and FusedInteractionLoop',
            sandpile={}, triaxial={})
 for m in MODELS:
     out['sandpile'][m] = runs('sandpile ' + m, pile(m))
-    out['triaxial'][m] = runs('triaxial ' + m, cell(m))
+    if not ARRAYS:   # (a periodic cell: no contact arrays yet)
+        out['triaxial'][m] = runs('triaxial ' + m, cell(m))
 os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)
 with open(OUT, 'w') as f:
     json.dump(out, f, indent=1)

@@ -72,7 +72,8 @@ if fused_steps:
     extra_md += report.fused_markdown(fused_steps, json.load(open(scen)) if os.path.exists(scen) else None, by_threads('fused_ab') or None)
 arrays = os.path.join(args.records, 'bench_step_arrays.json')
 if os.path.exists(arrays):
-    extra_md += report.contact_arrays_markdown(json.load(open(arrays)))
+    pile = os.path.join(args.records, 'sandpile_arrays.json')
+    extra_md += report.contact_arrays_markdown(json.load(open(arrays)), scenarios=json.load(open(pile)) if os.path.exists(pile) else None)
 cache = os.path.join(args.out, 'bench_cache.json')
 if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
     extra_md += report.cache_markdown(json.load(open(cache)))

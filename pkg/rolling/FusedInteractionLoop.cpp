@@ -350,7 +350,7 @@ void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, co
 	if (size_t(std::max(id1, id2)) >= bodyRows.size() || !bodyRows[id1].sphere || !bodyRows[id2].sphere) return;
 	auto& geom = static_cast<ScGeom&>(*I->geom);
 	auto& phys = static_cast<EpsdPhys&>(*I->phys);
-	if (Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.normalDampingCoefficient, phys.ktw)) return; // (the law's optionsOn)
+	if (phys.ktw > 0) return; // (twisting: through the law)
 	row.I = rowIntr[i]   = I;
 	row.geomOwner        = I->geom;
 	row.physOwner        = I->phys;
@@ -362,7 +362,10 @@ void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, co
 	row.id1              = id1;
 	row.id2              = id2;
 	row.behind           = false;
-	row.dashpot          = Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.dampingCoefficient);
+	// the law's choice of copy: with an option on (optionsOn: here the normal dashpot), the one with the rolling dashpot
+	row.options          = Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.normalDampingCoefficient, phys.ktw);
+	row.dashpot          = row.options || Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.dampingCoefficient);
+	row.normalDamping    = phys.normalDampingCoefficient;
 	row.fullyMobilised   = phys.fullyMobilised;
 	row.normal           = geom.normal;
 	row.contactPoint     = geom.contactPoint;
@@ -587,7 +590,7 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 		return true;
 	}
 
-	// the normal and shear forces: Law2_ScGeom_RollingPhys_Rolling::linearContact's (with no option)
+	// the normal and shear forces: Law2_ScGeom_RollingPhys_Rolling::linearContact's (no energy)
 	Vector3r& shearForce = row.shearForce;
 	shearForce -= shearForce.cross(turn[0]); // ScGeom::rotate's arithmetic, as AccumulatedForces::rotate
 	shearForce -= shearForce.cross(turn[1]);
@@ -600,9 +603,15 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 		const Real ratio = math::sqrt(maxFs) / shearForce.norm();
 		shearForce *= ratio;
 	}
-	const Vector3r force = -normalForce - shearForce;
+	const Vector3r force              = -normalForce - shearForce;
+	Real           normalDampingForce = 0;
+	if (row.options && row.normalDamping > 0) {
+		const Vector3r relVel = b2.vel - b1.vel;
+		const Real     vn     = relVel.dot(normal);
+		normalDampingForce    = math::max(-row.normalDamping * vn, -fn);
+	}
 
-	// type C: Law2_ScGeom_EpsdPhys_Epsd::goImpl's (no option)
+	// type C: Law2_ScGeom_EpsdPhys_Epsd::goImpl's (no energy)
 	kr::carryWithContact<Real>(row.springTorque, normal, (Real(0.5) * dt) * normal.dot(b1.angVel + b2.angVel));
 	const auto rel    = kr::splitRelativeRotation<Real>(b1.angVel - b2.angVel, normal);
 	const Real cap    = row.capPerForce * fn;
@@ -621,11 +630,11 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	row.rollingTorque  = moment1;
 	row.fullyMobilised = fullyMobilised;
 
-	// the moments and the one test per contact: Law2_ScGeom_RollingPhys_Rolling::finish's (sphericalBodies, no option)
+	// the moments and the one test per contact: Law2_ScGeom_RollingPhys_Rolling::finish's (sphericalBodies, no twisting)
 	const Vector3r torque1 = (r1 - 0.5 * penetrationDepth) * normal.cross(force) + moment1;
 	Vector3r       torque2 = (r2 - 0.5 * penetrationDepth) * normal.cross(force);
 	torque2 -= moment1;
-	const Vector3r force1 = force, force2 = -force1;
+	const Vector3r force1 = row.options ? Vector3r(force - normalDampingForce * normal) : force, force2 = -force1;
 	const Real     sum    = force1.squaredNorm() + torque1.squaredNorm();
 	if (nonFiniteSum(sum)) {
 		writeBack(row);

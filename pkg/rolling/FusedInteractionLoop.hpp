@@ -71,13 +71,14 @@ class FusedInteractionLoop : public InteractionLoop {
 		long               madeReal; // the interaction's iterMadeReal (another one at the same address has another)
 		Body::id_t         id1, id2;
 		bool               behind;   // its objects not written since its last step
-		bool               dashpot;  // C_r is not +0 (the law's own choice of copy)
+		bool               options;  // the law's optionsOn (the normal dashpot: twisting is not in a row)
+		bool               dashpot;  // the law's copy with the rolling dashpot
 		bool               fullyMobilised;
 		// the state (what the objects hold after the row's last step)
 		Vector3r normal, contactPoint, shearInc, normalForce, shearForce, springTorque, rollingTorque;
 		Real     penetrationDepth, radius1, radius2;
 		// the phys constants (capPerForce: mu_r R_r, tanPhiSquared: tan(phi)^2, as the law takes them)
-		Real kn, ks, tanPhiSquared, capPerForce, kr, Cr, f;
+		Real kn, ks, tanPhiSquared, capPerForce, kr, Cr, f, normalDamping;
 	};
 	struct BodyRow {
 		Vector3r pos, vel, angVel;
@@ -143,7 +144,7 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(FusedInteractionLoop,InteractionLoop,"Opt-in replacement of :yref:`InteractionLoop` for scenes with the yade-rolling laws, constructed and configured exactly as it (the three functor lists, :yref:`callbacks<InteractionLoop.callbacks>`, ``ompThreads``) and a subclass of it, so that :yref:`O.interactions<Omega.interactions>`, ``I.geom``/``I.phys``, ``O.save``/``O.load``, ``O.trackEnergy``, periodic cells and the collider work as with it. Per contact it computes the :yref:`Ig2_Sphere_Sphere_ScGeom` and :yref:`Ig2_Wall_Sphere_ScGeom` geometries itself (the functors' arithmetic, the same results), does not call an existing contact's yade-rolling Ip2 (which would only test that the phys exists), and sums the linear family's forces and torques per thread, adding them to the ForceContainer once per body. Every other contact (facets, boxes, other functors, the Hertz-Mindlin family) goes through YADE's functors as in :yref:`InteractionLoop`; with :yref:`loopOnSortedInteractions<InteractionLoop.loopOnSortedInteractions>` it runs :yref:`InteractionLoop`'s own loop. The trajectory is :yref:`InteractionLoop`'s bit for bit with one thread when no engine before the loop adds forces, and to round-off otherwise (the sums are taken in another order).",
 		((long,fusedContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry was computed in the loop at the last step (sphere-sphere through :yref:`Ig2_Sphere_Sphere_ScGeom`, wall-sphere through :yref:`Ig2_Wall_Sphere_ScGeom`)."))
 		((long,functorContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry went through an Ig2 functor at the last step (facet, box, ...)."))
-		((bool,contactArrays,false,Attr::triggerPostLoad,"Keep the state of every type C contact of the linear family between two spheres (:yref:`Law2_ScGeom_EpsdPhys_Epsd` with no normal dashpot, twisting or energy tracing, a non-periodic scene) in arrays of the loop's own and step it from them; the contact's ``I.geom`` and ``I.phys`` are written at every step, so that Python, ``O.save`` and other engines see the same values as without. Values set from Python on a yade-rolling object between steps are taken (every row is taken again from the objects); a value set on ``I.geom`` (a :yref:`ScGeom`) from Python is not. The same trajectory bit for bit. Off: the loop as without this mode."))
+		((bool,contactArrays,false,Attr::triggerPostLoad,"Keep the state of every type C contact of the linear family between two spheres (:yref:`Law2_ScGeom_EpsdPhys_Epsd` with no twisting or energy tracing, a non-periodic scene) in arrays of the loop's own and step it from them; the contact's ``I.geom`` and ``I.phys`` are written at every step, so that Python, ``O.save`` and other engines see the same values as without. Values set from Python on a yade-rolling object between steps are taken (every row is taken again from the objects); a value set on ``I.geom`` (a :yref:`ScGeom`) from Python is not. The same trajectory bit for bit. Off: the loop as without this mode."))
 		((long,arrayContacts,0,(Attr::readonly|Attr::noSave),"Contacts stepped from the loop's arrays at the last step (:yref:`contactArrays<FusedInteractionLoop.contactArrays>`)."))
 		((long,turnedContacts,0,(Attr::readonly|Attr::noSave),"Contacts among :yref:`fusedContacts<FusedInteractionLoop.fusedContacts>` whose turn (the rotation of the tangent plane, ScGeom::precompute's) the loop computed itself at the last step, for a yade-rolling law of the linear family; the others (new contacts, other laws, the Hertz-Mindlin family) use ScGeom::precompute."))
 		,/*ctor*/

@@ -274,6 +274,20 @@ def geometry_functors():
     return list(W.Ip2_RollingMat_RollingMat_RollingPhys().geometryFunctors)
 
 
+def run_steps(steps, O=None):
+    """Run `steps` steps as one O.run and wait for its end, looking every 0.2 ms (O.run(n, True) looks
+    every 40 ms, which would dominate short chunks). The chunk is one run: FusedInteractionLoop's
+    contact arrays write their contacts' objects at its end, where O.step() would have them written at
+    every step. An error of a step is raised as YADE raises those of a run (RuntimeError, O.wait())."""
+    import time
+    import yade
+    O = O or yade.Omega()
+    O.run(steps)
+    while O.running:
+        time.sleep(2e-4)
+    O.wait()
+
+
 def fuse_loops(O=None, arrays=False):
     """Replace every InteractionLoop of O.engines by a FusedInteractionLoop with the same functors,
     callbacks and thread count (the same trajectory, at a lower cost per contact; docs/performance.md),

@@ -624,9 +624,10 @@ def fused_markdown(steps, scenarios=None, saved_states=None):
     return '\n'.join(md) + '\n'
 
 
-def contact_arrays_markdown(rec, name='records/bench_step_arrays.json'):
-    """FusedInteractionLoop.contactArrays from its committed record (scripts/bench_step.py with the
-    variants none, C, C-fused and C-arrays): whole step and loop, against the no-rolling law."""
+def contact_arrays_markdown(rec, name='records/bench_step_arrays.json', scenarios=None):
+    """FusedInteractionLoop.contactArrays from its committed records: `rec` (scripts/bench_step.py with
+    the variants none, C, C-fused and C-arrays: whole step and loop, against the no-rolling law) and
+    `scenarios` (scripts/fused_scenarios.py --arrays=1: the sandpile without and with the arrays)."""
     pv = rec.get('_provenance', {})
     labels = {'none': 'linear law (no rolling), InteractionLoop', 'C': 'type C, InteractionLoop', 'C-fused': 'type C, FusedInteractionLoop',
               'C-arrays': 'type C, FusedInteractionLoop with contactArrays'}
@@ -644,6 +645,15 @@ def contact_arrays_markdown(rec, name='records/bench_step_arrays.json'):
                 q = d['ratio_quartiles'][v]
                 md.append('| %s | %.3f | %.3f | %.3f–%.3f | %.3f |' % (labels[v], d['ms_per_step'][v], d['ratio_to_none'][v], q[0], q[1],
                                                                     d['loop_ratio_to_none'][v]))
+        md.append('')
+    if scenarios:
+        pv = scenarios.get('_provenance', {})
+        md.append('**The sandpile on it** (`%s`, commit %s, %s, load average %.1f): the whole reduced run under FusedInteractionLoop '
+                  'without and with the arrays, in turn; "same" means heights and final positions equal bit for bit.\n'
+                  % (pv.get('command', '?'), pv.get('commit', '?'), pv.get('date', '?'), pv.get('load_average', float('nan'))))
+        md += ['| class | same results | without arrays wall [s] | with arrays wall [s] | speed-up |', '|---|---|---|---|---|']
+        for m, d in sorted(scenarios.get('sandpile', {}).items()):
+            md.append('| %s | %s | %.1f | %.1f | %.2f x |' % (m, 'yes' if d['same'] else '**no**', d['wall_s_interaction_loop'], d['wall_s_fused'], d['speedup']))
         md.append('')
     return '\n'.join(md) + '\n'
 

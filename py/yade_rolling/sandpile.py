@@ -40,7 +40,7 @@ import yade.wrapper as W
 from yade import utils
 
 from . import checkpoint
-from .models import Params, functors, fuse_loops, material, stable_dt
+from .models import Params, functors, fuse_loops, material, run_steps, stable_dt
 from .scenarios import Result
 
 O = yade.Omega()
@@ -79,6 +79,7 @@ class SandpileSpec:
     safety: float = 0.3          # fraction of the stable time step
     seed: int = 1
     fused: bool = True           # contacts in FusedInteractionLoop (the same trajectory, cheaper); False: YADE's InteractionLoop
+    arrays: bool = True          # with its contact arrays (FusedInteractionLoop.contactArrays: the same trajectory, cheaper)
 
     @property
     def scale(self):
@@ -149,7 +150,7 @@ def build(model, s):
         W.NewtonIntegrator(damping=s.damping, gravity=(0, 0, -9.81)),
     ]
     if s.fused:
-        fuse_loops()
+        fuse_loops(arrays=s.arrays)
     return ids, channel_bottom
 
 
@@ -265,8 +266,7 @@ def run(model, spec=None, progress=True):
     n_chunks = max(1, int(round(s.t_flow / s.sample_every)))
     steps = max(1, int(round(s.sample_every / dt)))
     for k in range(n_chunks):
-        for _ in range(steps):
-            O.step()
+        run_steps(steps)
         times.append(O.time)
         heights.append(pile_height(ids, channel_bottom, d))
         if progress and (k + 1) % max(1, n_chunks // 10) == 0:
@@ -329,8 +329,7 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
     next_ckpt = O.time + checkpoint_every
     next_progress = O.time + progress_every
     while O.time < s.t_flow - 0.5 * dt * steps:
-        for _ in range(steps):
-            O.step()
+        run_steps(steps)
         meta['t'].append(O.time)
         meta['height'].append(pile_height(ids, channel_bottom, d))
         meta['kinetic'].append(kinetic_energy(ids))

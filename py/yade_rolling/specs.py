@@ -8,7 +8,7 @@ from dataclasses import dataclass
 # fields that choose how a run is computed, not what it computes (a run made either way is the same
 # measurement: the fused loop follows InteractionLoop's trajectory, tests/yade/test_fused.py); left out
 # when a stored run is compared with the one asked for
-HOW_NOT_WHAT = frozenset(('fused',))
+HOW_NOT_WHAT = frozenset(('fused', 'arrays'))
 
 
 @dataclass

@@ -219,15 +219,21 @@ class Scenarios(unittest.TestCase):
         # SandpileSpec.fused: the same pile (facets, walls, the normal dashpot), bit for bit
         from yade_rolling import sandpile
         runs = []
-        for fused in (False, True):
-            r = sandpile.run('C', sandpile.SandpileSpec(n_discs=60, t_flow=0.4, fused=fused), progress=False)
+        for fused, arrays in ((False, False), (True, False), (True, True)):
+            r = sandpile.run('C', sandpile.SandpileSpec(n_discs=60, t_flow=0.4, fused=fused, arrays=arrays), progress=False)
             runs.append((r.series['height'], r.series['final']))
             if fused:
                 # measured 21 of its 22 contacts at 0.4 s: 10 between discs, 11 with the front and back walls
                 self.assertGreater(fused_loop().turnedContacts, 15)
                 self.assertEqual(fused_loop().functorContacts, 0)   # no facet reached yet: every geometry the loop's own
+                # the contacts between discs from the loop's rows (with the normal dashpot), the walls' through the law
+                if arrays:
+                    self.assertGreater(fused_loop().arrayContacts, 5)
+                else:
+                    self.assertEqual(fused_loop().arrayContacts, 0)
         self.assertGreater(max(runs[0][0]), 0)
         self.assertEqual(runs[1], runs[0])
+        self.assertEqual(runs[2], runs[0])
 
 
 class Periodic(unittest.TestCase):
