@@ -327,9 +327,11 @@ void FusedInteractionLoop::gatherBodies()
 	for (size_t id = 0; id < bodies.size(); id++) {
 		const Body* b  = bodies[id].get();
 		BodyRow&    r  = bodyRows[id];
-		const auto* sp = b && b->shape && b->state && !b->isClump() ? dynamic_cast<const Sphere*>(b->shape.get()) : nullptr;
-		r.sphere       = sp != nullptr;
-		if (!sp) continue;
+		// (exactly a Sphere: a typeid test, not a dynamic_cast, for every body at every step)
+		const Shape* shape = b && b->state && !b->isClump() ? b->shape.get() : nullptr;
+		r.sphere           = shape && typeid(*shape) == typeid(Sphere);
+		if (!r.sphere) continue;
+		const auto* sp = static_cast<const Sphere*>(shape);
 		r.pos    = b->state->se3.position;
 		r.vel    = b->state->vel;
 		r.angVel = b->state->angVel;

@@ -202,6 +202,9 @@ class SaveLoadAndThreads(unittest.TestCase):
             line = [l for l in r.stdout.splitlines() if l.startswith('PROBE')]
             self.assertTrue(line, r.stdout[-2000:] + r.stderr[-2000:])
             outs.append([[float(v) for v in l.split()[1:]] for l in line])
+            arrays = [int(l.split()[1]) for l in r.stdout.splitlines() if l.startswith('ARRAYS')]
+            self.assertEqual(len(arrays), 1)
+            self.assertGreater(arrays[0], 100, j)   # most of the box's contacts between spheres stepped from rows, split between the threads
         # Every class agrees to round-off on the four scenes (column: at most two contacts per body, so
         # the bits are the same; pyramid, linear and Hertz-Mindlin: three or four, measured differences
         # <= 3.6e-15 rad/s on spins of ~15 rad/s; box: 300 steps from the same poured state, where a body's contacts are split between
@@ -209,9 +212,11 @@ class SaveLoadAndThreads(unittest.TestCase):
         # (shear + rolling) once per body. Over a longer pour the two runs part as any perturbed granular
         # flow does (measured after 25,000 steps from the grid: positions apart by the spheres' size).
         self.assertEqual([len(x) for x in outs[0]], [len(x) for x in outs[1]])
-        self.assertEqual(len(outs[0]), 20)
+        self.assertEqual(len(outs[0]), 21)
         names = (['column ' + m for m in 'ABCD'] + ['pyramid ' + m for m in 'ABCD'] + ['pyramid Hertz ' + m for m in 'ABCD']
-                 + ['box ' + m for m in 'ABCD'] + ['box fused ' + m for m in 'ABCD'])
+                 + ['box ' + m for m in 'ABCD'] + ['box fused ' + m for m in 'ABCD'] + ['box arrays C'])
+        # with the contact arrays too
+        self.assertEqual(outs[0][names.index('box arrays C')], outs[0][names.index('box C')])
         # FusedInteractionLoop continues the same saved boxes: with one thread bit for bit InteractionLoop's
         for m in 'ABCD':
             self.assertEqual(outs[0][names.index('box fused ' + m)], outs[0][names.index('box ' + m)], m)

@@ -26,4 +26,11 @@ if len(sys.argv) > 2:
         O.run(300, True)
         vals = [c for b in O.bodies for c in tuple(b.state.pos) + tuple(b.state.angVel)]
         print('PROBE ' + ' '.join('%.17g' % v for v in vals), flush=True)
+    # and type C's with its contact arrays
+    O.load(sys.argv[2] + 'C.yade.gz')
+    loop = fuse_loops(arrays=True)[0]
+    O.run(300, True)
+    vals = [c for b in O.bodies for c in tuple(b.state.pos) + tuple(b.state.angVel)]
+    print('PROBE ' + ' '.join('%.17g' % v for v in vals), flush=True)
+    print('ARRAYS %d' % loop.arrayContacts, flush=True)
 os._exit(0)
