@@ -370,15 +370,8 @@ void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, co
 	row.normalDamping    = phys.normalDampingCoefficient;
 	row.fullyMobilised   = phys.fullyMobilised;
 	row.normal           = geom.normal;
-	row.contactPoint     = geom.contactPoint;
-	row.shearInc         = geom.shearInc;
-	row.penetrationDepth = geom.penetrationDepth;
-	row.radius1          = geom.radius1;
-	row.radius2          = geom.radius2;
-	row.normalForce      = phys.normalForce;
 	row.shearForce       = phys.shearForce;
 	row.springTorque     = phys.springTorque;
-	row.rollingTorque    = phys.rollingTorque;
 	row.kn               = phys.kn;
 	row.ks               = phys.ks;
 	row.tanPhiSquared    = math::pow(phys.tangensOfFrictionAngle, 2);
@@ -388,23 +381,41 @@ void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, co
 	row.f                = phys.plasticDamping;
 }
 
-void FusedInteractionLoop::writeBack(ArrayRow& row)
+void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt)
 {
+	// what the row's last step left in the objects: its state, and what that step computed from the
+	// bodies as they were then (`bodies`), by arrayStep's arithmetic in its order (the same bits)
 	if (!row.behind) return;
-	ScGeom&   g        = *row.geom;
-	EpsdPhys& p        = *row.phys;
-	g.contactPoint     = row.contactPoint;
-	g.penetrationDepth = row.penetrationDepth;
-	g.radius1          = row.radius1;
-	g.radius2          = row.radius2;
-	g.normal           = row.normal;
-	g.shearInc         = row.shearInc;
-	p.normalForce      = row.normalForce;
-	p.shearForce       = row.shearForce;
-	p.springTorque     = row.springTorque;
-	p.rollingTorque    = row.rollingTorque;
-	p.fullyMobilised   = row.fullyMobilised;
-	row.behind         = false;
+	const BodyRow& b1     = bodies[row.id1];
+	const BodyRow& b2     = bodies[row.id2];
+	ScGeom&        g      = *row.geom;
+	EpsdPhys&      p      = *row.phys;
+	const Vector3r shift2 = Vector3r::Zero();
+	const Real     r1 = b1.radius, r2 = b2.radius;
+	const Vector3r& normal           = row.normal;
+	const Vector3r  centres          = (b2.pos + shift2) - b1.pos; // (held, as arrayStep holds it, then its norm)
+	const Real      penetrationDepth = r1 + r2 - centres.norm();
+	g.contactPoint                  = b1.pos + (r1 - 0.5 * penetrationDepth) * normal;
+	g.penetrationDepth              = penetrationDepth;
+	g.radius1                       = r1;
+	g.radius2                       = r2;
+	g.normal                        = normal;
+	const Real alpha                = (r1 + r2) / (r1 + r2 - penetrationDepth);
+	Vector3r   relativeVelocity     = (b2.vel - b1.vel) * alpha + b2.angVel.cross(-r2 * normal) - b1.angVel.cross(r1 * normal);
+	relativeVelocity += alpha * shift2;
+	relativeVelocity = relativeVelocity - normal.dot(relativeVelocity) * normal;
+	g.shearInc       = relativeVelocity * dt;
+	p.normalForce    = (row.kn * math::max(penetrationDepth, Real(0))) * normal;
+	p.shearForce     = row.shearForce;
+	p.springTorque   = row.springTorque;
+	p.fullyMobilised = row.fullyMobilised;
+	if (row.dashpot) { // (epsdUpdate's dashpot: f C_r at full mobilisation, C_r below)
+		const auto rel  = kr::splitRelativeRotation<Real>(b1.angVel - b2.angVel, normal);
+		const Real Cr   = row.fullyMobilised ? row.f * row.Cr : row.Cr;
+		p.rollingTorque = row.springTorque - Cr * rel.omegaRolling;
+	} else
+		p.rollingTorque = row.springTorque;
+	row.behind = false;
 }
 
 void FusedInteractionLoop::reconcileRows(long size)
@@ -415,7 +426,7 @@ void FusedInteractionLoop::reconcileRows(long size)
 	for (size_t i = 0; i < rowIntr.size(); i++) {
 		if (!rowIntr[i] || (long(i) < size && intrs[i].get() == rowIntr[i])) continue;
 		ArrayRow& row = rows[i];
-		writeBack(row);
+		writeBack(row, bodyRows, rowsDt); // (before this step's gather: the bodies of the row's last step)
 		row.I = rowIntr[i] = nullptr;
 		row.geomOwner.reset();
 		row.physOwner.reset();
@@ -443,7 +454,7 @@ void FusedInteractionLoop::writeRows()
 {
 	if (!rowsBehind) return;
 	for (auto& row : rows)
-		if (row.I) writeBack(row);
+		if (row.I) writeBack(row, bodyRows, rowsDt);
 	rowsBehind = false;
 }
 
@@ -553,14 +564,13 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	// bodies spheres: else back to the functors, its objects written first
 	if (row.law != fast.arrayLaw || row.writes != rollingPythonWrites || I->iterMadeReal != row.madeReal || I->geom.get() != row.geom || I->phys.get() != row.phys
 	    || I->functorCache.constLaw.get() != row.law || I->functorCache.geom.get() != fast.sphereSphere || !bodyRows[row.id1].sphere || !bodyRows[row.id2].sphere) {
-		writeBack(row);
+		writeBack(row, lastBodyRows, rowsDt);
 		row.I = rowIntr[i] = nullptr;
 		return false;
 	}
 	const BodyRow& b1 = bodyRows[row.id1];
 	const BodyRow& b2 = bodyRows[row.id2];
 	const Real     dt = scene->dt;
-	row.behind        = true;
 
 	// the geometry: Ig2_Sphere_Sphere_ScGeom::go's arithmetic (YADE 2025.2.0), then ScGeom::precompute's turn
 	// and shear increment as precomputeOrTurn computes them, in their order (the zero shifts too: the
@@ -571,26 +581,32 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	const Real     norm   = normal.norm();
 	normal /= norm;
 	const Real penetrationDepth = r1 + r2 - norm;
-	row.contactPoint            = b1.pos + (r1 - 0.5 * penetrationDepth) * normal;
-	row.penetrationDepth        = penetrationDepth;
-	row.radius1                 = r1;
-	row.radius2                 = r2;
-	Vector3r turn[2];
+	Vector3r   turn[2];
 	turn[0]          = row.normal.cross(normal);
 	const Real angle = dt * 0.5 * row.normal.dot(b1.angVel + b2.angVel);
 	turn[1]          = angle * row.normal;
-	row.normal       = normal;
 	const Real alpha = (r1 + r2) / (r1 + r2 - penetrationDepth);
 	Vector3r   relativeVelocity = (b2.vel - b1.vel) * alpha + b2.angVel.cross(-r2 * normal) - b1.angVel.cross(r1 * normal);
 	relativeVelocity += alpha * shift2;
 	relativeVelocity = relativeVelocity - normal.dot(relativeVelocity) * normal;
-	row.shearInc     = relativeVelocity * dt;
-	if (penetrationDepth < 0) { // the law's opening (neverErase is off for a row's law)
-		writeBack(row); // (as a Python reference to them would have them)
+	const Vector3r shearInc = relativeVelocity * dt;
+	if (penetrationDepth < 0) {
+		// the law's opening (neverErase is off for a row's law): the phys as the last step left it,
+		// the geometry this step's, as a Python reference to them would have them
+		writeBack(row, lastBodyRows, rowsDt);
+		ScGeom& g          = *row.geom;
+		g.contactPoint     = b1.pos + (r1 - 0.5 * penetrationDepth) * normal;
+		g.penetrationDepth = penetrationDepth;
+		g.radius1          = r1;
+		g.radius2          = r2;
+		g.normal           = normal;
+		g.shearInc         = shearInc;
 		row.I = rowIntr[i] = nullptr;
 		scene->interactions->requestErase(Ip);
 		return true;
 	}
+	row.behind = true;
+	row.normal = normal;
 
 	// the normal and shear forces: Law2_ScGeom_RollingPhys_Rolling::linearContact's (no energy)
 	Vector3r& shearForce = row.shearForce;
@@ -599,7 +615,7 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	const Real     un          = math::max(penetrationDepth, Real(0));
 	const Real     fn          = row.kn * un;
 	const Vector3r normalForce = fn * normal;
-	shearForce -= row.ks * row.shearInc;
+	shearForce -= row.ks * shearInc;
 	const Real maxFs = normalForce.squaredNorm() * row.tanPhiSquared;
 	if (shearForce.squaredNorm() > maxFs) {
 		const Real ratio = math::sqrt(maxFs) / shearForce.norm();
@@ -628,8 +644,6 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 		fullyMobilised  = step.fullyMobilised;
 		moment1         = row.springTorque;
 	}
-	row.normalForce    = normalForce;
-	row.rollingTorque  = moment1;
 	row.fullyMobilised = fullyMobilised;
 
 	// the moments and the one test per contact: Law2_ScGeom_RollingPhys_Rolling::finish's (sphericalBodies, no twisting)
@@ -639,7 +653,7 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	const Vector3r force1 = row.options ? Vector3r(force - normalDampingForce * normal) : force, force2 = -force1;
 	const Real     sum    = force1.squaredNorm() + torque1.squaredNorm();
 	if (nonFiniteSum(sum)) {
-		writeBack(row);
+		writeBack(row, bodyRows, dt);
 		const auto* law = static_cast<const Law2_ScGeom_RollingPhys_Rolling*>(row.law);
 		law->nonFinite(I, *row.phys, *row.geom, fn);
 		row.I = rowIntr[i] = nullptr;
@@ -688,6 +702,9 @@ void FusedInteractionLoop::loopStep()
 {
 	// the sorted order (a debugging aid for parallel runs, slow by design) is InteractionLoop's own
 	if (loopOnSortedInteractions) {
+		writeRows();
+		rows.clear();
+		rowIntr.clear();
 		InteractionLoop::action();
 		return;
 	}
@@ -735,8 +752,9 @@ void FusedInteractionLoop::loopStep()
 	Fast fast   = findFast();
 	fast.arrayLaw = arrayLaw(fast);
 	if (fast.arrayLaw) {
-		gatherBodies();
 		reconcileRows(size);
+		std::swap(bodyRows, lastBodyRows); // (the last step's bodies, for rows written during this one)
+		gatherBodies();
 	} else if (!rows.empty()) {
 		writeRows();
 		rows.clear();
@@ -770,6 +788,7 @@ void FusedInteractionLoop::loopStep()
 	functorContacts = functor;
 	turnedContacts  = turnedHere;
 	arrayContacts   = inArrays;
+	rowsDt = scene->dt;
 	if (inArrays > 0) {
 		rowsBehind = true;
 		// the objects written now if anything may read them before this loop's next step: an engine, or

@@ -74,9 +74,9 @@ class FusedInteractionLoop : public InteractionLoop {
 		bool               options;  // the law's optionsOn (the normal dashpot: twisting is not in a row)
 		bool               dashpot;  // the law's copy with the rolling dashpot
 		bool               fullyMobilised;
-		// the state (what the objects hold after the row's last step)
-		Vector3r normal, contactPoint, shearInc, normalForce, shearForce, springTorque, rollingTorque;
-		Real     penetrationDepth, radius1, radius2;
+		// the state the next step reads (the rest of what the objects hold after a step is computed
+		// again from the bodies of that step when they are written)
+		Vector3r normal, shearForce, springTorque;
 		// the phys constants (capPerForce: mu_r R_r, tanPhiSquared: tan(phi)^2, as the law takes them)
 		Real kn, ks, tanPhiSquared, capPerForce, kr, Cr, f, normalDamping;
 	};
@@ -87,7 +87,9 @@ class FusedInteractionLoop : public InteractionLoop {
 	};
 	std::vector<ArrayRow>           rows;
 	std::vector<const Interaction*> rowIntr; // rows[i].I, apart: the check of every row before the pass reads only these
-	std::vector<BodyRow>            bodyRows;
+	std::vector<BodyRow>            bodyRows;     // this step's (between steps: the last step's)
+	std::vector<BodyRow>            lastBodyRows; // during a step, the last step's
+	Real                            rowsDt = 0;   // O.dt of the rows' last step
 	bool                  rowsBehind = false; // some row's objects not written
 	// the law whose contacts take rows this step (one Law2_ScGeom_EpsdPhys_Epsd with no option on), or null
 	const LawFunctor* arrayLaw(const Fast& fast) const;
@@ -98,7 +100,8 @@ class FusedInteractionLoop : public InteractionLoop {
 	bool outOfReach(const Interaction& I, const Fast& fast) const;
 	// after the fallback path: row i taken from the contact's objects if it qualifies, else cleared
 	void takeRow(long i, const shared_ptr<Interaction>& I, const Fast& fast);
-	static void writeBack(ArrayRow& row);
+	// the row's state into its objects, with `bodies` and `dt` of the row's last step
+	static void writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt);
 	// rows whose interaction is no longer at their index (erased, or moved by an erasure) written and
 	// dropped; the rows resized to the container
 	void reconcileRows(long size);
