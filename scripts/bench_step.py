@@ -205,8 +205,8 @@ def timed_steps(loop):
         t0 = time.perf_counter()
         if IN_RUN:
             O.run(STEPS)
-            while O.running:   # (polled without sleeping: O.wait() would round to its 40 ms)
-                pass
+            while O.running:   # (0.1 ms naps: O.wait() would round to its 40 ms, and a busy poll takes a core from a 2-thread run)
+                time.sleep(1e-4)
         else:
             for _ in range(STEPS):
                 O.step()

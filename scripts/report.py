@@ -70,10 +70,12 @@ fused_steps = by_threads('fused_step')
 if fused_steps:
     scen = os.path.join(args.records, 'fused_scenarios.json')
     extra_md += report.fused_markdown(fused_steps, json.load(open(scen)) if os.path.exists(scen) else None, by_threads('fused_ab') or None)
-arrays = os.path.join(args.records, 'bench_step_arrays.json')
-if os.path.exists(arrays):
+# the contact arrays' records, each tabled, oldest first
+arrays = sorted((('records/' + os.path.basename(p), json.load(open(p))) for p in glob.glob(os.path.join(args.records, 'bench_step_arrays*.json'))),
+                key=lambda r: r[1].get('_provenance', {}).get('date', ''))
+if arrays:
     pile = os.path.join(args.records, 'sandpile_arrays.json')
-    extra_md += report.contact_arrays_markdown(json.load(open(arrays)), scenarios=json.load(open(pile)) if os.path.exists(pile) else None)
+    extra_md += report.contact_arrays_markdown(arrays, scenarios=json.load(open(pile)) if os.path.exists(pile) else None)
 cache = os.path.join(args.out, 'bench_cache.json')
 if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
     extra_md += report.cache_markdown(json.load(open(cache)))

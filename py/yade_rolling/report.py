@@ -624,21 +624,14 @@ def fused_markdown(steps, scenarios=None, saved_states=None):
     return '\n'.join(md) + '\n'
 
 
-def contact_arrays_markdown(rec, name='records/bench_step_arrays.json', scenarios=None):
-    """FusedInteractionLoop.contactArrays from its committed records: `rec` (scripts/bench_step.py with
-    the variants none, C, C-fused and C-arrays: whole step and loop, against the no-rolling law) and
-    `scenarios` (scripts/fused_scenarios.py --arrays=1: the sandpile without and with the arrays)."""
+def _contact_arrays_record(name, rec, labels):
     pv = rec.get('_provenance', {})
-    labels = {'none': 'linear law (no rolling), InteractionLoop', 'C': 'type C, InteractionLoop', 'C-fused': 'type C, FusedInteractionLoop',
-              'C-arrays': 'type C, FusedInteractionLoop with contactArrays'}
-    md = ['## Contact arrays (FusedInteractionLoop.contactArrays) — record\n',
-          'Type C contacts between two spheres stepped from rows of the loop\'s own (the same trajectory bit for bit, tested). '
-          'Ratios are medians over rounds of the ratio within a round, quartiles in brackets. Issue 39\'s target is C at most '
-          '0.5 x the no-rolling step at 10,000 spheres. From %s (`%s`, commit %s, %s, load average %.1f).\n'
+    md = ['From %s (`%s`, commit %s, %s, load average %.1f):\n'
           % (name, pv.get('command', '?'), pv.get('commit', '?'), pv.get('date', '?'), pv.get('load_average', float('nan')))]
     for n, d in sorted(((k, v) for k, v in rec.items() if not k.startswith('_')), key=lambda kv: int(kv[0])):
         counts = d.get('fused_loop_counts', {}).get('C-arrays', {})
-        md.append('**%s spheres**, %s interactions, %s of them stepped from rows\n' % (n, counts.get('interactions', '?'), counts.get('arrays', '?')))
+        md.append('**%s spheres, %s thread(s)**, %s interactions, %s of them stepped from rows\n'
+                  % (n, d.get('threads', '?'), counts.get('interactions', '?'), counts.get('arrays', '?')))
         md += ['| variant | ms per step | ratio to no rolling | quartiles | loop alone, ratio |', '|---|---|---|---|---|']
         for v in ('none', 'C', 'C-fused', 'C-arrays'):
             if v in d['ms_per_step']:
@@ -646,6 +639,22 @@ def contact_arrays_markdown(rec, name='records/bench_step_arrays.json', scenario
                 md.append('| %s | %.3f | %.3f | %.3f–%.3f | %.3f |' % (labels[v], d['ms_per_step'][v], d['ratio_to_none'][v], q[0], q[1],
                                                                     d['loop_ratio_to_none'][v]))
         md.append('')
+    return md
+
+
+def contact_arrays_markdown(records, scenarios=None):
+    """FusedInteractionLoop.contactArrays from its committed records: `records` [(name, record)] of
+    scripts/bench_step.py with the variants none, C, C-fused and C-arrays (whole step and loop, against
+    the no-rolling law), each tabled, and `scenarios` (scripts/fused_scenarios.py --arrays=1: the
+    sandpile without and with the arrays)."""
+    labels = {'none': 'linear law (no rolling), InteractionLoop', 'C': 'type C, InteractionLoop', 'C-fused': 'type C, FusedInteractionLoop',
+              'C-arrays': 'type C, FusedInteractionLoop with contactArrays'}
+    md = ['## Contact arrays (FusedInteractionLoop.contactArrays) — record\n',
+          'Type C contacts between two spheres stepped from rows of the loop\'s own (the same trajectory bit for bit, tested). '
+          'Ratios are medians over rounds of the ratio within a round, quartiles in brackets. Issue 39\'s target is C at most '
+          '0.5 x the no-rolling step at 10,000 spheres with one thread.\n']
+    for name, rec in records:
+        md += _contact_arrays_record(name, rec, labels)
     if scenarios:
         pv = scenarios.get('_provenance', {})
         md.append('**The sandpile on it** (`%s`, commit %s, %s, load average %.1f): the whole reduced run under FusedInteractionLoop '

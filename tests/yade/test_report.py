@@ -376,14 +376,15 @@ class Report(unittest.TestCase):
     def test_contact_arrays_table(self):
         # the committed record tabled as recorded: the committed one itself
         rec = json.load(open(os.path.join(ROOT, 'records', 'bench_step_arrays.json')))
-        md = report.contact_arrays_markdown(rec)
+        md = report.contact_arrays_markdown([('records/bench_step_arrays.json', rec)])
         d = rec['10000']
         row = table_rows(md)['type C, FusedInteractionLoop with contactArrays'][0]
         self.assertEqual(numbers(row), [round(d['ms_per_step']['C-arrays'], 3), round(d['ratio_to_none']['C-arrays'], 3),
                                         round(d['ratio_quartiles']['C-arrays'][0], 3), round(d['ratio_quartiles']['C-arrays'][1], 3),
                                         round(d['loop_ratio_to_none']['C-arrays'], 3)])
         self.assertIn('commit %s' % rec['_provenance']['commit'], md)
-        self.assertIn('%d of them stepped from rows' % d['fused_loop_counts']['C-arrays']['arrays'], md)
+        self.assertIn('1 thread(s)**, %d interactions, %d of them stepped from rows' % (d['fused_loop_counts']['C-arrays']['interactions'],
+                                                                                   d['fused_loop_counts']['C-arrays']['arrays']), md)
 
     def test_sweep_record_facts(self):
         rows = [dict(model=m, mu_r=mu, discs=300, t_flow=4.0, height=0.05 + 0.1 * mu, angle_deg=10 + 40 * mu, height_drift=0.0,
