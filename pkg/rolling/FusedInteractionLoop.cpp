@@ -291,13 +291,13 @@ void FusedInteractionLoop::share(
 	for (long i = 0; i < size; i++) {
 		if (Arrays) {
 			if (i + 8 < size) __builtin_prefetch(intrs[i + 8].get()); // (the one object of the contact a row still reads)
-			if (arrayStep(i, intrs[i], fast, sink)) {
+			if (arrayStep<Periodic>(i, intrs[i], fast, sink, cellHsize)) {
 				++counts[0];
 				++counts[2];
 				++counts[3];
 				continue;
 			}
-			if (!removeUnseen && outOfReach(*intrs[i], fast)) {
+			if (!removeUnseen && outOfReach<Periodic>(*intrs[i], fast, cellHsize)) {
 				++counts[0];
 				continue;
 			}
@@ -311,7 +311,7 @@ const LawFunctor* FusedInteractionLoop::arrayLaw(const Fast& fast) const
 {
 	// what the law's go() would decide for every contact at once (no option on: the copy compiled
 	// without them, goImpl<Options = false>); per contact only the phys's own options remain (takeRow)
-	if (!contactArrays || scene->isPeriodic || scene->trackEnergy || !fast.sphereSphere || !fast.sphereSphere->avoidGranularRatcheting) return nullptr;
+	if (!contactArrays || scene->trackEnergy || !fast.sphereSphere || !fast.sphereSphere->avoidGranularRatcheting) return nullptr;
 #ifdef YADE_MPI
 	if (scene->subD && scene->subD->getClassName() == "Subdomain") return nullptr; // (yade.mpy: the subdomains' tests stay in the fallback path)
 #endif
@@ -363,6 +363,7 @@ void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, co
 	row.madeReal         = I->iterMadeReal;
 	row.id1              = id1;
 	row.id2              = id2;
+	row.cellDist         = I->cellDist;
 	row.behind           = false;
 	// the law's choice of copy: with an option on (optionsOn: here the normal dashpot), the one with the rolling dashpot
 	row.options          = Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.normalDampingCoefficient, phys.ktw);
@@ -381,7 +382,7 @@ void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, co
 	row.f                = phys.plasticDamping;
 }
 
-void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt)
+void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt, const Cell* cell)
 {
 	// what the row's last step left in the objects: its state, and what that step computed from the
 	// bodies as they were then (`bodies`), by arrayStep's arithmetic in its order (the same bits)
@@ -390,8 +391,10 @@ void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& 
 	const BodyRow& b2     = bodies[row.id2];
 	ScGeom&        g      = *row.geom;
 	EpsdPhys&      p      = *row.phys;
-	const Vector3r shift2 = Vector3r::Zero();
-	const Real     r1 = b1.radius, r2 = b2.radius;
+	// (a periodic cell: the image's shift and velocity as the row's last step took them, from that step's cell)
+	const Vector3r  shift2           = cell ? Vector3r(cell->hSize * row.cellDist.cast<Real>()) : Vector3r(Vector3r::Zero());
+	const Vector3r  shiftVel         = cell ? cell->intrShiftVel(row.cellDist) : Vector3r(Vector3r::Zero());
+	const Real      r1 = b1.radius, r2 = b2.radius;
 	const Vector3r& normal           = row.normal;
 	const Vector3r  centres          = (b2.pos + shift2) - b1.pos; // (held, as arrayStep holds it, then its norm)
 	const Real      penetrationDepth = r1 + r2 - centres.norm();
@@ -402,7 +405,7 @@ void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& 
 	g.normal                        = normal;
 	const Real alpha                = (r1 + r2) / (r1 + r2 - penetrationDepth);
 	Vector3r   relativeVelocity     = (b2.vel - b1.vel) * alpha + b2.angVel.cross(-r2 * normal) - b1.angVel.cross(r1 * normal);
-	relativeVelocity += alpha * shift2;
+	relativeVelocity += alpha * shiftVel;
 	relativeVelocity = relativeVelocity - normal.dot(relativeVelocity) * normal;
 	g.shearInc       = relativeVelocity * dt;
 	p.normalForce    = (row.kn * math::max(penetrationDepth, Real(0))) * normal;
@@ -418,6 +421,8 @@ void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& 
 	row.behind = false;
 }
 
+const Cell* FusedInteractionLoop::rowsCell() const { return scene && scene->isPeriodic ? lastCell.get() : nullptr; }
+
 void FusedInteractionLoop::reconcileRows(long size)
 {
 	// (an erasure moves the container's last interaction into the hole, and the collider appends: a
@@ -426,7 +431,7 @@ void FusedInteractionLoop::reconcileRows(long size)
 	for (size_t i = 0; i < rowIntr.size(); i++) {
 		if (!rowIntr[i] || (long(i) < size && intrs[i].get() == rowIntr[i])) continue;
 		ArrayRow& row = rows[i];
-		writeBack(row, bodyRows, rowsDt); // (before this step's gather: the bodies of the row's last step)
+		writeBack(row, bodyRows, rowsDt, rowsCell()); // (before this step's gather: the bodies of the row's last step)
 		row.I = rowIntr[i] = nullptr;
 		row.geomOwner.reset();
 		row.physOwner.reset();
@@ -435,7 +440,7 @@ void FusedInteractionLoop::reconcileRows(long size)
 	rowIntr.resize(size, nullptr);
 }
 
-bool FusedInteractionLoop::outOfReach(const Interaction& I, const Fast& fast) const
+template <bool Periodic> bool FusedInteractionLoop::outOfReach(const Interaction& I, const Fast& fast, const Matrix3r& cellHsize) const
 {
 	// contact()'s tests in its order for such an interaction (no clump, both bodies there, the functor
 	// known, not real), then Ig2_Sphere_Sphere_ScGeom's distance test on the gathered positions
@@ -445,7 +450,7 @@ bool FusedInteractionLoop::outOfReach(const Interaction& I, const Fast& fast) co
 	const BodyRow& b1 = bodyRows[id1];
 	const BodyRow& b2 = bodyRows[id2];
 	if (!b1.sphere || !b2.sphere) return false;
-	const Vector3r shift2 = Vector3r::Zero();
+	const Vector3r shift2 = Periodic ? Vector3r(cellHsize * I.cellDist.cast<Real>()) : Vector3r::Zero();
 	const Real     d      = fast.sphereSphere->interactionDetectionFactor * (b1.radius + b2.radius);
 	return math::pow(d, 2) - ((b2.pos + shift2) - b1.pos).squaredNorm() < 0;
 }
@@ -454,7 +459,7 @@ void FusedInteractionLoop::writeRows()
 {
 	if (!rowsBehind) return;
 	for (auto& row : rows)
-		if (row.I) writeBack(row, bodyRows, rowsDt);
+		if (row.I) writeBack(row, bodyRows, rowsDt, rowsCell());
 	rowsBehind = false;
 }
 
@@ -555,7 +560,8 @@ void FusedInteractionLoop::preSave(FusedInteractionLoop&)
 	writeRows();
 }
 
-bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink)
+template <bool Periodic>
+bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize)
 {
 	ArrayRow&          row = rows[i];
 	const Interaction* I   = Ip.get();
@@ -563,8 +569,9 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	// the contact's own objects still the row's (a reset, a phys set from Python, another law), its
 	// bodies spheres: else back to the functors, its objects written first
 	if (row.law != fast.arrayLaw || row.writes != rollingPythonWrites || I->iterMadeReal != row.madeReal || I->geom.get() != row.geom || I->phys.get() != row.phys
-	    || I->functorCache.constLaw.get() != row.law || I->functorCache.geom.get() != fast.sphereSphere || !bodyRows[row.id1].sphere || !bodyRows[row.id2].sphere) {
-		writeBack(row, lastBodyRows, rowsDt);
+	    || I->functorCache.constLaw.get() != row.law || I->functorCache.geom.get() != fast.sphereSphere || !bodyRows[row.id1].sphere || !bodyRows[row.id2].sphere
+	    || (Periodic && I->cellDist != row.cellDist)) {
+		writeBack(row, lastBodyRows, rowsDt, rowsCell());
 		row.I = rowIntr[i] = nullptr;
 		return false;
 	}
@@ -575,7 +582,8 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	// the geometry: Ig2_Sphere_Sphere_ScGeom::go's arithmetic (YADE 2025.2.0), then ScGeom::precompute's turn
 	// and shear increment as precomputeOrTurn computes them, in their order (the zero shifts too: the
 	// same bits, signed zeros included)
-	const Vector3r shift2 = Vector3r::Zero();
+	const Vector3r shift2   = Periodic ? Vector3r(cellHsize * I->cellDist.cast<Real>()) : Vector3r::Zero();
+	const Vector3r shiftVel = Periodic ? scene->cell->intrShiftVel(I->cellDist) : Vector3r::Zero();
 	const Real     r1 = b1.radius, r2 = b2.radius;
 	Vector3r       normal = (b2.pos + shift2) - b1.pos;
 	const Real     norm   = normal.norm();
@@ -587,13 +595,13 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	turn[1]          = angle * row.normal;
 	const Real alpha = (r1 + r2) / (r1 + r2 - penetrationDepth);
 	Vector3r   relativeVelocity = (b2.vel - b1.vel) * alpha + b2.angVel.cross(-r2 * normal) - b1.angVel.cross(r1 * normal);
-	relativeVelocity += alpha * shift2;
+	relativeVelocity += alpha * shiftVel;
 	relativeVelocity = relativeVelocity - normal.dot(relativeVelocity) * normal;
 	const Vector3r shearInc = relativeVelocity * dt;
 	if (penetrationDepth < 0) {
 		// the law's opening (neverErase is off for a row's law): the phys as the last step left it,
 		// the geometry this step's, as a Python reference to them would have them
-		writeBack(row, lastBodyRows, rowsDt);
+		writeBack(row, lastBodyRows, rowsDt, rowsCell());
 		ScGeom& g          = *row.geom;
 		g.contactPoint     = b1.pos + (r1 - 0.5 * penetrationDepth) * normal;
 		g.penetrationDepth = penetrationDepth;
@@ -624,8 +632,9 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	const Vector3r force              = -normalForce - shearForce;
 	Real           normalDampingForce = 0;
 	if (row.options && row.normalDamping > 0) {
-		const Vector3r relVel = b2.vel - b1.vel;
-		const Real     vn     = relVel.dot(normal);
+		Vector3r relVel = b2.vel - b1.vel;
+		if (Periodic) relVel += scene->cell->intrShiftVel(I->cellDist); // (linearContact's: across the boundary the image moves with the cell)
+		const Real vn = relVel.dot(normal);
 		normalDampingForce    = math::max(-row.normalDamping * vn, -fn);
 	}
 
@@ -653,7 +662,7 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	const Vector3r force1 = row.options ? Vector3r(force - normalDampingForce * normal) : force, force2 = -force1;
 	const Real     sum    = force1.squaredNorm() + torque1.squaredNorm();
 	if (nonFiniteSum(sum)) {
-		writeBack(row, bodyRows, dt);
+		writeBack(row, bodyRows, dt, Periodic ? scene->cell.get() : nullptr);
 		const auto* law = static_cast<const Law2_ScGeom_RollingPhys_Rolling*>(row.law);
 		law->nonFinite(I, *row.phys, *row.geom, fn);
 		row.I = rowIntr[i] = nullptr;
@@ -772,9 +781,12 @@ void FusedInteractionLoop::loopStep()
 #endif
 		const AccumulatedForces sink { threadForce[thread].data(), threadTorque[thread].data() };
 		long                    counts[4] = { 0, 0, 0, 0 };
-		if (scene->isPeriodic) share<true, false>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
-		else if (fast.arrayLaw)
-			share<false, true>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
+		if (fast.arrayLaw) {
+			if (scene->isPeriodic) share<true, true>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
+			else
+				share<false, true>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
+		} else if (scene->isPeriodic)
+			share<true, false>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
 		else
 			share<false, false>(intrs, size, fast, sink, cellHsize, removeUnseen, counts);
 		fused += counts[0];
@@ -789,6 +801,10 @@ void FusedInteractionLoop::loopStep()
 	turnedContacts  = turnedHere;
 	arrayContacts   = inArrays;
 	rowsDt = scene->dt;
+	if (scene->isPeriodic && fast.arrayLaw) {
+		if (!lastCell) lastCell = shared_ptr<Cell>(new Cell);
+		*lastCell = *scene->cell; // (what a row written after this step needs of the cell: its hSize and shift velocity)
+	}
 	if (inArrays > 0) {
 		rowsBehind = true;
 		// the objects written now if anything may read them before this loop's next step: an engine, or

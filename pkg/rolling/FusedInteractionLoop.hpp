@@ -16,6 +16,7 @@ namespace yade {
 class Ig2_Sphere_Sphere_ScGeom;
 class Ig2_Wall_Sphere_ScGeom;
 class ScGeom;
+class Cell;
 
 // clang-format off
 class FusedInteractionLoop : public InteractionLoop {
@@ -70,6 +71,7 @@ class FusedInteractionLoop : public InteractionLoop {
 		long               writes;   // rollingPythonWrites when taken
 		long               madeReal; // the interaction's iterMadeReal (another one at the same address has another)
 		Body::id_t         id1, id2;
+		Vector3i           cellDist; // (a periodic cell: the image of body 2)
 		bool               behind;   // its objects not written since its last step
 		bool               options;  // the law's optionsOn (the normal dashpot: twisting is not in a row)
 		bool               dashpot;  // the law's copy with the rolling dashpot
@@ -95,13 +97,15 @@ class FusedInteractionLoop : public InteractionLoop {
 	const LawFunctor* arrayLaw(const Fast& fast) const;
 	void              gatherBodies();
 	// row i's step, if it has a usable row (true), as the fallback path would compute it
-	bool arrayStep(long i, const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink);
+	template <bool Periodic> bool arrayStep(long i, const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize);
 	// a potential sphere-sphere interaction whose spheres are out of reach, as contact() finds it (true: nothing to do)
-	bool outOfReach(const Interaction& I, const Fast& fast) const;
+	template <bool Periodic> bool outOfReach(const Interaction& I, const Fast& fast, const Matrix3r& cellHsize) const;
 	// after the fallback path: row i taken from the contact's objects if it qualifies, else cleared
 	void takeRow(long i, const shared_ptr<Interaction>& I, const Fast& fast);
 	// the row's state into its objects, with `bodies` and `dt` of the row's last step
-	static void writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt);
+	static void writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt, const Cell* cell);
+	shared_ptr<Cell> lastCell; // a periodic scene's cell as at the rows' last step
+	const Cell*      rowsCell() const;
 	// rows whose interaction is no longer at their index (erased, or moved by an erasure) written and
 	// dropped; the rows resized to the container
 	void reconcileRows(long size);
@@ -147,7 +151,7 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(FusedInteractionLoop,InteractionLoop,"Opt-in replacement of :yref:`InteractionLoop` for scenes with the yade-rolling laws, constructed and configured exactly as it (the three functor lists, :yref:`callbacks<InteractionLoop.callbacks>`, ``ompThreads``) and a subclass of it, so that :yref:`O.interactions<Omega.interactions>`, ``I.geom``/``I.phys``, ``O.save``/``O.load``, ``O.trackEnergy``, periodic cells and the collider work as with it. Per contact it computes the :yref:`Ig2_Sphere_Sphere_ScGeom` and :yref:`Ig2_Wall_Sphere_ScGeom` geometries itself (the functors' arithmetic, the same results), does not call an existing contact's yade-rolling Ip2 (which would only test that the phys exists), and sums the linear family's forces and torques per thread, adding them to the ForceContainer once per body. Every other contact (facets, boxes, other functors, the Hertz-Mindlin family) goes through YADE's functors as in :yref:`InteractionLoop`; with :yref:`loopOnSortedInteractions<InteractionLoop.loopOnSortedInteractions>` it runs :yref:`InteractionLoop`'s own loop. The trajectory is :yref:`InteractionLoop`'s bit for bit with one thread when no engine before the loop adds forces, and to round-off otherwise (the sums are taken in another order).",
 		((long,fusedContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry was computed in the loop at the last step (sphere-sphere through :yref:`Ig2_Sphere_Sphere_ScGeom`, wall-sphere through :yref:`Ig2_Wall_Sphere_ScGeom`)."))
 		((long,functorContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry went through an Ig2 functor at the last step (facet, box, ...)."))
-		((bool,contactArrays,false,Attr::triggerPostLoad,"Keep the state of every type C contact of the linear family between two spheres (:yref:`Law2_ScGeom_EpsdPhys_Epsd` with no twisting or energy tracing, a non-periodic scene) in arrays of the loop's own and step it from them; the contact's ``I.geom`` and ``I.phys`` are written at every step, so that Python, ``O.save`` and other engines see the same values as without. Values set from Python on a yade-rolling object between steps are taken (every row is taken again from the objects); a value set on ``I.geom`` (a :yref:`ScGeom`) from Python is not. The same trajectory bit for bit. Off: the loop as without this mode."))
+		((bool,contactArrays,false,Attr::triggerPostLoad,"Keep the state of every type C contact of the linear family between two spheres (:yref:`Law2_ScGeom_EpsdPhys_Epsd` with no twisting or energy tracing) in arrays of the loop's own and step it from them; the contact's ``I.geom`` and ``I.phys`` are written at every step, so that Python, ``O.save`` and other engines see the same values as without. Values set from Python on a yade-rolling object between steps are taken (every row is taken again from the objects); a value set on ``I.geom`` (a :yref:`ScGeom`) from Python is not. The same trajectory bit for bit. Off: the loop as without this mode."))
 		((long,arrayContacts,0,(Attr::readonly|Attr::noSave),"Contacts stepped from the loop's arrays at the last step (:yref:`contactArrays<FusedInteractionLoop.contactArrays>`)."))
 		((long,turnedContacts,0,(Attr::readonly|Attr::noSave),"Contacts among :yref:`fusedContacts<FusedInteractionLoop.fusedContacts>` whose turn (the rotation of the tangent plane, ScGeom::precompute's) the loop computed itself at the last step, for a yade-rolling law of the linear family; the others (new contacts, other laws, the Hertz-Mindlin family) use ScGeom::precompute."))
 		,/*ctor*/
