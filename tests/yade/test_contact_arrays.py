@@ -10,7 +10,7 @@ import yade
 import yade.wrapper as W
 
 from test_api import _spheres_in_box
-from test_fused import contacts, state
+from test_fused import contacts, sheared_cell, state
 from yade_rolling.models import Params, fuse_loops, functors
 
 O = yade.Omega()
@@ -188,29 +188,11 @@ class SameTrajectory(unittest.TestCase):
 
     def test_a_deforming_periodic_cell(self):
         # pairs across the boundary of a sheared cell, the normal dashpot on: the image's shift and speed
-        import random
-        from yade import utils
-        from yade_rolling.models import material
         got = []
         for arrays in (None, True):
-            rnd = random.Random(3)
-            O.reset()
-            O.periodic = True
-            O.cell.setBox(0.05, 0.05, 0.05)
-            O.cell.velGrad = ((-0.5, 0.3, 0), (0, 0.2, 0), (0.1, 0, 0.2))
-            p = Params(mu_r=0.3, young=1e6)
-            mat = O.materials.append(material(p, normalDamping=0.2))
-            for i in range(5 * 5 * 5):
-                c = (0.005 + 0.01 * (i % 5) + rnd.uniform(-1e-3, 1e-3), 0.005 + 0.01 * ((i // 5) % 5) + rnd.uniform(-1e-3, 1e-3),
-                     0.005 + 0.01 * (i // 25) + rnd.uniform(-1e-3, 1e-3))
-                b = O.bodies.append(utils.sphere(c, 0.0056, material=mat))
-                O.bodies[b].state.angVel = (rnd.uniform(-5, 5), rnd.uniform(-5, 5), rnd.uniform(-5, 5))
-            ip2, law2 = functors('C', p)
-            O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()], verletDist=1e-4),
-                         W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [ip2], [law2]), W.NewtonIntegrator(damping=0.2)]
+            sheared_cell('C')
             if arrays:
                 fuse_loops(arrays=True)
-            O.dt = 2e-5
             O.run(2000, True)
             O.run(1000, True)
             across = sum(1 for I in O.interactions if I.isReal and tuple(I.cellDist) != (0, 0, 0))

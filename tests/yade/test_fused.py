@@ -236,26 +236,32 @@ class Scenarios(unittest.TestCase):
         self.assertEqual(runs[2], runs[0])
 
 
+def sheared_cell(model):
+    """125 spinning spheres in a periodic cell that deforms (velGrad), the normal dashpot on, under
+    InteractionLoop: pairs across the boundary, the image's shift and speed."""
+    rnd = random.Random(3)
+    O.reset()
+    O.periodic = True
+    O.cell.setBox(0.05, 0.05, 0.05)
+    O.cell.velGrad = ((-0.5, 0.3, 0), (0, 0.2, 0), (0.1, 0, 0.2))
+    p = Params(mu_r=0.3, young=1e6)
+    mat = O.materials.append(material(p, normalDamping=0.2))
+    for i in range(5 * 5 * 5):
+        c = (0.005 + 0.01 * (i % 5) + rnd.uniform(-1e-3, 1e-3), 0.005 + 0.01 * ((i // 5) % 5) + rnd.uniform(-1e-3, 1e-3),
+             0.005 + 0.01 * (i // 25) + rnd.uniform(-1e-3, 1e-3))
+        b = O.bodies.append(utils.sphere(c, 0.0056, material=mat))
+        O.bodies[b].state.angVel = (rnd.uniform(-5, 5), rnd.uniform(-5, 5), rnd.uniform(-5, 5))
+    ip2, law2 = functors(model, p)
+    O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()], verletDist=1e-4),
+                 W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [ip2], [law2]), W.NewtonIntegrator(damping=0.2)]
+    O.dt = 2e-5
+
+
 class Periodic(unittest.TestCase):
     def run_cell(self, model, fused, steps=3000):
-        rnd = random.Random(3)
-        O.reset()
-        O.periodic = True
-        O.cell.setBox(0.05, 0.05, 0.05)
-        O.cell.velGrad = ((-0.5, 0.3, 0), (0, 0.2, 0), (0.1, 0, 0.2))
-        p = Params(mu_r=0.3, young=1e6)
-        mat = O.materials.append(material(p, normalDamping=0.2))
-        for i in range(5 * 5 * 5):
-            c = (0.005 + 0.01 * (i % 5) + rnd.uniform(-1e-3, 1e-3), 0.005 + 0.01 * ((i // 5) % 5) + rnd.uniform(-1e-3, 1e-3),
-                 0.005 + 0.01 * (i // 25) + rnd.uniform(-1e-3, 1e-3))
-            b = O.bodies.append(utils.sphere(c, 0.0056, material=mat))
-            O.bodies[b].state.angVel = (rnd.uniform(-5, 5), rnd.uniform(-5, 5), rnd.uniform(-5, 5))
-        ip2, law2 = functors(model, p)
-        O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()], verletDist=1e-4),
-                     W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [ip2], [law2]), W.NewtonIntegrator(damping=0.2)]
+        sheared_cell(model)
         if fused:
             fuse_loops()
-        O.dt = 2e-5
         O.trackEnergy = True
         O.run(steps, True)
         across = sum(1 for I in O.interactions if I.isReal and tuple(I.cellDist) != (0, 0, 0))
