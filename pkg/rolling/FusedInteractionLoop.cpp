@@ -490,8 +490,9 @@ bool FusedInteractionLoop::readerMayRun() const
 
 namespace {
 	// the loops whose rows are ahead of their objects, for Python's reads
-	std::mutex                      behindMutex;
-	std::set<FusedInteractionLoop*> behindLoops;
+	// (never destroyed: a loop may be destroyed with its scene after this file's statics, at exit)
+	std::mutex&                      behindMutex = *new std::mutex;
+	std::set<FusedInteractionLoop*>& behindLoops = *new std::set<FusedInteractionLoop*>;
 	std::atomic<bool>               anyBehind { false };
 	std::atomic<bool>               hookInstalled { false };
 }
