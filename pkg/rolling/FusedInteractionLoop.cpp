@@ -382,6 +382,41 @@ void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, co
 	row.f                = phys.plasticDamping;
 }
 
+namespace {
+	// a row's geometry: Ig2_Sphere_Sphere_ScGeom::go's arithmetic (YADE 2025.2.0), then ScGeom::precompute's shear
+	// increment as precomputeOrTurn computes it, in their order (the zero shifts too: the same bits,
+	// signed zeros included); one function for the step and for the objects written after it
+	struct RowGeometry {
+		Vector3r normal, shearInc;
+		Real     penetrationDepth;
+	};
+	template <class BodyRow>
+	ROLLING_ALWAYS_INLINE RowGeometry rowGeometry(const BodyRow& b1, const BodyRow& b2, const Vector3r& shift2, const Vector3r& shiftVel, Real dt)
+	{
+		const Real r1 = b1.radius, r2 = b2.radius;
+		RowGeometry out;
+		out.normal       = (b2.pos + shift2) - b1.pos;
+		const Real norm  = out.normal.norm();
+		out.normal /= norm;
+		out.penetrationDepth = r1 + r2 - norm;
+		const Real alpha     = (r1 + r2) / (r1 + r2 - out.penetrationDepth);
+		Vector3r   relativeVelocity = (b2.vel - b1.vel) * alpha + b2.angVel.cross(-r2 * out.normal) - b1.angVel.cross(r1 * out.normal);
+		relativeVelocity += alpha * shiftVel;
+		relativeVelocity = relativeVelocity - out.normal.dot(relativeVelocity) * out.normal;
+		out.shearInc     = relativeVelocity * dt;
+		return out;
+	}
+	template <class BodyRow> void writeGeometry(ScGeom& g, const BodyRow& b1, const BodyRow& b2, const RowGeometry& x)
+	{
+		g.contactPoint     = b1.pos + (b1.radius - 0.5 * x.penetrationDepth) * x.normal;
+		g.penetrationDepth = x.penetrationDepth;
+		g.radius1          = b1.radius;
+		g.radius2          = b2.radius;
+		g.normal           = x.normal;
+		g.shearInc         = x.shearInc;
+	}
+}
+
 void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt, const Cell* cell)
 {
 	// what the row's last step left in the objects: its state, and what that step computed from the
@@ -392,22 +427,12 @@ void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& 
 	ScGeom&        g      = *row.geom;
 	EpsdPhys&      p      = *row.phys;
 	// (a periodic cell: the image's shift and velocity as the row's last step took them, from that step's cell)
-	const Vector3r  shift2           = cell ? Vector3r(cell->hSize * row.cellDist.cast<Real>()) : Vector3r(Vector3r::Zero());
-	const Vector3r  shiftVel         = cell ? cell->intrShiftVel(row.cellDist) : Vector3r(Vector3r::Zero());
-	const Real      r1 = b1.radius, r2 = b2.radius;
-	const Vector3r& normal           = row.normal;
-	const Vector3r  centres          = (b2.pos + shift2) - b1.pos; // (held, as arrayStep holds it, then its norm)
-	const Real      penetrationDepth = r1 + r2 - centres.norm();
-	g.contactPoint                  = b1.pos + (r1 - 0.5 * penetrationDepth) * normal;
-	g.penetrationDepth              = penetrationDepth;
-	g.radius1                       = r1;
-	g.radius2                       = r2;
-	g.normal                        = normal;
-	const Real alpha                = (r1 + r2) / (r1 + r2 - penetrationDepth);
-	Vector3r   relativeVelocity     = (b2.vel - b1.vel) * alpha + b2.angVel.cross(-r2 * normal) - b1.angVel.cross(r1 * normal);
-	relativeVelocity += alpha * shiftVel;
-	relativeVelocity = relativeVelocity - normal.dot(relativeVelocity) * normal;
-	g.shearInc       = relativeVelocity * dt;
+	const Vector3r    shift2   = cell ? Vector3r(cell->hSize * row.cellDist.cast<Real>()) : Vector3r(Vector3r::Zero());
+	const Vector3r    shiftVel = cell ? cell->intrShiftVel(row.cellDist) : Vector3r(Vector3r::Zero());
+	const RowGeometry x        = rowGeometry(b1, b2, shift2, shiftVel, dt); // (its normal: the row's, the same bits)
+	writeGeometry(g, b1, b2, x);
+	const Vector3r&   normal           = row.normal;
+	const Real        penetrationDepth = x.penetrationDepth;
 	p.normalForce    = (row.kn * math::max(penetrationDepth, Real(0))) * normal;
 	p.shearForce     = row.shearForce;
 	p.springTorque   = row.springTorque;
@@ -580,36 +605,22 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	const BodyRow& b2 = bodyRows[row.id2];
 	const Real     dt = scene->dt;
 
-	// the geometry: Ig2_Sphere_Sphere_ScGeom::go's arithmetic (YADE 2025.2.0), then ScGeom::precompute's turn
-	// and shear increment as precomputeOrTurn computes them, in their order (the zero shifts too: the
-	// same bits, signed zeros included)
-	const Vector3r shift2   = Periodic ? Vector3r(cellHsize * I->cellDist.cast<Real>()) : Vector3r::Zero();
-	const Vector3r shiftVel = Periodic ? scene->cell->intrShiftVel(I->cellDist) : Vector3r::Zero();
-	const Real     r1 = b1.radius, r2 = b2.radius;
-	Vector3r       normal = (b2.pos + shift2) - b1.pos;
-	const Real     norm   = normal.norm();
-	normal /= norm;
-	const Real penetrationDepth = r1 + r2 - norm;
-	Vector3r   turn[2];
+	// the geometry (rowGeometry), and ScGeom::precompute's turn of the tangent plane as precomputeOrTurn computes it
+	const Vector3r    shift2   = Periodic ? Vector3r(cellHsize * I->cellDist.cast<Real>()) : Vector3r::Zero();
+	const Vector3r    shiftVel = Periodic ? scene->cell->intrShiftVel(I->cellDist) : Vector3r::Zero();
+	const RowGeometry x        = rowGeometry(b1, b2, shift2, shiftVel, dt);
+	const Vector3r&   normal   = x.normal;
+	const Real        penetrationDepth = x.penetrationDepth;
+	const Real        r1 = b1.radius, r2 = b2.radius;
+	Vector3r          turn[2];
 	turn[0]          = row.normal.cross(normal);
 	const Real angle = dt * 0.5 * row.normal.dot(b1.angVel + b2.angVel);
 	turn[1]          = angle * row.normal;
-	const Real alpha = (r1 + r2) / (r1 + r2 - penetrationDepth);
-	Vector3r   relativeVelocity = (b2.vel - b1.vel) * alpha + b2.angVel.cross(-r2 * normal) - b1.angVel.cross(r1 * normal);
-	relativeVelocity += alpha * shiftVel;
-	relativeVelocity = relativeVelocity - normal.dot(relativeVelocity) * normal;
-	const Vector3r shearInc = relativeVelocity * dt;
 	if (penetrationDepth < 0) {
 		// the law's opening (neverErase is off for a row's law): the phys as the last step left it,
 		// the geometry this step's, as a Python reference to them would have them
 		writeBack(row, lastBodyRows, rowsDt, rowsCell());
-		ScGeom& g          = *row.geom;
-		g.contactPoint     = b1.pos + (r1 - 0.5 * penetrationDepth) * normal;
-		g.penetrationDepth = penetrationDepth;
-		g.radius1          = r1;
-		g.radius2          = r2;
-		g.normal           = normal;
-		g.shearInc         = shearInc;
+		writeGeometry(*row.geom, b1, b2, x);
 		row.I = rowIntr[i] = nullptr;
 		scene->interactions->requestErase(Ip);
 		return true;
@@ -624,7 +635,7 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	const Real     un          = math::max(penetrationDepth, Real(0));
 	const Real     fn          = row.kn * un;
 	const Vector3r normalForce = fn * normal;
-	shearForce -= row.ks * shearInc;
+	shearForce -= row.ks * x.shearInc;
 	const Real maxFs = normalForce.squaredNorm() * row.tanPhiSquared;
 	if (shearForce.squaredNorm() > maxFs) {
 		const Real ratio = math::sqrt(maxFs) / shearForce.norm();

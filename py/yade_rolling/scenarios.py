@@ -15,18 +15,18 @@ import yade.wrapper as W
 from yade import utils
 
 from . import analytic
-from .models import Params, functors, hertz_wall_overlap, material, particle_mass_inertia, stable_dt  # noqa: F401  (particle_mass_inertia: also read from here)
+from .models import Params, functors, hertz_wall_overlap, material, particle_mass_inertia, run_steps, stable_dt  # noqa: F401  (particle_mass_inertia: also read from here)
 
 O = yade.Omega()
 
 
 def advance(steps):
-    """Run `steps` steps now, in this thread. O.run(n, True) waits for the run in 40 ms polls (measured:
-    40 ms for 80 steps that take 0.3 ms), which dominates a loop of short chunks; below 20,000 steps
-    the steps are taken one by one (O.step()), above it O.run's wait is a small part. (An error met by a
+    """Run `steps` steps now. O.run(n, True) waits for the run in 40 ms polls (measured: 40 ms for 80
+    steps that take 0.3 ms), which dominates a loop of short chunks; below 20,000 steps the steps are
+    taken one by one (O.step()), above it as one run (models.run_steps). (An error met by a
     step is then O.step()'s ValueError, where O.run(..., True) gives YADE's RuntimeError.)"""
     if steps >= 20000:
-        O.run(steps, True)
+        run_steps(steps)
     else:
         for _ in range(steps):
             O.step()
