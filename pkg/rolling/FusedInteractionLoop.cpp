@@ -290,8 +290,14 @@ void FusedInteractionLoop::share(
 #endif
 	for (long i = 0; i < size; i++) {
 		if (Arrays) {
-			if (i + 8 < size) __builtin_prefetch(intrs[i + 8].get()); // (the one object of the contact a row still reads)
-			if (arrayStep<Periodic>(i, intrs[i], fast, sink, cellHsize)) {
+			if (i + 8 < size && (!stepTrusted || !rowIntr[i + 8])) __builtin_prefetch(intrs[i + 8].get()); // (an interaction whose object is read)
+			if (rows[i].potential) {
+				if (stepTrusted && rows[i].I == intrs[i].get() && outOfReach<Periodic>(rows[i], fast, cellHsize)) {
+					++counts[0];
+					continue;
+				}
+				dropRow(i);
+			} else if (arrayStep<Periodic>(i, intrs[i], fast, sink, cellHsize)) {
 				++counts[0];
 				++counts[2];
 				++counts[3];
@@ -299,6 +305,7 @@ void FusedInteractionLoop::share(
 			}
 			if (!removeUnseen && outOfReach<Periodic>(*intrs[i], fast, cellHsize)) {
 				++counts[0];
+				if (!rowIntr[i]) keepPotential(i, intrs[i]);
 				continue;
 			}
 		}
@@ -339,32 +346,57 @@ void FusedInteractionLoop::gatherBodies()
 	}
 }
 
+void FusedInteractionLoop::dropRow(long i)
+{
+	ArrayRow& row = rows[i];
+	row.I         = nullptr;
+	row.potential = false;
+	rowIntr[i].reset();
+	row.geomOwner.reset();
+	row.physOwner.reset();
+}
+
+void FusedInteractionLoop::keepPotential(long i, const shared_ptr<Interaction>& Ip)
+{
+	ArrayRow& row = rows[i];
+	row.I         = Ip.get();
+	rowIntr[i]    = Ip;
+	row.potential = true;
+	row.behind    = false;
+	row.id1       = Ip->getId1();
+	row.id2       = Ip->getId2();
+	row.cellDist  = Ip->cellDist;
+}
+
 void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, const Fast& fast)
 {
 	ArrayRow&          row = rows[i];
 	const Interaction* I   = Ip.get();
-	row.I = rowIntr[i] = nullptr;
-	row.geomOwner.reset();
-	row.physOwner.reset();
+	dropRow(i);
 	if (!fast.arrayLaw || !I->isReal() || I->functorCache.constLaw.get() != fast.arrayLaw || I->functorCache.geom.get() != fast.sphereSphere) return;
 	if (typeid(*I->geom) != typeid(ScGeom) || typeid(*I->phys) != typeid(EpsdPhys)) return;
 	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
 	if (size_t(std::max(id1, id2)) >= bodyRows.size() || !bodyRows[id1].sphere || !bodyRows[id2].sphere) return;
-	auto& geom = static_cast<ScGeom&>(*I->geom);
-	auto& phys = static_cast<EpsdPhys&>(*I->phys);
-	if (phys.ktw > 0) return; // (twisting: through the law)
-	row.I = rowIntr[i]   = I;
-	row.geomOwner        = I->geom;
-	row.physOwner        = I->phys;
-	row.geom             = &geom;
-	row.phys             = &phys;
-	row.law              = fast.arrayLaw;
-	row.writes           = rollingPythonWrites;
-	row.madeReal         = I->iterMadeReal;
-	row.id1              = id1;
-	row.id2              = id2;
-	row.cellDist         = I->cellDist;
-	row.behind           = false;
+	row.geom = static_cast<ScGeom*>(I->geom.get());
+	row.phys = static_cast<EpsdPhys*>(I->phys.get());
+	if (!loadRow(row)) return;
+	row.I = I;
+	rowIntr[i]     = Ip;
+	row.geomOwner  = I->geom;
+	row.physOwner  = I->phys;
+	row.law        = fast.arrayLaw;
+	row.madeReal   = I->iterMadeReal;
+	row.id1        = id1;
+	row.id2        = id2;
+	row.cellDist   = I->cellDist;
+	row.behind     = false;
+}
+
+bool FusedInteractionLoop::loadRow(ArrayRow& row)
+{
+	const ScGeom&   geom = *row.geom;
+	const EpsdPhys& phys = *row.phys;
+	if (phys.ktw > 0) return false; // (twisting: through the law)
 	// the law's choice of copy: with an option on (optionsOn: here the normal dashpot), the one with the rolling dashpot
 	row.options          = Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.normalDampingCoefficient, phys.ktw);
 	row.dashpot          = row.options || Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.dampingCoefficient);
@@ -380,6 +412,7 @@ void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, co
 	row.kr               = phys.kr;
 	row.Cr               = phys.dampingCoefficient;
 	row.f                = phys.plasticDamping;
+	return true;
 }
 
 namespace {
@@ -454,15 +487,12 @@ void FusedInteractionLoop::reconcileRows(long size)
 	// moved contact's row is elsewhere, and written before the pass reads its objects)
 	const InteractionContainer& intrs = *scene->interactions;
 	for (size_t i = 0; i < rowIntr.size(); i++) {
-		if (!rowIntr[i] || (long(i) < size && intrs[i].get() == rowIntr[i])) continue;
-		ArrayRow& row = rows[i];
-		writeBack(row, bodyRows, rowsDt, rowsCell()); // (before this step's gather: the bodies of the row's last step)
-		row.I = rowIntr[i] = nullptr;
-		row.geomOwner.reset();
-		row.physOwner.reset();
+		if (!rowIntr[i] || (long(i) < size && intrs[i] == rowIntr[i])) continue;
+		writeBack(rows[i], bodyRows, rowsDt, rowsCell()); // (before this step's gather: the bodies of the row's last step)
+		dropRow(i);
 	}
 	rows.resize(size);
-	rowIntr.resize(size, nullptr);
+	rowIntr.resize(size);
 }
 
 template <bool Periodic> bool FusedInteractionLoop::outOfReach(const Interaction& I, const Fast& fast, const Matrix3r& cellHsize) const
@@ -480,8 +510,20 @@ template <bool Periodic> bool FusedInteractionLoop::outOfReach(const Interaction
 	return math::pow(d, 2) - ((b2.pos + shift2) - b1.pos).squaredNorm() < 0;
 }
 
+template <bool Periodic> bool FusedInteractionLoop::outOfReach(const ArrayRow& row, const Fast& fast, const Matrix3r& cellHsize) const
+{
+	if (size_t(std::max(row.id1, row.id2)) >= bodyRows.size()) return false;
+	const BodyRow& b1 = bodyRows[row.id1];
+	const BodyRow& b2 = bodyRows[row.id2];
+	if (!b1.sphere || !b2.sphere) return false;
+	const Vector3r shift2 = Periodic ? Vector3r(cellHsize * row.cellDist.cast<Real>()) : Vector3r::Zero();
+	const Real     d      = fast.sphereSphere->interactionDetectionFactor * (b1.radius + b2.radius);
+	return math::pow(d, 2) - ((b2.pos + shift2) - b1.pos).squaredNorm() < 0;
+}
+
 void FusedInteractionLoop::writeRows()
 {
+	rowsRetake = true; // (whoever reads them may write them too)
 	if (!rowsBehind) return;
 	for (auto& row : rows)
 		if (row.I) writeBack(row, bodyRows, rowsDt, rowsCell());
@@ -592,13 +634,15 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	ArrayRow&          row = rows[i];
 	const Interaction* I   = Ip.get();
 	if (row.I != I) return false;
-	// the contact's own objects still the row's (a reset, a phys set from Python, another law), its
-	// bodies spheres: else back to the functors, its objects written first
-	if (row.law != fast.arrayLaw || row.writes != rollingPythonWrites || I->iterMadeReal != row.madeReal || I->geom.get() != row.geom || I->phys.get() != row.phys
-	    || I->functorCache.constLaw.get() != row.law || I->functorCache.geom.get() != fast.sphereSphere || !bodyRows[row.id1].sphere || !bodyRows[row.id2].sphere
-	    || (Periodic && I->cellDist != row.cellDist)) {
+	// its bodies spheres and, in a refresh step, the contact's own objects still the row's (a reset, a
+	// phys set from Python, another law) and their values taken again: else back to the functors,
+	// its objects written first
+	if (row.law != fast.arrayLaw || !bodyRows[row.id1].sphere || !bodyRows[row.id2].sphere
+	    || (!stepTrusted
+	        && (I->iterMadeReal != row.madeReal || I->geom.get() != row.geom || I->phys.get() != row.phys || I->functorCache.constLaw.get() != row.law
+	            || I->functorCache.geom.get() != fast.sphereSphere || (Periodic && I->cellDist != row.cellDist) || !loadRow(row)))) {
 		writeBack(row, lastBodyRows, rowsDt, rowsCell());
-		row.I = rowIntr[i] = nullptr;
+		dropRow(i);
 		return false;
 	}
 	const BodyRow& b1 = bodyRows[row.id1];
@@ -606,8 +650,8 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	const Real     dt = scene->dt;
 
 	// the geometry (rowGeometry), and ScGeom::precompute's turn of the tangent plane as precomputeOrTurn computes it
-	const Vector3r    shift2   = Periodic ? Vector3r(cellHsize * I->cellDist.cast<Real>()) : Vector3r::Zero();
-	const Vector3r    shiftVel = Periodic ? scene->cell->intrShiftVel(I->cellDist) : Vector3r::Zero();
+	const Vector3r    shift2   = Periodic ? Vector3r(cellHsize * row.cellDist.cast<Real>()) : Vector3r::Zero();
+	const Vector3r    shiftVel = Periodic ? scene->cell->intrShiftVel(row.cellDist) : Vector3r::Zero();
 	const RowGeometry x        = rowGeometry(b1, b2, shift2, shiftVel, dt);
 	const Vector3r&   normal   = x.normal;
 	const Real        penetrationDepth = x.penetrationDepth;
@@ -621,7 +665,7 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 		// the geometry this step's, as a Python reference to them would have them
 		writeBack(row, lastBodyRows, rowsDt, rowsCell());
 		writeGeometry(*row.geom, b1, b2, x);
-		row.I = rowIntr[i] = nullptr;
+		dropRow(i);
 		scene->interactions->requestErase(Ip);
 		return true;
 	}
@@ -645,7 +689,7 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 	Real           normalDampingForce = 0;
 	if (row.options && row.normalDamping > 0) {
 		Vector3r relVel = b2.vel - b1.vel;
-		if (Periodic) relVel += scene->cell->intrShiftVel(I->cellDist); // (linearContact's: across the boundary the image moves with the cell)
+		if (Periodic) relVel += scene->cell->intrShiftVel(row.cellDist); // (linearContact's: across the boundary the image moves with the cell)
 		const Real vn = relVel.dot(normal);
 		normalDampingForce    = math::max(-row.normalDamping * vn, -fn);
 	}
@@ -677,7 +721,7 @@ bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, 
 		writeBack(row, bodyRows, dt, Periodic ? scene->cell.get() : nullptr);
 		const auto* law = static_cast<const Law2_ScGeom_RollingPhys_Rolling*>(row.law);
 		law->nonFinite(I, *row.phys, *row.geom, fn);
-		row.I = rowIntr[i] = nullptr;
+		dropRow(i);
 		scene->interactions->requestErase(Ip);
 		return true;
 	}
@@ -773,7 +817,16 @@ void FusedInteractionLoop::loopStep()
 	Fast fast   = findFast();
 	fast.arrayLaw = arrayLaw(fast);
 	if (fast.arrayLaw) {
+		// a refresh step after anything may have touched the objects (their values read again), else
+		// the rows trusted: only this loop and the collider have touched the interactions since
+		const long writes  = rollingPythonWrites;
+		const bool refresh = rowsRetake || writes != rowsWrites || rowsSphereSphere != fast.sphereSphere || removeUnseen;
 		reconcileRows(size);
+		if (refresh) writeRows();
+		rowsRetake       = false;
+		rowsWrites       = writes;
+		rowsSphereSphere = fast.sphereSphere;
+		stepTrusted      = !refresh;
 		std::swap(bodyRows, lastBodyRows); // (the last step's bodies, for rows written during this one)
 		gatherBodies();
 	} else if (!rows.empty()) {
@@ -817,14 +870,15 @@ void FusedInteractionLoop::loopStep()
 		if (!lastCell) lastCell = shared_ptr<Cell>(new Cell);
 		*lastCell = *scene->cell; // (what a row written after this step needs of the cell: its hSize and shift velocity)
 	}
-	if (inArrays > 0) {
-		rowsBehind = true;
-		// the objects written now if anything may read them before this loop's next step: an engine, or
-		// Python once this step ends the run (the last step of O.run(n), O.step(), O.pause() already asked)
+	if (inArrays > 0) rowsBehind = true;
+	if (fast.arrayLaw) {
+		// the objects written now if anything may read or write them before this loop's next step: an
+		// engine, or Python once this step ends the run (the last step of O.run(n), O.step(), O.pause()
+		// already asked); then the next step refreshes the rows
 		const bool lastStep = !Omega::instance().isRunning() || (scene->stopAtIter > 0 && scene->iter + 1 >= scene->stopAtIter)
 		        || (scene->stopAtTime > 0 && scene->time + scene->dt >= scene->stopAtTime);
 		if (lastStep || readerMayRun()) writeRows();
-		else {
+		else if (rowsBehind) {
 			const std::lock_guard<std::mutex> lock(behindMutex);
 			behindLoops.insert(this);
 			anyBehind = true;

@@ -60,15 +60,20 @@ class FusedInteractionLoop : public InteractionLoop {
 	// fire), at the last step of a run or an O.step(), before O.save (preSave), when Python reads an
 	// interaction or a yade-rolling phys, and before the contact goes back to the functors. A row is
 	// used only while its interaction, geometry, phys and law are the ones it was taken from and no
-	// yade-rolling object has been written from Python since.
+	// yade-rolling object has been written from Python since. Once its objects have been written
+	// (anything may then have changed them), each row is checked against its interaction again and
+	// its state read again from the objects at the next step (a refresh step); between such steps
+	// only this loop and the collider touch the interactions, and the collider only moves them in
+	// the container (a row holds its interaction, so that an address is not reused while it has a row).
+	// A potential sphere-sphere interaction out of reach keeps a row too (potential: its pair only).
 	struct ArrayRow {
 		const Interaction* I = nullptr; // (null: no row)
+		bool               potential = false; // a potential interaction's row: id1, id2, cellDist only
 		shared_ptr<IGeom>  geomOwner;   // (held: a row never writes to freed memory)
 		shared_ptr<IPhys>  physOwner;
 		ScGeom*            geom;
 		EpsdPhys*          phys;
 		const LawFunctor*  law;
-		long               writes;   // rollingPythonWrites when taken
 		long               madeReal; // the interaction's iterMadeReal (another one at the same address has another)
 		Body::id_t         id1, id2;
 		Vector3i           cellDist; // (a periodic cell: the image of body 2)
@@ -88,11 +93,15 @@ class FusedInteractionLoop : public InteractionLoop {
 		bool     sphere; // a sphere that is not a clump, with a state: a row may use it
 	};
 	std::vector<ArrayRow>           rows;
-	std::vector<const Interaction*> rowIntr; // rows[i].I, apart: the check of every row before the pass reads only these
+	std::vector<shared_ptr<Interaction>> rowIntr; // rows[i].I held, apart: the check of every row before the pass reads only these
 	std::vector<BodyRow>            bodyRows;     // this step's (between steps: the last step's)
 	std::vector<BodyRow>            lastBodyRows; // during a step, the last step's
 	Real                            rowsDt = 0;   // O.dt of the rows' last step
 	bool                  rowsBehind = false; // some row's objects not written
+	bool                  rowsRetake = true;  // the objects written since the rows' last step: the next step refreshes them
+	long                  rowsWrites = -1;    // rollingPythonWrites at the rows' last step
+	const void*           rowsSphereSphere = nullptr; // the sphere-sphere Ig2 at the rows' last step
+	bool                  stepTrusted = false;  // this step is not a refresh step (read by the threads)
 	// the law whose contacts take rows this step (one Law2_ScGeom_EpsdPhys_Epsd with no option on), or null
 	const LawFunctor* arrayLaw(const Fast& fast) const;
 	void              gatherBodies();
@@ -100,6 +109,12 @@ class FusedInteractionLoop : public InteractionLoop {
 	template <bool Periodic> bool arrayStep(long i, const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize);
 	// a potential sphere-sphere interaction whose spheres are out of reach, as contact() finds it (true: nothing to do)
 	template <bool Periodic> bool outOfReach(const Interaction& I, const Fast& fast, const Matrix3r& cellHsize) const;
+	// the same test for a potential row (outside a refresh step: its interaction unchanged since)
+	template <bool Periodic> bool outOfReach(const ArrayRow& row, const Fast& fast, const Matrix3r& cellHsize) const;
+	void keepPotential(long i, const shared_ptr<Interaction>& I);
+	void dropRow(long i);
+	// the row's state and constants read from its objects (false: it no longer qualifies)
+	static bool loadRow(ArrayRow& row);
 	// after the fallback path: row i taken from the contact's objects if it qualifies, else cleared
 	void takeRow(long i, const shared_ptr<Interaction>& I, const Fast& fast);
 	// the row's state into its objects, with `bodies` and `dt` of the row's last step
@@ -151,7 +166,7 @@ public:
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(FusedInteractionLoop,InteractionLoop,"Opt-in replacement of :yref:`InteractionLoop` for scenes with the yade-rolling laws, constructed and configured exactly as it (the three functor lists, :yref:`callbacks<InteractionLoop.callbacks>`, ``ompThreads``) and a subclass of it, so that :yref:`O.interactions<Omega.interactions>`, ``I.geom``/``I.phys``, ``O.save``/``O.load``, ``O.trackEnergy``, periodic cells and the collider work as with it. Per contact it computes the :yref:`Ig2_Sphere_Sphere_ScGeom` and :yref:`Ig2_Wall_Sphere_ScGeom` geometries itself (the functors' arithmetic, the same results), does not call an existing contact's yade-rolling Ip2 (which would only test that the phys exists), and sums the linear family's forces and torques per thread, adding them to the ForceContainer once per body. Every other contact (facets, boxes, other functors, the Hertz-Mindlin family) goes through YADE's functors as in :yref:`InteractionLoop`; with :yref:`loopOnSortedInteractions<InteractionLoop.loopOnSortedInteractions>` it runs :yref:`InteractionLoop`'s own loop. The trajectory is :yref:`InteractionLoop`'s bit for bit with one thread when no engine before the loop adds forces, and to round-off otherwise (the sums are taken in another order).",
 		((long,fusedContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry was computed in the loop at the last step (sphere-sphere through :yref:`Ig2_Sphere_Sphere_ScGeom`, wall-sphere through :yref:`Ig2_Wall_Sphere_ScGeom`)."))
 		((long,functorContacts,0,(Attr::readonly|Attr::noSave),"Interactions (real or potential) whose geometry went through an Ig2 functor at the last step (facet, box, ...)."))
-		((bool,contactArrays,false,Attr::triggerPostLoad,"Keep the state of every type C contact of the linear family between two spheres (:yref:`Law2_ScGeom_EpsdPhys_Epsd` with no twisting or energy tracing) in arrays of the loop's own and step it from them; the contact's ``I.geom`` and ``I.phys`` are written at every step, so that Python, ``O.save`` and other engines see the same values as without. Values set from Python on a yade-rolling object between steps are taken (every row is taken again from the objects); a value set on ``I.geom`` (a :yref:`ScGeom`) from Python is not. The same trajectory bit for bit. Off: the loop as without this mode."))
+		((bool,contactArrays,false,Attr::triggerPostLoad,"Keep the state of every type C contact of the linear family between two spheres (:yref:`Law2_ScGeom_EpsdPhys_Epsd` with no twisting or energy tracing) in arrays of the loop's own and step it from them; the contact's ``I.geom`` and ``I.phys`` are written whenever something may read them (Python once a run ends or pauses, ``O.save``, a :yref:`PyRunner` that fires, any engine other than :yref:`ForceResetter`, :yref:`InsertionSortCollider` and :yref:`NewtonIntegrator`), so that they hold the same values as without. Values set on them between steps, from Python or by YADE's functions (e.g. ``utils.setContactFriction``), are taken: after the objects have been written, every row is read again from them at the next step. The same trajectory bit for bit. Off: the loop as without this mode."))
 		((long,arrayContacts,0,(Attr::readonly|Attr::noSave),"Contacts stepped from the loop's arrays at the last step (:yref:`contactArrays<FusedInteractionLoop.contactArrays>`)."))
 		((long,turnedContacts,0,(Attr::readonly|Attr::noSave),"Contacts among :yref:`fusedContacts<FusedInteractionLoop.fusedContacts>` whose turn (the rotation of the tangent plane, ScGeom::precompute's) the loop computed itself at the last step, for a yade-rolling law of the linear family; the others (new contacts, other laws, the Hertz-Mindlin family) use ScGeom::precompute."))
 		,/*ctor*/

@@ -71,6 +71,8 @@ class SameTrajectory(unittest.TestCase):
                 real[1].phys.springTorque = (0, 0, 0)
                 real[2].phys.kn = real[2].phys.kn * 2
                 real[3].phys.shearForce = (0, 0, 0)
+                g = real[4].geom   # (a YADE object: the normal the next step turns from)
+                g.normal = (g.normal + yade.Vector3(0, 0, 1e-3)).normalized()
             elif k == 1:
                 O.interactions.erase(real[0].id1, real[0].id2)   # a real contact erased: made anew by the collider
                 O.bodies[real[1].id2].state.vel = (0, 0, 1)
@@ -102,6 +104,24 @@ class SameTrajectory(unittest.TestCase):
         for key, pair in seen.items():
             self.assertEqual(len(pair), 2, key)
             self.assertEqual(pair[0], pair[1], key)
+
+    def test_values_set_by_yade_functions_between_runs_and_in_a_pyrunner(self):
+        # YADE's setContactFriction writes every contact's phys in C++, unseen by Python's attributes
+        from yade import utils
+
+        def between(k):
+            utils.setContactFriction(0.3 if k == 0 else 0.1)
+        self.compare(between)
+        got = []
+        for arrays in (None, True):
+            box(arrays)
+            O.engines = O.engines + [W.PyRunner(iterPeriod=997, command='utils.setContactFriction(0.05 + 0.01 * (O.iter % 7))')]
+            O.run(15000, True)
+            got.append(snapshot())
+            tan_phi = set(I.phys.tangensOfFrictionAngle for I in O.interactions if I.isReal)
+            self.assertEqual(len(tan_phi), 1)
+            self.assertLess(tan_phi.pop(), 0.5 * Params().mu_s)   # (the material's too: the last call's angle)
+        self.assertEqual(got[0], got[1])
 
     def test_save_and_load_mid_run(self):
         # (a loaded scene's collider starts anew: its continuation is compared across the loops, not with the unsaved run)
