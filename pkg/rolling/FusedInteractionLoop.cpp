@@ -582,38 +582,55 @@ void FusedInteractionLoop::writeRowsOfEveryLoop()
 	anyBehind = !behindLoops.empty();
 }
 
+void FusedInteractionLoop::writeRowsAfterTheStep()
+{
+	if (!anyBehind || Omega::instance().isRunning()) return;
+	// paused while a step ran: that step is let end first (Python's lock released meanwhile; the
+	// step's own thread never waits here, its loop having written its rows before any Python runs)
+	const Scene* scene  = Omega::instance().getScene().get();
+	bool         behind = false;
+	{
+		const std::lock_guard<std::mutex> lock(behindMutex);
+		for (const auto* loop : behindLoops)
+			behind = behind || loop->scene == scene;
+	}
+	Py_BEGIN_ALLOW_THREADS;
+	for (int k = 0; k < 100000 && behind && scene && __atomic_load_n(&scene->subStep, __ATOMIC_ACQUIRE) >= 0; k++)
+		std::this_thread::sleep_for(std::chrono::microseconds(100));
+	Py_END_ALLOW_THREADS;
+	writeRowsOfEveryLoop();
+}
+
 boost::python::object FusedInteractionLoop::pyReadHook(boost::python::object self, boost::python::object name)
 {
-	if (anyBehind && !Omega::instance().isRunning()) {
-		// paused while a step ran: that step is let end first (Python's lock released meanwhile; the
-		// step's own thread never waits here, its loop having written its rows before any Python runs)
-		const Scene* scene  = Omega::instance().getScene().get();
-		bool         behind = false;
-		{
-			const std::lock_guard<std::mutex> lock(behindMutex);
-			for (const auto* loop : behindLoops)
-				behind = behind || loop->scene == scene;
-		}
-		Py_BEGIN_ALLOW_THREADS;
-		for (int k = 0; k < 100000 && behind && scene && __atomic_load_n(&scene->subStep, __ATOMIC_ACQUIRE) >= 0; k++)
-			std::this_thread::sleep_for(std::chrono::microseconds(100));
-		Py_END_ALLOW_THREADS;
-		writeRowsOfEveryLoop();
-	}
+	writeRowsAfterTheStep();
 	PyObject* value = PyObject_GenericGetAttr(self.ptr(), name.ptr());
 	if (!value) boost::python::throw_error_already_set();
 	return boost::python::object(boost::python::handle<>(value));
 }
 
+void FusedInteractionLoop::pyPause(boost::python::object)
+{
+	// pyOmega::pause (YADE 2025.2.0), then, if the step under way will leave rows behind, that step let
+	// end and the objects written: what Python calls next (a C++ utility that reads or writes
+	// contacts) finds them current
+	Py_BEGIN_ALLOW_THREADS;
+	Omega::instance().pause();
+	Py_END_ALLOW_THREADS;
+	writeRowsAfterTheStep();
+}
+
 void FusedInteractionLoop::installPythonReadHook()
 {
-	// Interaction's attributes (geom, phys) and EpsdPhys's read from Python go through the hook (once per process)
+	// Interaction's attributes (geom, phys) and EpsdPhys's read from Python go through the hook, and
+	// O.pause() writes the rows once the step ends (once per process)
 	if (hookInstalled || !Py_IsInitialized() || !PyGILState_Check()) return;
 	namespace py       = boost::python;
 	py::object wrapper = py::import("yade.wrapper");
 	const py::object hook = py::make_function(&FusedInteractionLoop::pyReadHook);
 	for (const char* cls : { "Interaction", "EpsdPhys" })
 		if (PyObject_HasAttrString(wrapper.ptr(), cls)) py::setattr(wrapper.attr(cls), "__getattribute__", hook);
+	py::setattr(wrapper.attr("Omega"), "pause", py::make_function(&FusedInteractionLoop::pyPause));
 	hookInstalled = true;
 }
 

@@ -132,6 +132,9 @@ class FusedInteractionLoop : public InteractionLoop {
 	static void writeRowsOfEveryLoop();
 	static void installPythonReadHook();
 	static boost::python::object pyReadHook(boost::python::object self, boost::python::object name);
+	static void                  pyPause(boost::python::object omega);
+	// (from Python, not running: the rows of a step that a pause interrupted written once it ends)
+	static void writeRowsAfterTheStep();
 public:
 	virtual ~FusedInteractionLoop();
 	void preSave(FusedInteractionLoop&);

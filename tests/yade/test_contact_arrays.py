@@ -167,13 +167,16 @@ class SameTrajectory(unittest.TestCase):
 
     def test_paused_at_any_moment(self):
         # O.run() with no end, paused from Python at 12 moments: what Python reads is the rows' state
-        # (O.save writes every row first), and at the end the uninterrupted run's
+        # (O.save writes every row first), what YADE's C++ functions write right after the pause is
+        # taken, and at the end the trajectory is that of InteractionLoop with the same writes
         import random
         import time
+        from yade import utils
         rnd = random.Random(3)
         path = os.path.join(tempfile.mkdtemp(), 'scene.yade.gz')
         box(True)
         O.run(15000, True)
+        writes = []
         for k in range(12):
             O.run()
             time.sleep(rnd.uniform(0.01, 0.05))
@@ -181,13 +184,20 @@ class SameTrajectory(unittest.TestCase):
             O.wait()
             while O.subStep >= 0:   # (O.wait() returns before the step under way ends: YADE's own race)
                 time.sleep(1e-4)
+            if k % 2 == 1:   # (before any Python read of a contact)
+                writes.append((O.iter, 0.2 + 0.05 * k))
+                utils.setContactFriction(writes[-1][1])
             read = snapshot()
             O.save(path)
             self.assertEqual(snapshot(), read, k)
         self.assertGreater(loop().arrayContacts, 25)
         it = O.iter
         box(None)
-        O.run(it, True)
+        for at, angle in writes + [(it, None)]:
+            if at > O.iter:   # (O.run(0) would run without end)
+                O.run(at - O.iter, True)
+            if angle is not None:
+                utils.setContactFriction(angle)
         self.assertEqual(snapshot(), read)
 
     def test_compacted_and_other_readers(self):
