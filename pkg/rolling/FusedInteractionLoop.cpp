@@ -346,7 +346,7 @@ void FusedInteractionLoop::gatherBodies()
 	}
 }
 
-void FusedInteractionLoop::dropRow(long i)
+__attribute__((noinline)) void FusedInteractionLoop::dropRow(long i)
 {
 	ArrayRow& row = rows[i];
 	row.I         = nullptr;
@@ -392,7 +392,7 @@ void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, co
 	row.behind     = false;
 }
 
-bool FusedInteractionLoop::loadRow(ArrayRow& row)
+__attribute__((noinline)) bool FusedInteractionLoop::loadRow(ArrayRow& row)
 {
 	const ScGeom&   geom = *row.geom;
 	const EpsdPhys& phys = *row.phys;
@@ -450,7 +450,7 @@ namespace {
 	}
 }
 
-void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt, const Cell* cell)
+__attribute__((noinline)) void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt, const Cell* cell)
 {
 	// what the row's last step left in the objects: its state, and what that step computed from the
 	// bodies as they were then (`bodies`), by arrayStep's arithmetic in its order (the same bits)
@@ -645,8 +645,9 @@ void FusedInteractionLoop::preSave(FusedInteractionLoop&)
 	writeRows();
 }
 
+// (flattened: Eigen's 3-vector assignments were out-of-line calls in it)
 template <bool Periodic>
-bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize)
+ROLLING_PER_CONTACT __attribute__((flatten)) bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize)
 {
 	ArrayRow&          row = rows[i];
 	const Interaction* I   = Ip.get();
