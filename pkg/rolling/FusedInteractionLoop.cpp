@@ -291,8 +291,9 @@ void FusedInteractionLoop::share(
 	for (long i = 0; i < size; i++) {
 		if (Arrays) {
 			if (i + 8 < size && (!stepTrusted || !rowIntr[i + 8])) __builtin_prefetch(intrs[i + 8].get()); // (an interaction whose object is read)
-			if (rows[i].potential) {
-				if (stepTrusted && rows[i].I == intrs[i].get() && outOfReach<Periodic>(rows[i], fast, cellHsize)) {
+			if (!rowIntr[i]) {
+			} else if (rows[i].potential) {
+				if (stepTrusted && outOfReach<Periodic>(rows[i], fast, cellHsize)) {
 					++counts[0];
 					continue;
 				}
@@ -348,18 +349,17 @@ void FusedInteractionLoop::gatherBodies()
 
 __attribute__((noinline)) void FusedInteractionLoop::dropRow(long i)
 {
-	ArrayRow& row = rows[i];
-	row.I         = nullptr;
-	row.potential = false;
+	rows[i].potential = false;
+	rows[i].behind    = false;
 	rowIntr[i].reset();
-	row.geomOwner.reset();
-	row.physOwner.reset();
+	RowObjects& obj = rowObjects[i];
+	obj.geomOwner.reset();
+	obj.physOwner.reset();
 }
 
 void FusedInteractionLoop::keepPotential(long i, const shared_ptr<Interaction>& Ip)
 {
 	ArrayRow& row = rows[i];
-	row.I         = Ip.get();
 	rowIntr[i]    = Ip;
 	row.potential = true;
 	row.behind    = false;
@@ -371,31 +371,32 @@ void FusedInteractionLoop::keepPotential(long i, const shared_ptr<Interaction>& 
 void FusedInteractionLoop::takeRow(long i, const shared_ptr<Interaction>& Ip, const Fast& fast)
 {
 	ArrayRow&          row = rows[i];
+	RowObjects&        obj = rowObjects[i];
 	const Interaction* I   = Ip.get();
 	dropRow(i);
 	if (!fast.arrayLaw || !I->isReal() || I->functorCache.constLaw.get() != fast.arrayLaw || I->functorCache.geom.get() != fast.sphereSphere) return;
 	if (typeid(*I->geom) != typeid(ScGeom) || typeid(*I->phys) != typeid(EpsdPhys)) return;
 	const Body::id_t id1 = I->getId1(), id2 = I->getId2();
 	if (size_t(std::max(id1, id2)) >= bodyRows.size() || !bodyRows[id1].sphere || !bodyRows[id2].sphere) return;
-	row.geom = static_cast<ScGeom*>(I->geom.get());
-	row.phys = static_cast<EpsdPhys*>(I->phys.get());
-	if (!loadRow(row)) return;
-	row.I = I;
+	obj.geom = static_cast<ScGeom*>(I->geom.get());
+	obj.phys = static_cast<EpsdPhys*>(I->phys.get());
+	if (!loadRow(i)) return;
 	rowIntr[i]     = Ip;
-	row.geomOwner  = I->geom;
-	row.physOwner  = I->phys;
-	row.law        = fast.arrayLaw;
-	row.madeReal   = I->iterMadeReal;
+	obj.geomOwner  = I->geom;
+	obj.physOwner  = I->phys;
+	obj.law        = fast.arrayLaw;
+	obj.madeReal   = I->iterMadeReal;
 	row.id1        = id1;
 	row.id2        = id2;
 	row.cellDist   = I->cellDist;
 	row.behind     = false;
 }
 
-__attribute__((noinline)) bool FusedInteractionLoop::loadRow(ArrayRow& row)
+bool FusedInteractionLoop::loadRow(long i)
 {
-	const ScGeom&   geom = *row.geom;
-	const EpsdPhys& phys = *row.phys;
+	ArrayRow&       row  = rows[i];
+	const ScGeom&   geom = *rowObjects[i].geom;
+	const EpsdPhys& phys = *rowObjects[i].phys;
 	if (phys.ktw > 0) return false; // (twisting: through the law)
 	// the law's choice of copy: with an option on (optionsOn: here the normal dashpot), the one with the rolling dashpot
 	row.options          = Law2_ScGeom_RollingPhys_Rolling::notPlusZero(phys.normalDampingCoefficient, phys.ktw);
@@ -450,15 +451,16 @@ namespace {
 	}
 }
 
-__attribute__((noinline)) void FusedInteractionLoop::writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt, const Cell* cell)
+__attribute__((noinline)) void FusedInteractionLoop::writeBack(long i, const std::vector<BodyRow>& bodies, Real dt, const Cell* cell)
 {
+	ArrayRow& row = rows[i];
 	// what the row's last step left in the objects: its state, and what that step computed from the
 	// bodies as they were then (`bodies`), by arrayStep's arithmetic in its order (the same bits)
 	if (!row.behind) return;
 	const BodyRow& b1     = bodies[row.id1];
 	const BodyRow& b2     = bodies[row.id2];
-	ScGeom&        g      = *row.geom;
-	EpsdPhys&      p      = *row.phys;
+	ScGeom&        g      = *rowObjects[i].geom;
+	EpsdPhys&      p      = *rowObjects[i].phys;
 	// (a periodic cell: the image's shift and velocity as the row's last step took them, from that step's cell)
 	const Vector3r    shift2   = cell ? Vector3r(cell->hSize * row.cellDist.cast<Real>()) : Vector3r(Vector3r::Zero());
 	const Vector3r    shiftVel = cell ? cell->intrShiftVel(row.cellDist) : Vector3r(Vector3r::Zero());
@@ -488,10 +490,11 @@ void FusedInteractionLoop::reconcileRows(long size)
 	const InteractionContainer& intrs = *scene->interactions;
 	for (size_t i = 0; i < rowIntr.size(); i++) {
 		if (!rowIntr[i] || (long(i) < size && intrs[i] == rowIntr[i])) continue;
-		writeBack(rows[i], bodyRows, rowsDt, rowsCell()); // (before this step's gather: the bodies of the row's last step)
+		writeBack(i, bodyRows, rowsDt, rowsCell()); // (before this step's gather: the bodies of the row's last step)
 		dropRow(i);
 	}
 	rows.resize(size);
+	rowObjects.resize(size);
 	rowIntr.resize(size);
 }
 
@@ -525,8 +528,8 @@ void FusedInteractionLoop::writeRows()
 {
 	rowsRetake = true; // (whoever reads them may write them too)
 	if (!rowsBehind) return;
-	for (auto& row : rows)
-		if (row.I) writeBack(row, bodyRows, rowsDt, rowsCell());
+	for (size_t i = 0; i < rows.size(); i++)
+		if (rows[i].behind) writeBack(i, bodyRows, rowsDt, rowsCell());
 	rowsBehind = false;
 }
 
@@ -645,21 +648,25 @@ void FusedInteractionLoop::preSave(FusedInteractionLoop&)
 	writeRows();
 }
 
+__attribute__((noinline)) bool FusedInteractionLoop::refreshRow(long i, const Interaction& I, const Fast& fast)
+{
+	const RowObjects& obj = rowObjects[i];
+	return I.iterMadeReal == obj.madeReal && I.geom.get() == obj.geom && I.phys.get() == obj.phys && obj.law == fast.arrayLaw && I.functorCache.constLaw.get() == obj.law
+	        && I.functorCache.geom.get() == fast.sphereSphere && I.cellDist == rows[i].cellDist && loadRow(i);
+}
+
 // (flattened: Eigen's 3-vector assignments were out-of-line calls in it)
 template <bool Periodic>
 ROLLING_PER_CONTACT __attribute__((flatten)) bool FusedInteractionLoop::arrayStep(long i, const shared_ptr<Interaction>& Ip, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize)
 {
 	ArrayRow&          row = rows[i];
 	const Interaction* I   = Ip.get();
-	if (row.I != I) return false;
-	// its bodies spheres and, in a refresh step, the contact's own objects still the row's (a reset, a
-	// phys set from Python, another law) and their values taken again: else back to the functors,
-	// its objects written first
-	if (row.law != fast.arrayLaw || !bodyRows[row.id1].sphere || !bodyRows[row.id2].sphere
-	    || (!stepTrusted
-	        && (I->iterMadeReal != row.madeReal || I->geom.get() != row.geom || I->phys.get() != row.phys || I->functorCache.constLaw.get() != row.law
-	            || I->functorCache.geom.get() != fast.sphereSphere || (Periodic && I->cellDist != row.cellDist) || !loadRow(row)))) {
-		writeBack(row, lastBodyRows, rowsDt, rowsCell());
+	// (the caller found the row's interaction at its index) its bodies spheres and, in a refresh
+	// step, the contact's own objects and law still the row's (a reset, a phys set from Python,
+	// another law) and their values taken again: else back to the functors, its objects written first
+	if (!bodyRows[row.id1].sphere || !bodyRows[row.id2].sphere
+	    || (!stepTrusted && !refreshRow(i, *I, fast))) {
+		writeBack(i, lastBodyRows, rowsDt, rowsCell());
 		dropRow(i);
 		return false;
 	}
@@ -681,8 +688,8 @@ ROLLING_PER_CONTACT __attribute__((flatten)) bool FusedInteractionLoop::arraySte
 	if (penetrationDepth < 0) {
 		// the law's opening (neverErase is off for a row's law): the phys as the last step left it,
 		// the geometry this step's, as a Python reference to them would have them
-		writeBack(row, lastBodyRows, rowsDt, rowsCell());
-		writeGeometry(*row.geom, b1, b2, x);
+		writeBack(i, lastBodyRows, rowsDt, rowsCell());
+		writeGeometry(*rowObjects[i].geom, b1, b2, x);
 		dropRow(i);
 		scene->interactions->requestErase(Ip);
 		return true;
@@ -736,9 +743,10 @@ ROLLING_PER_CONTACT __attribute__((flatten)) bool FusedInteractionLoop::arraySte
 	const Vector3r force1 = row.options ? Vector3r(force - normalDampingForce * normal) : force, force2 = -force1;
 	const Real     sum    = force1.squaredNorm() + torque1.squaredNorm();
 	if (nonFiniteSum(sum)) {
-		writeBack(row, bodyRows, dt, Periodic ? scene->cell.get() : nullptr);
-		const auto* law = static_cast<const Law2_ScGeom_RollingPhys_Rolling*>(row.law);
-		law->nonFinite(I, *row.phys, *row.geom, fn);
+		writeBack(i, bodyRows, dt, Periodic ? scene->cell.get() : nullptr);
+		const RowObjects& obj = rowObjects[i];
+		const auto*       law = static_cast<const Law2_ScGeom_RollingPhys_Rolling*>(obj.law);
+		law->nonFinite(I, *obj.phys, *obj.geom, fn);
 		dropRow(i);
 		scene->interactions->requestErase(Ip);
 		return true;
@@ -787,6 +795,7 @@ void FusedInteractionLoop::loopStep()
 	if (loopOnSortedInteractions) {
 		writeRows();
 		rows.clear();
+		rowObjects.clear();
 		rowIntr.clear();
 		InteractionLoop::action();
 		return;
@@ -838,18 +847,20 @@ void FusedInteractionLoop::loopStep()
 		// a refresh step after anything may have touched the objects (their values read again), else
 		// the rows trusted: only this loop and the collider have touched the interactions since
 		const long writes  = rollingPythonWrites;
-		const bool refresh = rowsRetake || writes != rowsWrites || rowsSphereSphere != fast.sphereSphere || removeUnseen;
+		const bool refresh = rowsRetake || writes != rowsWrites || rowsSphereSphere != fast.sphereSphere || rowsLaw != fast.arrayLaw || removeUnseen;
 		reconcileRows(size);
 		if (refresh) writeRows();
 		rowsRetake       = false;
 		rowsWrites       = writes;
 		rowsSphereSphere = fast.sphereSphere;
+		rowsLaw          = fast.arrayLaw;
 		stepTrusted      = !refresh;
 		std::swap(bodyRows, lastBodyRows); // (the last step's bodies, for rows written during this one)
 		gatherBodies();
 	} else if (!rows.empty()) {
 		writeRows();
 		rows.clear();
+		rowObjects.clear();
 		rowIntr.clear();
 	}
 	long fused = 0, functor = 0, turnedHere = 0, inArrays = 0;

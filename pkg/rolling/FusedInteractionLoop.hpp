@@ -66,26 +66,29 @@ class FusedInteractionLoop : public InteractionLoop {
 	// only this loop and the collider touch the interactions, and the collider only moves them in
 	// the container (a row holds its interaction, so that an address is not reused while it has a row).
 	// A potential sphere-sphere interaction out of reach keeps a row too (potential: its pair only).
+	// (a row in two parts: what each step reads and writes, and apart what only a refresh step and
+	// the writing of the objects read)
 	struct ArrayRow {
-		const Interaction* I = nullptr; // (null: no row)
-		bool               potential = false; // a potential interaction's row: id1, id2, cellDist only
-		shared_ptr<IGeom>  geomOwner;   // (held: a row never writes to freed memory)
-		shared_ptr<IPhys>  physOwner;
-		ScGeom*            geom;
-		EpsdPhys*          phys;
-		const LawFunctor*  law;
-		long               madeReal; // the interaction's iterMadeReal (another one at the same address has another)
-		Body::id_t         id1, id2;
-		Vector3i           cellDist; // (a periodic cell: the image of body 2)
-		bool               behind;   // its objects not written since its last step
-		bool               options;  // the law's optionsOn (the normal dashpot: twisting is not in a row)
-		bool               dashpot;  // the law's copy with the rolling dashpot
-		bool               fullyMobilised;
 		// the state the next step reads (the rest of what the objects hold after a step is computed
 		// again from the bodies of that step when they are written)
 		Vector3r normal, shearForce, springTorque;
 		// the phys constants (capPerForce: mu_r R_r, tanPhiSquared: tan(phi)^2, as the law takes them)
-		Real kn, ks, tanPhiSquared, capPerForce, kr, Cr, f, normalDamping;
+		Real       kn, ks, tanPhiSquared, capPerForce, kr, Cr, f, normalDamping;
+		Body::id_t id1, id2;
+		Vector3i   cellDist;          // (a periodic cell: the image of body 2)
+		bool       potential = false; // a potential interaction's row: id1, id2, cellDist only
+		bool       behind    = false; // its objects not written since its last step
+		bool       options;           // the law's optionsOn (the normal dashpot: twisting is not in a row)
+		bool       dashpot;           // the law's copy with the rolling dashpot
+		bool       fullyMobilised;
+	};
+	struct RowObjects {
+		shared_ptr<IGeom> geomOwner; // (held: a row never writes to freed memory)
+		shared_ptr<IPhys> physOwner;
+		ScGeom*           geom = nullptr;
+		EpsdPhys*         phys = nullptr;
+		const LawFunctor* law  = nullptr;
+		long              madeReal = 0; // the interaction's iterMadeReal (another one at the same address has another)
 	};
 	struct BodyRow {
 		Vector3r pos, vel, angVel;
@@ -93,7 +96,8 @@ class FusedInteractionLoop : public InteractionLoop {
 		bool     sphere; // a sphere that is not a clump, with a state: a row may use it
 	};
 	std::vector<ArrayRow>           rows;
-	std::vector<shared_ptr<Interaction>> rowIntr; // rows[i].I held, apart: the check of every row before the pass reads only these
+	std::vector<RowObjects>         rowObjects;
+	std::vector<shared_ptr<Interaction>> rowIntr; // row i's interaction, held (null: no row), apart: the check of every row before the pass reads only these
 	std::vector<BodyRow>            bodyRows;     // this step's (between steps: the last step's)
 	std::vector<BodyRow>            lastBodyRows; // during a step, the last step's
 	Real                            rowsDt = 0;   // O.dt of the rows' last step
@@ -101,6 +105,7 @@ class FusedInteractionLoop : public InteractionLoop {
 	bool                  rowsRetake = true;  // the objects written since the rows' last step: the next step refreshes them
 	long                  rowsWrites = -1;    // rollingPythonWrites at the rows' last step
 	const void*           rowsSphereSphere = nullptr; // the sphere-sphere Ig2 at the rows' last step
+	const void*           rowsLaw          = nullptr; // the rows' law at their last step
 	bool                  stepTrusted = false;  // this step is not a refresh step (read by the threads)
 	// the law whose contacts take rows this step (one Law2_ScGeom_EpsdPhys_Epsd with no option on), or null
 	const LawFunctor* arrayLaw(const Fast& fast) const;
@@ -114,11 +119,13 @@ class FusedInteractionLoop : public InteractionLoop {
 	void keepPotential(long i, const shared_ptr<Interaction>& I);
 	void dropRow(long i);
 	// the row's state and constants read from its objects (false: it no longer qualifies)
-	static bool loadRow(ArrayRow& row);
+	bool loadRow(long i);
+	// a refresh step's check of row i against its interaction, then loadRow (false: it no longer qualifies)
+	bool refreshRow(long i, const Interaction& I, const Fast& fast);
 	// after the fallback path: row i taken from the contact's objects if it qualifies, else cleared
 	void takeRow(long i, const shared_ptr<Interaction>& I, const Fast& fast);
 	// the row's state into its objects, with `bodies` and `dt` of the row's last step
-	static void writeBack(ArrayRow& row, const std::vector<BodyRow>& bodies, Real dt, const Cell* cell);
+	void writeBack(long i, const std::vector<BodyRow>& bodies, Real dt, const Cell* cell);
 	shared_ptr<Cell> lastCell; // a periodic scene's cell as at the rows' last step
 	const Cell*      rowsCell() const;
 	// rows whose interaction is no longer at their index (erased, or moved by an erasure) written and
