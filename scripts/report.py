@@ -74,8 +74,9 @@ if fused_steps:
 arrays = sorted((('records/' + os.path.basename(p), json.load(open(p))) for p in glob.glob(os.path.join(args.records, 'bench_step_arrays*.json'))),
                 key=lambda r: r[1].get('_provenance', {}).get('date', ''))
 if arrays:
-    pile = os.path.join(args.records, 'sandpile_arrays.json')
-    extra_md += report.contact_arrays_markdown(arrays, scenarios=json.load(open(pile)) if os.path.exists(pile) else None)
+    piles = sorted((json.load(open(p)) for p in glob.glob(os.path.join(args.records, 'sandpile_arrays*.json'))),
+                   key=lambda r: r.get('_provenance', {}).get('date', ''))
+    extra_md += report.contact_arrays_markdown(arrays, scenarios=piles)
 cache = os.path.join(args.out, 'bench_cache.json')
 if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
     extra_md += report.cache_markdown(json.load(open(cache)))

@@ -642,11 +642,11 @@ def _contact_arrays_record(name, rec, labels):
     return md
 
 
-def contact_arrays_markdown(records, scenarios=None):
+def contact_arrays_markdown(records, scenarios=()):
     """FusedInteractionLoop.contactArrays from its committed records: `records` [(name, record)] of
     scripts/bench_step.py with the variants none, C, C-fused and C-arrays (whole step and loop, against
-    the no-rolling law), each tabled, and `scenarios` (scripts/fused_scenarios.py --arrays=1: the
-    sandpile without and with the arrays)."""
+    the no-rolling law), each tabled, and `scenarios`, records of scripts/fused_scenarios.py --arrays=1
+    (the sandpile without and with the arrays), each tabled."""
     labels = {'none': 'linear law (no rolling), InteractionLoop', 'C': 'type C, InteractionLoop', 'C-fused': 'type C, FusedInteractionLoop',
               'C-arrays': 'type C, FusedInteractionLoop with contactArrays'}
     md = ['## Contact arrays (FusedInteractionLoop.contactArrays) — record\n',
@@ -655,13 +655,13 @@ def contact_arrays_markdown(records, scenarios=None):
           '0.5 x the no-rolling step at 10,000 spheres with one thread.\n']
     for name, rec in records:
         md += _contact_arrays_record(name, rec, labels)
-    if scenarios:
-        pv = scenarios.get('_provenance', {})
+    for pile in scenarios:
+        pv = pile.get('_provenance', {})
         md.append('**The sandpile on it** (`%s`, commit %s, %s, load average %.1f): the whole reduced run under FusedInteractionLoop '
                   'without and with the arrays, in turn; "same" means heights and final positions equal bit for bit.\n'
                   % (pv.get('command', '?'), pv.get('commit', '?'), pv.get('date', '?'), pv.get('load_average', float('nan'))))
         md += ['| class | same results | without arrays wall [s] | with arrays wall [s] | speed-up |', '|---|---|---|---|---|']
-        for m, d in sorted(scenarios.get('sandpile', {}).items()):
+        for m, d in sorted(pile.get('sandpile', {}).items()):
             md.append('| %s | %s | %.1f | %.1f | %.2f x |' % (m, 'yes' if d['same'] else '**no**', d['wall_s_interaction_loop'], d['wall_s_fused'], d['speedup']))
         md.append('')
     return '\n'.join(md) + '\n'

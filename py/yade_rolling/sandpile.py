@@ -79,7 +79,7 @@ class SandpileSpec:
     safety: float = 0.3          # fraction of the stable time step
     seed: int = 1
     fused: bool = True           # contacts in FusedInteractionLoop (the same trajectory, cheaper); False: YADE's InteractionLoop
-    arrays: bool = False         # with its contact arrays (FusedInteractionLoop.contactArrays: the same trajectory; slower on the reduced pile, records/sandpile_arrays.json)
+    arrays: bool = True          # with its contact arrays (FusedInteractionLoop.contactArrays): the same trajectory, faster (docs/performance.md)
 
     @property
     def scale(self):

@@ -386,6 +386,17 @@ class Report(unittest.TestCase):
         self.assertIn('1 thread(s)**, %d interactions, %d of them stepped from rows' % (d['fused_loop_counts']['C-arrays']['interactions'],
                                                                                    d['fused_loop_counts']['C-arrays']['arrays']), md)
 
+    def test_contact_arrays_sandpile_tables(self):
+        # every committed sandpile record of the arrays tabled, each as recorded
+        piles = [json.load(open(os.path.join(ROOT, 'records', f))) for f in ('sandpile_arrays.json', 'sandpile_arrays_split_rows.json')]
+        md = report.contact_arrays_markdown([], scenarios=piles)
+        rows = table_rows(md)['C']
+        self.assertEqual(len(rows), 2)
+        for pile, row in zip(piles, rows):
+            d = pile['sandpile']['C']
+            self.assertEqual(numbers(row), [round(d['wall_s_interaction_loop'], 1), round(d['wall_s_fused'], 1), round(d['speedup'], 2)])
+            self.assertIn('commit %s' % pile['_provenance']['commit'], md)
+
     def test_sweep_record_facts(self):
         rows = [dict(model=m, mu_r=mu, discs=300, t_flow=4.0, height=0.05 + 0.1 * mu, angle_deg=10 + 40 * mu, height_drift=0.0,
                      kinetic=1e-9, wall_time=60.0) for m in ('A', 'C') for mu in (0.0, 0.1, 0.3)]
