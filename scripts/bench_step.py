@@ -101,7 +101,11 @@ def build(variant, pts, width):
         ig = [W.Ig2_Sphere_Sphere_ScGeom(), W.Ig2_Box_Sphere_ScGeom()]
         ip2, law2 = functors(model, p)
         if variant.endswith('-bare'):   # optional effects compiled out: what the off switches cost
-            law2 = {'A': W.Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare, 'C': W.Law2_ScGeom_EpsdPhys_EpsdBare}[model]()
+            name = {'A': 'Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare', 'C': 'Law2_ScGeom_EpsdPhys_EpsdBare'}[model]
+            if not hasattr(W, name):
+                raise SystemExit('bench_step.py: the variant %s needs %s, in the benchmark plugin bench/RollingBareLaws.cpp, which '
+                                 '`bash scripts/run.sh bench` (or test) builds and installs (CMake option YADE_ROLLING_BENCH_LAWS=ON)' % (variant, name))
+            law2 = getattr(W, name)()
         if variant == 'C-nocheck':      # the time-step check off: what it costs (new contacts, a pass when dt changes)
             ip2.timeStepCheck = 'off'
     if viscous:   # Mindlin's Ip2 (ours hold it as .hertz)

@@ -19,6 +19,11 @@ while IFS= read -r -d '' f; do
   rel=${f#"$src"/}
   cmp -s "$f" "$dst/$rel" || changed+=("$rel")
 done < <(find "$src" -type f -print0)
+# the benchmark-only plugin, built by `test` and `bench` only: a build without it removes an installed
+# one (built against an older module, YADE would load it at start-up all the same)
+stale=()
+bench_plugin=libyade_rolling_bench.so
+[ -e "$src/$bench_plugin" ] || [ ! -e "$dst/$bench_plugin" ] || stale+=("$bench_plugin")
 
 write_stamp() {
   mkdir -p "$(dirname "$stamp")"
@@ -26,7 +31,7 @@ write_stamp() {
   mv -f "$stamp.tmp.$$" "$stamp"
 }
 
-if [ ${#changed[@]} = 0 ]; then
+if [ ${#changed[@]} = 0 ] && [ ${#stale[@]} = 0 ]; then
   write_stamp
   echo "[install] the installed module is this build already (${commit})" >&2
   exit 0
@@ -43,5 +48,6 @@ for rel in "${changed[@]}"; do
   cp -p "$src/$rel" "$dst/$rel.new.$$"
   mv -f "$dst/$rel.new.$$" "$dst/$rel"
 done
+for rel in ${stale[@]+"${stale[@]}"}; do rm -f "$dst/$rel"; done
 write_stamp
-echo "[install] ${#changed[@]} file(s) installed into $dst (${commit})" >&2
+echo "[install] ${#changed[@]} file(s) installed into $dst, ${#stale[@]} removed (${commit})" >&2

@@ -39,8 +39,11 @@ if command -v ccache >/dev/null; then
   launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
 t0=$SECONDS
+# the benchmark-only Law2 references (bench/RollingBareLaws.cpp) for the benchmarks and their test only
+bench_laws=OFF
+case "$cmd" in test|bench) bench_laws=ON ;; esac
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=Release -DYADE_BUILD_DIR="$YADE_BUILD_DIR" "${launcher[@]}" \
-      -DYADE_LIBDIR="$YADE_LIBDIR" -DYADE_EXE="$YADE_EXE" >"$build.configure.log" 2>&1 \
+      -DYADE_LIBDIR="$YADE_LIBDIR" -DYADE_EXE="$YADE_EXE" -DYADE_ROLLING_BENCH_LAWS="$bench_laws" >"$build.configure.log" 2>&1 \
   || { mkdir -p "$build"; tail -30 "$build.configure.log"; exit 1; }
 cmake --build "$build" -j"$(nproc)" >"$build.build.log" 2>&1 || { tail -40 "$build.build.log"; echo "full log: $build.build.log"; exit 1; }
 # installed from a staging tree: refused while a table runs on the installed module (install_module.sh)

@@ -460,12 +460,12 @@ bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goAccumulated(const Accumula
 	return goWith(sink, ig, ip, I);
 }
 
-bool Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goWithoutOptions(const SceneForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	using F = LinearFamily<SceneForces>;
-	return goImpl<F, ConstantTorquePhys, false>(F { SceneForces { scene->forces } }, ig, ip, I);
+	return goImpl<F, ConstantTorquePhys, false>(F { sink }, ig, ip, I);
 }
-bool Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+bool Law2_ScGeom_ConstantTorquePhys_ConstantTorque::goWithoutOptions(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	using F = LinearFamily<AccumulatedForces>;
 	return goImpl<F, ConstantTorquePhys, false>(F { sink }, ig, ip, I);
@@ -596,12 +596,12 @@ bool Law2_ScGeom_EpsdPhys_Epsd::goAccumulated(const AccumulatedForces& sink, sha
 	return goWith(sink, ig, ip, I);
 }
 
-bool Law2_ScGeom_EpsdPhys_EpsdBare::go(shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+bool Law2_ScGeom_EpsdPhys_Epsd::goWithoutOptions(const SceneForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	using F = LinearFamily<SceneForces>;
-	return goImpl<F, EpsdPhys, false, false>(F { SceneForces { scene->forces } }, ig, ip, I);
+	return goImpl<F, EpsdPhys, false, false>(F { sink }, ig, ip, I);
 }
-bool Law2_ScGeom_EpsdPhys_EpsdBare::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
+bool Law2_ScGeom_EpsdPhys_Epsd::goWithoutOptions(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	using F = LinearFamily<AccumulatedForces>;
 	return goImpl<F, EpsdPhys, false, false>(F { sink }, ig, ip, I);

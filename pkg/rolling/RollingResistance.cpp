@@ -24,7 +24,7 @@ namespace yade {
 YADE_PLUGIN((RollingInputError)(RollingTimeStepCheck)(RollingMat)(OptionalContactState)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
         Ip2_RollingMat_RollingMat_ConstantTorquePhys)(Ip2_RollingMat_RollingMat_ViscousRollingPhys)(Ip2_RollingMat_RollingMat_EpsdPhys)(
         Ip2_RollingMat_RollingMat_ParticleTorquePhys)(Law2_ScGeom_RollingPhys_Rolling)(Law2_ScGeom_ConstantTorquePhys_ConstantTorque)(
-        Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque)(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare)(Law2_ScGeom_EpsdPhys_EpsdBare)(ConstantTorqueMindlinPhys)(ViscousRollingMindlinPhys)(
+        Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque)(ConstantTorqueMindlinPhys)(ViscousRollingMindlinPhys)(
         EpsdMindlinPhys)(ParticleTorqueMindlinPhys)(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys)(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys)(
         Ip2_RollingMat_RollingMat_EpsdMindlinPhys)(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys)(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin)(
         Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin)(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin)(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin));

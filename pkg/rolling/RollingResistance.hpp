@@ -623,7 +623,7 @@ protected:
 		bool                                     forceApplied;       // Hertz-Mindlin only: Mindlin's own go() applied the force (set by its family)
 	};
 	// Normal and shear forces of the linear law, optional normal dashpot, bodies' states; false: the contact is gone.
-	// Options = false compiles every optional effect out: run when none is on (optionsOn), and by the *Bare references.
+	// Options = false compiles every optional effect out: run when none is on (optionsOn), and by goWithoutOptions.
 	template <bool Options, class Sink> bool linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c, const Sink& sink);
 	// Whether an optional effect of the base may be on for this contact (energy tracing, normal dashpot, twisting).
 	// Each law has a copy compiled without them (goImpl<false>) that runs when none is: an effect
@@ -704,6 +704,10 @@ protected:
 	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 	// one pass over a contact of `family` (LinearFamily<slot> or MindlinFamily, by value: a pointer or two) whose phys is PhysT
 	template <class Family, class PhysT, bool Options> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	// the copy with every optional effect compiled out (goImpl<Options = false>), whatever the
+	// switches, for either force slot: what the benchmark references of bench/ run
+	bool goWithoutOptions(const SceneForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	bool goWithoutOptions(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
@@ -741,6 +745,10 @@ protected:
 	// go() with the force slot given (SceneForces or AccumulatedForces)
 	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 	template <class Family, class PhysT, bool Options, bool Dashpot> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	// the copy with every optional effect compiled out (goImpl<Options = false>), whatever the
+	// switches, for either force slot: what the benchmark references of bench/ run
+	bool goWithoutOptions(const SceneForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
+	bool goWithoutOptions(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
 
 public:
 	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
@@ -750,28 +758,6 @@ public:
 	);
 };
 REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_Epsd);
-
-// Benchmark references: the same laws with every optional effect compiled out, to measure what the
-// options cost when they are off (scripts/bench_step.py, variants A-bare and C-bare).
-class Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare : public Law2_ScGeom_ConstantTorquePhys_ConstantTorque {
-public:
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	FUNCTOR2D(ScGeom,ConstantTorquePhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,"Benchmark reference only (scripts/bench_step.py), not part of the user API and not in the user docs (docs/performance.md): :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque` with the optional effects (limiter, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare);
-
-class Law2_ScGeom_EpsdPhys_EpsdBare : public Law2_ScGeom_EpsdPhys_Epsd {
-public:
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	FUNCTOR2D(ScGeom,EpsdPhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_EpsdPhys_EpsdBare,Law2_ScGeom_EpsdPhys_Epsd,"Benchmark reference only (scripts/bench_step.py), not part of the user API and not in the user docs (docs/performance.md): :yref:`Law2_ScGeom_EpsdPhys_Epsd` with the optional effects (rolling dashpot, twisting, normal dashpot, energy tracing) compiled out rather than switched off. Gives the same trajectory as that law with them off; timing the two shows what the switches cost.",
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_EpsdBare);
 
 class Law2_ScGeom_ParticleTorquePhys_ParticleTorque : public Law2_ScGeom_RollingPhys_Rolling {
 protected:

@@ -608,6 +608,27 @@ class Scripts(unittest.TestCase):
         table = self.table_holding(lock)
         self.assertEqual(subprocess.run(install, capture_output=True).returncode, 0)
 
+    def test_a_build_without_the_benchmark_plugin_removes_an_installed_one(self):
+        stage, live = os.path.join(self.dir, 'stage'), os.path.join(self.dir, 'live')
+        for d in (stage, live):
+            os.makedirs(os.path.join(d, 'py', 'yade_rolling'))
+            with open(os.path.join(d, 'libyade_rolling.so'), 'w') as f:
+                f.write('same')
+        plugin = os.path.join(live, 'libyade_rolling_bench.so')
+        with open(plugin, 'w') as f:
+            f.write('built against an older module')
+        install = ['bash', os.path.join(ROOT, 'scripts', 'install_module.sh'), stage, live, 'abc1234']
+        p = subprocess.run(install, capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertFalse(os.path.exists(plugin))
+        self.assertIn('0 file(s) installed', p.stderr)
+        self.assertIn('1 removed', p.stderr)
+        # a build with it installs it
+        with open(os.path.join(stage, 'libyade_rolling_bench.so'), 'w') as f:
+            f.write('new')
+        self.assertEqual(subprocess.run(install, capture_output=True).returncode, 0)
+        self.assertEqual(open(plugin).read(), 'new')
+
     def test_no_kill_by_name_or_pattern(self):
         # the project's scripts and tests signal processes by pid only
         bad = []
