@@ -3,7 +3,7 @@
 // every optional effect compiled out rather than switched off. They give the same trajectory as the
 // laws with the effects off (tests/yade/test_api.py); timing the two shows what the switches cost
 // (scripts/bench_step.py, variants A-bare and C-bare).
-#include "RollingResistance.hpp"
+#include "RollingLaws.hpp"
 
 namespace yade {
 

@@ -3,6 +3,9 @@
 // anything it does not take a fast path for behaves exactly as there.
 #include "FusedInteractionLoop.hpp"
 #include "RollingCommon.hpp"
+#include "RollingInputError.hpp"
+#include "RollingIp2.hpp"
+#include "RollingLaws.hpp"
 
 #include <core/Cell.hpp>
 #include <core/Omega.hpp>

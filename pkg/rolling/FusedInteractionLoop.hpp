@@ -5,7 +5,6 @@
 
 #include <core/InteractionLoop.hpp>
 
-#include "RollingResistance.hpp"
 
 #include <algorithm>
 #include <utility>
@@ -14,6 +13,10 @@
 namespace yade {
 
 class Ig2_Sphere_Sphere_ScGeom;
+class Law2_ScGeom_RollingPhys_Rolling;
+class EpsdPhys;
+class RollingInputError;
+struct AccumulatedForces;
 class Ig2_Wall_Sphere_ScGeom;
 class ScGeom;
 class Cell;

@@ -2,7 +2,7 @@
 // the kernels' namespace, the inlining attributes of the per-contact code, the parameter checks and
 // small geometric helpers.
 #pragma once
-#include "RollingResistance.hpp"
+#include "RollingKernels.hpp"
 #include <core/Scene.hpp>
 #include <pkg/common/Sphere.hpp>
 

@@ -1,6 +1,7 @@
-// RollingInputError: an input error met inside a step raised from the step (RollingResistance.hpp).
+// RollingInputError: an input error met inside a step raised from the step (RollingInputError.hpp).
 #include "RollingCommon.hpp"
 #include "FusedInteractionLoop.hpp"
+#include "RollingInputError.hpp"
 #include <core/Cell.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Omega.hpp>
@@ -18,6 +19,9 @@
 #include <stdexcept>
 #include <type_traits>
 namespace yade {
+
+YADE_PLUGIN((RollingInputError));
+
 
 // ------------------------------------------------------------------------------------------------
 InteractionLoop* RollingInputError::loopHolding(const Scene* scene, const Functor* functor)

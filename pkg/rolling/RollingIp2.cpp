@@ -1,6 +1,9 @@
-// RollingMat's checks and the Ip2 functors of both contact families (RollingResistance.hpp).
+// RollingMat's checks and the Ip2 functors of both contact families (RollingIp2.hpp).
 #include "RollingCommon.hpp"
 #include "FusedInteractionLoop.hpp"
+#include "RollingInputError.hpp"
+#include "RollingIp2.hpp"
+#include "RollingLaws.hpp"
 #include <core/Cell.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Omega.hpp>
@@ -19,6 +22,9 @@
 #include <stdexcept>
 #include <type_traits>
 namespace yade {
+
+YADE_PLUGIN((Ip2_RollingMat_RollingMat_RollingPhys)(Ip2_RollingMat_RollingMat_ConstantTorquePhys)(Ip2_RollingMat_RollingMat_ViscousRollingPhys)(Ip2_RollingMat_RollingMat_EpsdPhys)(Ip2_RollingMat_RollingMat_ParticleTorquePhys)(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys)(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys)(Ip2_RollingMat_RollingMat_EpsdMindlinPhys)(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys));
+
 
 // ------------------------------------------------------------------------------------------------
 void RollingMat::postLoad(RollingMat&)
@@ -488,6 +494,15 @@ void Ip2_RollingMat_RollingMat_EpsdMindlinPhys::createPhys(const RollingMat& m1,
 void Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys::createPhys(const RollingMat& m1, const RollingMat& m2, Interaction& I) const
 {
 	if (auto phys = makeMindlinPhys<ParticleTorqueMindlinPhys>(m1, m2, I, hertz)) install(I, phys, m1, m2, {});
+}
+
+
+Real Ip2_RollingMat_RollingMat_EpsdPhys::pyStiffnessRuleFactor(const std::string& rule)
+{
+	const kr::StiffnessRule r = parseStiffnessRule(rule, false);
+	if (r != kr::StiffnessRule::Ai2D && r != kr::StiffnessRule::Aigner3D)
+		throw std::invalid_argument("Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor: the rule '" + rule + "' has no fixed factor (only 'ai2D' and 'aigner3D' do).");
+	return kr::stiffnessRuleFactor<Real>(r);
 }
 
 } // namespace yade

@@ -1,6 +1,8 @@
 // The Law2 functors: the shared part (the linear law's forces, the torques, energy), the two contact
-// families, and each class's per-contact step (RollingResistance.hpp).
+// families, and each class's per-contact step (RollingLaws.hpp).
 #include "RollingCommon.hpp"
+#include "RollingInputError.hpp"
+#include "RollingLaws.hpp"
 #include <core/Cell.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Omega.hpp>
@@ -18,6 +20,9 @@
 #include <stdexcept>
 #include <type_traits>
 namespace yade {
+
+YADE_PLUGIN((Law2_ScGeom_RollingPhys_Rolling)(Law2_ScGeom_ConstantTorquePhys_ConstantTorque)(Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque)(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin)(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin)(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin)(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin));
+
 
 // ------------------------------------------------------------------------------------------------
 void Law2_ScGeom_RollingPhys_Rolling::postLoad(Law2_ScGeom_RollingPhys_Rolling&)
@@ -673,6 +678,15 @@ bool Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin::go(shared_ptr<
 bool Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin::goAccumulated(const AccumulatedForces& sink, shared_ptr<IGeom>& ig, shared_ptr<IPhys>& ip, Interaction* I)
 {
 	return hertzGo(sink, ig, ip, I);
+}
+
+
+boost::python::tuple Law2_ScGeom_RollingPhys_Rolling::pyEnergyKeys()
+{
+	boost::python::list keys;
+	for (const char* k : energyKey::all)
+		keys.append(std::string(k));
+	return boost::python::tuple(keys);
 }
 
 } // namespace yade

@@ -1,5 +1,8 @@
-// RollingTimeStepCheck: O.dt against the type C contacts' stable step (RollingResistance.hpp).
+// RollingTimeStepCheck: O.dt against the type C contacts' stable step (RollingTimeStepCheck.hpp).
 #include "RollingCommon.hpp"
+#include "RollingInputError.hpp"
+#include "RollingIp2.hpp"
+#include "RollingTimeStepCheck.hpp"
 #include <core/Cell.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Omega.hpp>
@@ -17,6 +20,9 @@
 #include <stdexcept>
 #include <type_traits>
 namespace yade {
+
+YADE_PLUGIN((RollingTimeStepCheck));
+
 
 // ------------------------------------------------------------------------------------------------
 CREATE_LOGGER(RollingTimeStepCheck);

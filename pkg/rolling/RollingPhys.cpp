@@ -1,8 +1,9 @@
-// YADE adapters of the rolling-resistance kernels: the plugin list, the checked assignment of a contact's
-// state from Python, and the rules Python reads. The classes: RollingResistance.hpp; the deferred-error
-// engine: RollingInputError.cpp; the time-step check: RollingTimeStepCheck.cpp; the material and the
-// Ip2s: RollingIp2.cpp; the laws: RollingLaws.cpp.
+// The material and the contact state (RollingPhys.hpp): their registration, the checked assignment of a
+// contact's state from Python, and the material's rule Python reads. The deferred-error engine:
+// RollingInputError.cpp; the time-step check: RollingTimeStepCheck.cpp; the Ip2s: RollingIp2.cpp; the
+// laws: RollingLaws.cpp.
 #include "RollingCommon.hpp"
+#include "RollingPhys.hpp"
 #include <core/Cell.hpp>
 #include <core/InteractionLoop.hpp>
 #include <core/Omega.hpp>
@@ -21,13 +22,7 @@
 #include <type_traits>
 namespace yade {
 
-YADE_PLUGIN((RollingInputError)(RollingTimeStepCheck)(RollingMat)(OptionalContactState)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(Ip2_RollingMat_RollingMat_RollingPhys)(
-        Ip2_RollingMat_RollingMat_ConstantTorquePhys)(Ip2_RollingMat_RollingMat_ViscousRollingPhys)(Ip2_RollingMat_RollingMat_EpsdPhys)(
-        Ip2_RollingMat_RollingMat_ParticleTorquePhys)(Law2_ScGeom_RollingPhys_Rolling)(Law2_ScGeom_ConstantTorquePhys_ConstantTorque)(
-        Law2_ScGeom_ViscousRollingPhys_ViscousRolling)(Law2_ScGeom_EpsdPhys_Epsd)(Law2_ScGeom_ParticleTorquePhys_ParticleTorque)(ConstantTorqueMindlinPhys)(ViscousRollingMindlinPhys)(
-        EpsdMindlinPhys)(ParticleTorqueMindlinPhys)(Ip2_RollingMat_RollingMat_ConstantTorqueMindlinPhys)(Ip2_RollingMat_RollingMat_ViscousRollingMindlinPhys)(
-        Ip2_RollingMat_RollingMat_EpsdMindlinPhys)(Ip2_RollingMat_RollingMat_ParticleTorqueMindlinPhys)(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin)(
-        Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin)(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin)(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin));
+YADE_PLUGIN((RollingMat)(OptionalContactState)(RollingPhys)(ConstantTorquePhys)(ViscousRollingPhys)(EpsdPhys)(ParticleTorquePhys)(ConstantTorqueMindlinPhys)(ViscousRollingMindlinPhys)(EpsdMindlinPhys)(ParticleTorqueMindlinPhys));
 
 
 // ------------------------------------------------------------------------------------------------
@@ -102,23 +97,7 @@ void rollingCheckedSetattr(boost::python::object self, const std::string& name, 
 
 
 // ------------------------------------------------------------------------------------------------
-// The rules Python reads from here (one definition each)
+// The rule Python reads from here (one definition)
 boost::python::tuple RollingMat::pyFrictionCoefficientRange() { return boost::python::make_tuple(Real(0), maxFrictionCoefficient); }
-
-Real Ip2_RollingMat_RollingMat_EpsdPhys::pyStiffnessRuleFactor(const std::string& rule)
-{
-	const kr::StiffnessRule r = parseStiffnessRule(rule, false);
-	if (r != kr::StiffnessRule::Ai2D && r != kr::StiffnessRule::Aigner3D)
-		throw std::invalid_argument("Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor: the rule '" + rule + "' has no fixed factor (only 'ai2D' and 'aigner3D' do).");
-	return kr::stiffnessRuleFactor<Real>(r);
-}
-
-boost::python::tuple Law2_ScGeom_RollingPhys_Rolling::pyEnergyKeys()
-{
-	boost::python::list keys;
-	for (const char* k : energyKey::all)
-		keys.append(std::string(k));
-	return boost::python::tuple(keys);
-}
 
 } // namespace yade
