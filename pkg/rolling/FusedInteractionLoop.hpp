@@ -138,6 +138,8 @@ class FusedInteractionLoop : public InteractionLoop {
 	bool readerMayRun() const;
 	// the moment at which the objects must hold the rows' state: every row written
 	void writeRows();
+	// (rows behind their objects after this step: listed for Python's reads)
+	void leaveRowsBehind();
 	// (the scenes' loops with rows behind: Python's reads write them first)
 	static void writeRowsOfEveryLoop();
 	static void installPythonReadHook();
