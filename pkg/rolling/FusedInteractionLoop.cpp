@@ -506,10 +506,9 @@ ROLLING_PER_CONTACT __attribute__((flatten)) bool FusedInteractionLoop::arraySte
 
 void FusedInteractionLoop::flush(int threads)
 {
+	// (one thread: YADE's parallel ForceContainer writes a per-thread maximum id and a shared flag at
+	// every addForce, adjacent words that threads adding at once would contend for)
 	const long n = long(threadForce[0].size());
-#ifdef YADE_OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads)
-#endif
 	for (long id = 0; id < n; id++) {
 		Vector3r f = threadForce[0][id], t = threadTorque[0][id];
 		for (int k = 1; k < threads; k++) {

@@ -308,7 +308,10 @@ class LinearLaw(unittest.TestCase):
     def test_bare_references_equal_the_laws_with_options_off(self):
         # the benchmark references (optional effects compiled out) must be the same law, or timing
         # them against the real ones would not measure the cost of the switches
-        for model, bare in (('A', W.Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare), ('C', W.Law2_ScGeom_EpsdPhys_EpsdBare)):
+        names = ('Law2_ScGeom_ConstantTorquePhys_ConstantTorqueBare', 'Law2_ScGeom_EpsdPhys_EpsdBare')
+        for name in names:   # (bench/RollingBareLaws.cpp: `bash scripts/run.sh test` builds and installs it)
+            self.assertTrue(hasattr(W, name), name + ': the benchmark plugin is not installed (scripts/run.sh test installs it)')
+        for model, bare in zip('AC', (getattr(W, name) for name in names)):
             runs = []
             for law2 in (functors(model, Params())[1], bare()):
                 _spheres_in_box(model, law2, mu_r=0.3, eta_r=0.0)
