@@ -19,11 +19,16 @@ while IFS= read -r -d '' f; do
   rel=${f#"$src"/}
   cmp -s "$f" "$dst/$rel" || changed+=("$rel")
 done < <(find "$src" -type f -print0)
-# the benchmark-only plugin, built by `test` and `bench` only: a build without it removes an installed
-# one (built against an older module, YADE would load it at start-up all the same)
+# what the build no longer has is removed: the benchmark-only plugin, built by `test` and `bench` only
+# (built against an older module, YADE would load it at start-up all the same)
 stale=()
 bench_plugin=libyade_rolling_bench.so
 [ -e "$src/$bench_plugin" ] || [ ! -e "$dst/$bench_plugin" ] || stale+=("$bench_plugin")
+# and a module of the Python package that it no longer has (moved or removed: it would still be imported)
+while IFS= read -r -d '' f; do
+  rel=${f#"$dst"/}
+  [ -e "$src/$rel" ] || stale+=("$rel")
+done < <(find "$dst/py/yade_rolling" -type f -name '*.py' -print0 2>/dev/null)
 
 write_stamp() {
   mkdir -p "$(dirname "$stamp")"

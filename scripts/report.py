@@ -29,6 +29,7 @@ if not args.no_sandpile:
         sandpile.SandpileSpec(n_discs=args.sandpile_discs, t_flow=args.sandpile_time)
     if args.quick:
         spec = sandpile.SandpileSpec(n_discs=60, t_flow=0.6)
+os.makedirs(args.out, exist_ok=True)   # (the records' figures are written into it before the report)
 results = report.run_suite(dims=('3D',) if args.quick else ('2D', '3D'), sandpile_spec=spec,
                            case0_iterations=6 if args.quick else 10,
                            hertz_models=('C', 'moment') if args.quick else report.HERTZ_SUITE)
@@ -36,7 +37,6 @@ extra_md, extra_figs = '', []
 if not (args.quick or args.no_accuracy):
     report.log('accuracy-cost sweep (dt from 0.03x to 5x the stable step)')
     rows, erows = accuracy.dt_sweep(), accuracy.epsd_sweep()
-    os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, 'accuracy_cost.json'), 'w') as f:
         json.dump(dict(dt_sweep=rows, epsd_sweep=erows), f, indent=1)
     fig = accuracy.figure(rows, args.out)

@@ -608,7 +608,7 @@ class Scripts(unittest.TestCase):
         table = self.table_holding(lock)
         self.assertEqual(subprocess.run(install, capture_output=True).returncode, 0)
 
-    def test_a_build_without_the_benchmark_plugin_removes_an_installed_one(self):
+    def test_what_a_build_no_longer_has_is_removed_from_the_installed_module(self):
         stage, live = os.path.join(self.dir, 'stage'), os.path.join(self.dir, 'live')
         for d in (stage, live):
             os.makedirs(os.path.join(d, 'py', 'yade_rolling'))
@@ -617,12 +617,20 @@ class Scripts(unittest.TestCase):
         plugin = os.path.join(live, 'libyade_rolling_bench.so')
         with open(plugin, 'w') as f:
             f.write('built against an older module')
+        for d in (stage, live):   # (a module the package still has, and one it no longer has)
+            with open(os.path.join(d, 'py', 'yade_rolling', 'kept.py'), 'w') as f:
+                f.write('same')
+        moved = os.path.join(live, 'py', 'yade_rolling', 'moved.py')
+        with open(moved, 'w') as f:
+            f.write('a module moved into a package since')
         install = ['bash', os.path.join(ROOT, 'scripts', 'install_module.sh'), stage, live, 'abc1234']
         p = subprocess.run(install, capture_output=True, text=True)
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertFalse(os.path.exists(plugin))
+        self.assertFalse(os.path.exists(moved))
+        self.assertTrue(os.path.exists(os.path.join(live, 'py', 'yade_rolling', 'kept.py')))
         self.assertIn('0 file(s) installed', p.stderr)
-        self.assertIn('1 removed', p.stderr)
+        self.assertIn('2 removed', p.stderr)
         # a build with it installs it
         with open(os.path.join(stage, 'libyade_rolling_bench.so'), 'w') as f:
             f.write('new')
