@@ -311,7 +311,8 @@ def main():
             out[n] = dict(ms_per_step={v: 1e3 * median(ts) for v, ts in res.items()}, ratio_to_none=ratio, ratio_quartiles=iqr,
                           loop_ms_per_step={v: 1e3 * median(ts) for v, ts in res_loop.items()}, loop_ratio_to_none=loop_ratio,
                           engine_ms_per_step=engine_ms, fused_loop_counts=loop_counts,
-                          contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds, steps=STEPS, repeats=REPEATS)
+                          contacts=contacts, dt=dt, threads=O.numThreads, rounds=rounds, steps=STEPS, repeats=REPEATS,
+                          kr_stiffness_rule_factor=W.Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor('aigner3D'))
         print(json.dumps(out[n], indent=1), flush=True)
     # provenance, so that the file can be committed as a measured record (records/README.md); the load
     # average says how busy the machine was (the ratios are taken within rounds, the times are not)

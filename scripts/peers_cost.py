@@ -1,7 +1,7 @@
 # The whole-step cost in LIGGGHTS and LAMMPS (issue 16): bench_step.py's settled packing exported to
 # both codes, each code's time per step with its rolling models as a ratio to the same code's
 # no-rolling step, in interleaved rounds, on 1 and 2 MPI ranks -> results/peers_cost.json.
-#   python3 scripts/peers_cost.py POSITIONS.json DT [--rounds=3] [--steps=500] [--out=results/peers_cost.json]
+#   python3 scripts/peers_cost.py POSITIONS.json DT --kr-factor=F [--rounds=3] [--steps=500] [--out=results/peers_cost.json]
 # POSITIONS.json: bench_step.py --positions=... (the settled spheres, x y z r); DT: its time step [s].
 # Run by `bash scripts/run.sh peers` after the accuracy cases. Plain python: no YADE in this process.
 import json
@@ -38,7 +38,7 @@ def data_file(pts, path, style):
     return lo, hi
 
 
-def liggghts_input(data, lo, hi, model, dt, steps):
+def liggghts_input(data, lo, hi, model, dt, steps, kr_factor=None):
     kn, kt = E * R, POISSON * E * R
     rolling = '' if model == 'none' else ' rolling_friction %s' % model
     contact = 'model hooke/stiffness tangential history%s' % rolling
@@ -57,11 +57,11 @@ def liggghts_input(data, lo, hi, model, dt, steps):
     return '\n'.join(lines) + '\n'
 
 
-def lammps_input(data, lo, hi, model, dt, steps):
+def lammps_input(data, lo, hi, model, dt, steps, kr_factor):
     kn, kt = E * R, POISSON * E * R
     m = DENSITY * 4.0 / 3.0 * math.pi * R ** 3
     reff = R / 2
-    kr = 2.25 * kn * MU_R ** 2 * reff ** 2                      # our C's rule for an equal pair
+    kr = kr_factor * kn * MU_R ** 2 * reff ** 2                 # our C's rule for an equal pair (its factor: the module's)
     ir = 1.4 * m * R * R / 2                                      # I + m r^2 of both spheres in series
     cr = ETA_R * 2 * math.sqrt(ir * kr)
     contact = 'hooke %r 0.0 tangential linear_history %r 0.0 %r' % (kn, kt, MU_S)
@@ -95,6 +95,9 @@ def main():
     pos_file, dt = sys.argv[1], float(sys.argv[2])
     opt = dict(a[2:].split('=', 1) for a in sys.argv[3:] if a.startswith('--') and '=' in a)
     rounds, steps, out = int(opt.get('rounds', 3)), int(opt.get('steps', 500)), opt.get('out', 'results/peers_cost.json')
+    if 'kr-factor' not in opt:   # (the module's rule, Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor: bench_step.py records it)
+        sys.exit('peers_cost.py: --kr-factor= is needed, the k_r rule factor of our type C (bench_step.py records it as kr_stiffness_rule_factor)')
+    kr_factor = float(opt['kr-factor'])
     pts = [tuple(p) for p in json.load(open(pos_file))]
     work = tempfile.mkdtemp(prefix='peers_cost_')
     codes = {}
@@ -111,7 +114,7 @@ def main():
         for model in models:
             inputs[model] = os.path.join(work, '%s_%s.in' % (code, model))
             with open(inputs[model], 'w') as f:
-                f.write(make(data, lo, hi, model, dt, steps))
+                f.write(make(data, lo, hi, model, dt, steps, kr_factor))
         for ranks in (1, 2):
             times = {m: [] for m in models}
             for rnd in range(rounds):

@@ -140,8 +140,9 @@ case "$cmd" in
     OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x scripts/bench_step.py --n=3000 --positions="$pos" --variants=none,A,C --rounds=12 \
         --out=results/peers_yade_step.json
     dt=$(/usr/bin/python3 -c "import json; print(json.load(open('results/peers_yade_step.json'))['3000']['dt'])")
+    kr_factor=$(/usr/bin/python3 -c "import json; print(json.load(open('results/peers_yade_step.json'))['3000']['kr_stiffness_rule_factor'])")
     OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 /usr/bin/python3 scripts/peers_cost.py "${pos/\{n\}/3000}" "$dt" \
-        --rounds=5 --steps=500 --out=results/peers_cost.json ;;
+        --kr-factor="$kr_factor" --rounds=5 --steps=500 --out=results/peers_cost.json ;;
   yade)
     cd "$here" && "$YADE_EXE" "$@" ;;
   *) echo "usage: scripts/run.sh {report|test|bench|sandpile-full|sweep|triaxial|peers|setup|yade ARGS}" >&2; exit 2 ;;
