@@ -7,6 +7,8 @@ import os
 import tempfile
 import unittest
 
+import yade.wrapper as W
+
 from yade_rolling import peers
 from yade_rolling.models import Params
 
@@ -117,10 +119,12 @@ class CostInputs(unittest.TestCase):
         self.assertEqual(lig.count('wall/gran'), 6)
         self.assertIn('rolling_friction epsd', lig)
         self.assertNotIn('rolling_friction', pc.liggghts_input(data, lo, hi, 'none', 1e-5, 100))
-        lmp = pc.lammps_input(data, lo, hi, 'sds', 1e-5, 100)
+        factor = W.Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor('aigner3D')   # (run.sh peers passes the module's)
+        lmp = pc.lammps_input(data, lo, hi, 'sds', 1e-5, 100, factor)
         self.assertEqual(lmp.count('wall/gran granular'), 3)
-        self.assertIn('rolling sds', lmp)
-        self.assertNotIn('rolling', pc.lammps_input(data, lo, hi, 'none', 1e-5, 100))
+        reff = pc.R / 2   # sds takes k_r / R_r^2: our C's rule for an equal pair, with the module's factor
+        self.assertIn('rolling sds %r ' % (factor * (pc.E * pc.R) * pc.MU_R ** 2 * reff ** 2 / reff ** 2), lmp)
+        self.assertNotIn('rolling', pc.lammps_input(data, lo, hi, 'none', 1e-5, 100, factor))
 
     def test_tiny_exported_scene_runs(self):
         # the export and the inputs go through each installed code: two touching spheres in their box, a few steps
@@ -134,7 +138,7 @@ class CostInputs(unittest.TestCase):
             lo, hi = pc.data_file(pts, data, code)
             inp = os.path.join(work, code + '.in')
             with open(inp, 'w') as f:
-                f.write(make(data, lo, hi, model, 1e-6, 10))
+                f.write(make(data, lo, hi, model, 1e-6, 10, W.Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRuleFactor('aigner3D')))
             per_step = pc.loop_time(exe, inp, 1, work)
             self.assertGreater(per_step, 0)
             self.assertLess(per_step, 0.1)
