@@ -125,7 +125,7 @@ if(YADE_BUILD_DIR)
 
   add_library(yade_rolling SHARED pkg/rolling/RollingPhys.cpp pkg/rolling/RollingInputError.cpp pkg/rolling/RollingTimeStepCheck.cpp
               pkg/rolling/RollingIp2.cpp pkg/rolling/RollingLaws.cpp pkg/rolling/FusedInteractionLoop.cpp
-              pkg/rolling/FusedInteractionLoopArrays.cpp)
+              pkg/rolling/FusedInteractionLoopArrays.cpp pkg/rolling/RollingPairing.cpp)
   target_compile_options(yade_rolling PRIVATE ${ROLLING_MODULE_OPTIONS})
   # YADE's start-up scan dlopens every lib*.so in its libDir; depending on the libraries that hold
   # our base classes makes the load order irrelevant.
