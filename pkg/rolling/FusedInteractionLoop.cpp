@@ -287,22 +287,25 @@ void FusedInteractionLoop::share(
 	for (long i = 0; i < size; i++) {
 		if (Arrays) {
 			if (i + 8 < size && (!stepTrusted || !rowIntr[i + 8])) __builtin_prefetch(intrs[i + 8].get()); // (an interaction whose object is read)
-			if (!rowIntr[i]) {
-			} else if (rows[i].potential) {
-				if (stepTrusted && outOfReach<Periodic>(rows[i], fast, cellHsize)) {
+			// (a row that is not used is dropped: the interaction then has none below)
+			if (rowIntr[i] && !rows[i].potential) {
+				if (arrayStep<Periodic>(i, intrs[i], fast, sink, cellHsize)) {
+					++counts[0];
+					++counts[2];
+					++counts[3];
+					continue;
+				}
+			} else if (rowIntr[i]) {
+				const ArrayRow& row = rows[i];
+				if (stepTrusted && outOfReach<Periodic>(row.id1, row.id2, row.cellDist, fast, cellHsize)) {
 					++counts[0];
 					continue;
 				}
 				dropRow(i);
-			} else if (arrayStep<Periodic>(i, intrs[i], fast, sink, cellHsize)) {
-				++counts[0];
-				++counts[2];
-				++counts[3];
-				continue;
 			}
 			if (!removeUnseen && outOfReach<Periodic>(*intrs[i], fast, cellHsize)) {
 				++counts[0];
-				if (!rowIntr[i]) keepPotential(i, intrs[i]);
+				keepPotential(i, intrs[i]);
 				continue;
 			}
 		}
@@ -379,25 +382,20 @@ __attribute__((noinline)) void FusedInteractionLoop::writeBack(long i, const std
 template <bool Periodic> bool FusedInteractionLoop::outOfReach(const Interaction& I, const Fast& fast, const Matrix3r& cellHsize) const
 {
 	// contact()'s tests in its order for such an interaction (no clump, both bodies there, the functor
-	// known, not real), then Ig2_Sphere_Sphere_ScGeom's distance test on the gathered positions
+	// known, not real), then the distance test
 	if (I.isReal() || !I.functorCache.geomExists || I.functorCache.geom.get() != fast.sphereSphere) return false;
-	const Body::id_t id1 = I.getId1(), id2 = I.getId2();
+	return outOfReach<Periodic>(I.getId1(), I.getId2(), I.cellDist, fast, cellHsize);
+}
+
+template <bool Periodic>
+bool FusedInteractionLoop::outOfReach(Body::id_t id1, Body::id_t id2, const Vector3i& cellDist, const Fast& fast, const Matrix3r& cellHsize) const
+{
+	// Ig2_Sphere_Sphere_ScGeom's distance test on the gathered positions
 	if (size_t(std::max(id1, id2)) >= bodyRows.size()) return false;
 	const BodyRow& b1 = bodyRows[id1];
 	const BodyRow& b2 = bodyRows[id2];
 	if (!b1.sphere || !b2.sphere) return false;
-	const Vector3r shift2 = Periodic ? Vector3r(cellHsize * I.cellDist.cast<Real>()) : Vector3r::Zero();
-	const Real     d      = fast.sphereSphere->interactionDetectionFactor * (b1.radius + b2.radius);
-	return math::pow(d, 2) - ((b2.pos + shift2) - b1.pos).squaredNorm() < 0;
-}
-
-template <bool Periodic> bool FusedInteractionLoop::outOfReach(const ArrayRow& row, const Fast& fast, const Matrix3r& cellHsize) const
-{
-	if (size_t(std::max(row.id1, row.id2)) >= bodyRows.size()) return false;
-	const BodyRow& b1 = bodyRows[row.id1];
-	const BodyRow& b2 = bodyRows[row.id2];
-	if (!b1.sphere || !b2.sphere) return false;
-	const Vector3r shift2 = Periodic ? Vector3r(cellHsize * row.cellDist.cast<Real>()) : Vector3r::Zero();
+	const Vector3r shift2 = Periodic ? Vector3r(cellHsize * cellDist.cast<Real>()) : Vector3r::Zero();
 	const Real     d      = fast.sphereSphere->interactionDetectionFactor * (b1.radius + b2.radius);
 	return math::pow(d, 2) - ((b2.pos + shift2) - b1.pos).squaredNorm() < 0;
 }

@@ -107,8 +107,8 @@ class FusedInteractionLoop : public InteractionLoop {
 	bool                  rowsBehind = false; // some row's objects not written
 	bool                  rowsRetake = true;  // the objects written since the rows' last step: the next step refreshes them
 	long                  rowsWrites = -1;    // rollingPythonWrites at the rows' last step
-	const void*           rowsSphereSphere = nullptr; // the sphere-sphere Ig2 at the rows' last step
-	const void*           rowsLaw          = nullptr; // the rows' law at their last step
+	const Ig2_Sphere_Sphere_ScGeom* rowsSphereSphere = nullptr; // the sphere-sphere Ig2 at the rows' last step
+	const LawFunctor*               rowsLaw          = nullptr; // the rows' law at their last step
 	bool                  stepTrusted = false;  // this step is not a refresh step (read by the threads)
 	// the law whose contacts take rows this step (one Law2_ScGeom_EpsdPhys_Epsd with no option on), or null
 	const LawFunctor* arrayLaw(const Fast& fast) const;
@@ -117,8 +117,8 @@ class FusedInteractionLoop : public InteractionLoop {
 	template <bool Periodic> bool arrayStep(long i, const shared_ptr<Interaction>& I, const Fast& fast, const AccumulatedForces& sink, const Matrix3r& cellHsize);
 	// a potential sphere-sphere interaction whose spheres are out of reach, as contact() finds it (true: nothing to do)
 	template <bool Periodic> bool outOfReach(const Interaction& I, const Fast& fast, const Matrix3r& cellHsize) const;
-	// the same test for a potential row (outside a refresh step: its interaction unchanged since)
-	template <bool Periodic> bool outOfReach(const ArrayRow& row, const Fast& fast, const Matrix3r& cellHsize) const;
+	// its distance test alone, for the pair (also a potential row's, outside a refresh step: its interaction unchanged since)
+	template <bool Periodic> bool outOfReach(Body::id_t id1, Body::id_t id2, const Vector3i& cellDist, const Fast& fast, const Matrix3r& cellHsize) const;
 	void keepPotential(long i, const shared_ptr<Interaction>& I);
 	void dropRow(long i);
 	// the row's state and constants read from its objects (false: it no longer qualifies)
