@@ -63,7 +63,7 @@ if(YADE_BUILD_DIR)
   list(FILTER ROLLING_MODULE_OPTIONS EXCLUDE REGEX "^-Dpkg_dem_EXPORTS$")
   # YADE compiles with -fPIC, under which GCC keeps every non-inline member function callable through
   # the PLT (semantic interposition) and will not inline the per-contact helpers of our Law2 into go();
-  # nothing interposes them, so let it (measured: callgrind instruction counts, scripts/bench_instructions.sh)
+  # nothing interposes them, so let it (measured: callgrind instruction counts, bench/bench_instructions.sh)
   list(APPEND ROLLING_MODULE_OPTIONS -fno-semantic-interposition --param=large-function-growth=400 --param=inline-unit-growth=100)
   # Nothing here reads errno (a square root is one instruction); GCC's SLP vectoriser costs more
   # shuffles than it saves on 3-vectors (docs/performance.md). Neither changes a value.

@@ -2,7 +2,7 @@
 // YADE_ROLLING_BENCH_LAWS, which scripts/run.sh turns on for `test` and `bench`): types A and C with
 // every optional effect compiled out rather than switched off. They give the same trajectory as the
 // laws with the effects off (tests/yade/test_api.py); timing the two shows what the switches cost
-// (scripts/bench_step.py, variants A-bare and C-bare).
+// (bench/bench_step.py, variants A-bare and C-bare).
 #include "RollingLaws.hpp"
 
 namespace yade {

@@ -10,7 +10,6 @@
 #   bash scripts/run.sh calibrate --model=C --observable=phi_cs --target=30 --sigma=0.5 [--strain=0.3] [...]
 # --dry: from the records alone, running nothing (the interpolation between measured points).
 import argparse
-import datetime
 from dataclasses import asdict
 import json
 import os
@@ -22,7 +21,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, '..'))
 sys.path.insert(0, os.path.join(ROOT, 'py'))
 from yade_rolling import calibrate as cal  # noqa: E402
-from yade_rolling import cluster, files, jobs, specs  # noqa: E402
+from yade_rolling import cluster, files, jobs, provenance, specs  # noqa: E402
 from yade_rolling.strength import summary  # noqa: E402
 
 ap = argparse.ArgumentParser(description=__doc__)
@@ -57,7 +56,7 @@ seeds = tuple(int(s) for s in a.seeds.split(','))
 t0 = time.time()
 # the code that makes the record: the checkout as the search starts (a commit made while it runs is
 # not what it ran)
-commit = cluster.current_commit()
+commit = provenance.commit()
 # the runs' own records name it too (a caller running a snapshot of the code sets it already)
 os.environ.setdefault('YADE_ROLLING_COMMIT', commit)
 ran = []   # the jobs this call ran (reused ones are not listed)
@@ -91,7 +90,7 @@ def same_spec(r, model=None):
 
 def value(d):
     """The observable of a finished job's record.json."""
-    return d[key] if repose else summary(d['rows'])[key]   # (triaxial: as scripts/gather_triaxial.py derives it)
+    return d[key] if repose else summary(d['rows'])[key]   # (triaxial: as scripts/gather.py triaxial derives it)
 
 
 records = []
@@ -174,8 +173,7 @@ else:
     res = cal.calibrate(observe, a.target, a.sigma, seeds=seeds, mu_lo=a.mu_lo, mu_hi=a.mu_hi, max_points=a.max_points, scatter=a.scatter)
 out = dict(res.as_dict(), model=a.model, family=a.family, observable=key, spheres=a.spheres, strain=None if repose else a.strain, seeds=list(seeds),
            runner='records only' if a.dry else a.runner, runs_made=ran, wall_time=time.time() - t0,
-           command='scripts/calibrate.py ' + ' '.join(sys.argv[1:]), commit=commit,
-           date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z')
+           **provenance.stamp('scripts/calibrate.py ' + ' '.join(sys.argv[1:]), commit))
 print('[calibrate] %s %s = %.4g +- %.4g deg: %s%s; %d point(s), %d run(s) made, %.0f s'
       % (a.model, a.observable, a.target, a.sigma, res.status,
          (' mu_r = %.4f in [%.4f, %.4f]' % (res.mu_r, res.interval[0], res.interval[1])) if res.mu_r is not None and res.interval else '',

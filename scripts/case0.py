@@ -2,11 +2,10 @@
 #   yade -n -x scripts/case0.py [A|B|C|D ...] [--2d] [--mu_r=0.2]
 import os, sys
 from yade_rolling import scenarios
+from yade_rolling.cli import case_options
 from yade_rolling.models import Params
-args = sys.argv[1:]
-dim = '2D' if '--2d' in args else '3D'
-mu_r = float(([a.split('=')[1] for a in args if a.startswith('--mu_r=')] or ['0.2'])[0])
-for model in [a for a in args if not a.startswith('--')] or ['A', 'B', 'C', 'D']:
-    r = scenarios.critical_angle(model, Params(dim=dim, mu_r=mu_r))
-    print(model, dim, 'tan(beta) measured', r.measured['tan_beta'], 'analytic', mu_r)
+a = case_options('Case 0: the critical tilt angle of one particle on a wall.', sys.argv[1:], mu_r=0.2)
+for model in a.models:
+    r = scenarios.critical_angle(model, Params(dim=a.dim, mu_r=a.mu_r))
+    print(model, a.dim, 'tan(beta) measured', r.measured['tan_beta'], 'analytic', a.mu_r)
 os._exit(0)

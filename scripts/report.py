@@ -47,11 +47,11 @@ if os.path.exists(kernels):        # written by build/kernel_bench (scripts/run.
 explained = False   # the method of the timed tables is told once, in the first of them
 for name, title in (('bench_step.json', ', 1 thread'), ('bench_step_2threads.json', ', 2 threads'), ('bench_scaling.json', ': growth with size')):
     bench = os.path.join(args.out, name)
-    if os.path.exists(bench):   # written by scripts/bench_step.py (a benchmark, not part of this run)
+    if os.path.exists(bench):   # written by bench/bench_step.py (a benchmark, not part of this run)
         extra_md += report.bench_markdown(json.load(open(bench)), title, explained)
         explained = True
 instructions = os.path.join(args.out, 'bench_instructions.json')
-if os.path.exists(instructions):   # written by scripts/bench_instructions.sh
+if os.path.exists(instructions):   # written by bench/bench_instructions.sh
     extra_md += report.instructions_markdown(json.load(open(instructions)))
 # the committed instruction-count record (the scorecard's cost column, and its table)
 if os.path.exists(os.path.join(args.records, 'instructions.json')):
@@ -59,7 +59,7 @@ if os.path.exists(os.path.join(args.records, 'instructions.json')):
 # every committed instruction count: the scorecard takes each cost from the newest that counts it
 record_instructions = [dict(json.load(open(p)), _record='records/' + os.path.basename(p))
                        for p in sorted(glob.glob(os.path.join(args.records, '*instructions*.json')))]
-# the fused contact loop's committed records (scripts/bench_step.py --scaling, scripts/fused_scenarios.py, scripts/fused_ab.py)
+# the fused contact loop's committed records (bench/bench_step.py --scaling, bench/fused_scenarios.py, bench/fused_ab.py)
 def by_threads(stem):
     """{threads: record} of records/<stem>.json (1 thread) and <stem>_2threads.json, those present."""
     paths = {1: os.path.join(args.records, stem + '.json'), 2: os.path.join(args.records, stem + '_2threads.json')}
@@ -78,7 +78,7 @@ if arrays:
                    key=lambda r: r.get('_provenance', {}).get('date', ''))
     extra_md += report.contact_arrays_markdown(arrays, scenarios=piles)
 cache = os.path.join(args.out, 'bench_cache.json')
-if os.path.exists(cache):          # written by scripts/bench_instructions.sh --cache
+if os.path.exists(cache):          # written by bench/bench_instructions.sh --cache
     extra_md += report.cache_markdown(json.load(open(cache)))
 # the full-size sandpile from its committed record (never re-run here); yade -x gives no usable
 # __file__ (it is yade's own path), so the records are found from the working directory
@@ -93,7 +93,7 @@ if os.path.exists(sweep_path):   # written by scripts/run.sh sweep
     extra_figs += sweep_figs
 triaxial_path = os.path.join(args.records, 'triaxial.json')
 if os.path.exists(triaxial_path):   # written by scripts/run.sh triaxial
-    noise_path = os.path.join(args.records, 'triaxial_noise.json')   # written by scripts/triaxial_noise.py
+    noise_path = os.path.join(args.records, 'triaxial_noise.json')   # written by bench/triaxial_noise.py
     tri_md, tri_figs = report.triaxial_markdown(json.load(open(triaxial_path)), args.out,
                                                 json.load(open(noise_path)) if os.path.exists(noise_path) else None,
                                                 report.batch_jobs('scripts/triaxial.table'))
@@ -108,16 +108,16 @@ searches = sorted(glob.glob(os.path.join(args.records, 'calibrations', '*.json')
 if searches:   # written by scripts/calibrate.py --out (records/README.md)
     extra_md += report.searches_markdown([json.load(open(p)) for p in searches])
 hold_path = os.path.join(args.records, 'hold_threshold.json')
-if os.path.exists(hold_path):    # written by scripts/hold_threshold.py
+if os.path.exists(hold_path):    # written by bench/hold_threshold.py
     extra_md += report.hold_markdown(json.load(open(hold_path)))
 peers_hertz_path = os.path.join(args.records, 'peers_hertz.json')
-if os.path.exists(peers_hertz_path):   # written by scripts/peers_hertz.py (scripts/run.sh peers)
+if os.path.exists(peers_hertz_path):   # written by bench/peers_hertz.py (scripts/run.sh peers)
     extra_md += report.peers_hertz_markdown(json.load(open(peers_hertz_path)))
 peers_path = os.path.join(args.out, 'peers.json')
 if os.path.exists(peers_path):   # written by scripts/run.sh peers
     extra_md += report.peers_markdown(json.load(open(peers_path)))
 cost_path = os.path.join(args.out, 'peers_cost.json')
-if os.path.exists(cost_path):    # written by scripts/run.sh peers (scripts/peers_cost.py)
+if os.path.exists(cost_path):    # written by scripts/run.sh peers (bench/peers_cost.py)
     ours_path = os.path.join(args.out, 'peers_yade_step.json')
     extra_md += report.peers_cost_markdown(json.load(open(cost_path)), json.load(open(ours_path)) if os.path.exists(ours_path) else None)
 report.write(results, args.out, extra_md, extra_figs, full_facts=report.sandpile_full_facts(full_records) if full_records else None,

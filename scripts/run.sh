@@ -60,7 +60,7 @@ export YADE_EXE
 
 # checkpointed_table NAME [--table=FILE] [yade-batch options]: the jobs of scripts/NAME.table (or FILE)
 # with scripts/NAME.py by yade-batch over both cores, checkpointed in the runs directory outside the
-# checkout (resumable: run again); then scripts/gather_NAME.py gathers the finished ones into records/NAME.json
+# checkout (resumable: run again); then scripts/gather.py NAME gathers the finished ones into records/NAME.json
 checkpointed_table() {
   local name=$1; shift
   local table=scripts/$name.table
@@ -75,7 +75,7 @@ checkpointed_table() {
   echo "[$name] jobs of $table; checkpoints and logs in $runs" >&2
   (cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/$name.@.log" "$@" "$table" "scripts/$name.py") \
     || echo "[$name] some jobs did not finish (see the logs); run again to resume" >&2
-  /usr/bin/python3 "$here/scripts/gather_$name.py" "$runs" "$here/records/$name.json" "$YADE_ROLLING_COMMIT"
+  /usr/bin/python3 "$here/scripts/gather.py" "$name" "$runs" "$here/records/$name.json" "$YADE_ROLLING_COMMIT"
 }
 
 case "$cmd" in
@@ -99,12 +99,12 @@ case "$cmd" in
     echo "[bench] the contact state's layout: YADE-shaped heap objects against arrays (issue 17)" >&2
     "$build/contact_layout_bench" --benchmark_min_time=1 --benchmark_out=results/contact_layout_bench.json --benchmark_out_format=json
     echo "[bench] whole steps, 1 thread, 2 threads, growth with size" >&2
-    OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x scripts/bench_step.py --n=10000 --out=results/bench_step.json
-    "$YADE_EXE" -n -j2 -x scripts/bench_step.py --n=10000 --out=results/bench_step_2threads.json
-    OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x scripts/bench_step.py --scaling --out=results/bench_scaling.json
+    OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x bench/bench_step.py --n=10000 --out=results/bench_step.json
+    "$YADE_EXE" -n -j2 -x bench/bench_step.py --n=10000 --out=results/bench_step_2threads.json
+    OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x bench/bench_step.py --scaling --out=results/bench_scaling.json
     echo "[bench] instructions and simulated cache misses (valgrind)" >&2
-    bash scripts/bench_instructions.sh --n=3000
-    bash scripts/bench_instructions.sh --cache --n=10000 --steps=10 --variants=none,A-bare,A,B,C-bare,C-nodashpot,C,D ;;
+    bash bench/bench_instructions.sh --n=3000
+    bash bench/bench_instructions.sh --cache --n=10000 --steps=10 --variants=none,A-bare,A,B,C-bare,C-nodashpot,C,D ;;
   sandpile-full)
     # long jobs, checkpointed outside the checkout (a later session on this machine resumes them);
     # finished records are copied into records/sandpile_full/ for the report (commit them)
@@ -116,13 +116,13 @@ case "$cmd" in
     hold_installed_module
     cd "$here" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$runs/sandpile_full.@.log" "$@" \
         scripts/sandpile_full.table scripts/sandpile_full.py || echo "[sandpile-full] some jobs did not finish (see the logs); run again to resume" >&2
-    /usr/bin/python3 "$here/scripts/gather_sandpile_full.py" "$runs" "$here/records/sandpile_full" ;;
+    /usr/bin/python3 "$here/scripts/gather.py" sandpile_full "$runs" "$here/records/sandpile_full" ;;
   sweep)
     # the reduced pile over mu_r for C and A, one yade-batch job per line, gathered into records/ for the report
     work=${YADE_ROLLING_RUNS:-${YADE_ROLLING_CACHE:-/var/cache/yade-rolling}/runs}/sweep
     rm -rf "$work"; mkdir -p "$work"
     (cd "$work" && "${YADE_EXE}-batch" --jobs=2 --job-threads=1 --log="$work/@.log" "$here/scripts/sandpile_mu_r.table" "$here/scripts/sandpile.py")
-    /usr/bin/python3 "$here/scripts/gather_sweep.py" "$work/results/sandpile" "$here/records/sandpile_mu_r.json" \
+    /usr/bin/python3 "$here/scripts/gather.py" sweep "$work/results/sandpile" "$here/records/sandpile_mu_r.json" \
         "$(git -C "$here" rev-parse --short HEAD 2>/dev/null || echo unknown)" ;;
   triaxial)
     # --table=FILE (first argument): another table of jobs into the same record, e.g. scripts/triaxial_seeds.table
@@ -132,16 +132,16 @@ case "$cmd" in
     checkpointed_table repose "$@" ;;
   peers)
     # the other codes (Debian's liggghts and lammps) come with the setup
-    cd "$here" && mkdir -p results && "$YADE_EXE" -n -x scripts/peers.py --out=results/peers.json "$@"
+    cd "$here" && mkdir -p results && "$YADE_EXE" -n -x bench/peers.py --out=results/peers.json "$@"
     # the Hertz-Mindlin family beside LIGGGHTS's model hertz -> records/peers_hertz.json (commit it)
-    "$YADE_EXE" -n -x scripts/peers_hertz.py --out=records/peers_hertz.json
+    "$YADE_EXE" -n -x bench/peers_hertz.py --out=records/peers_hertz.json
     # the whole-step cost: bench_step.py's settled packing timed in YADE (our laws), then in both codes
     pos=$(mktemp -d)/positions_{n}.json
-    OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x scripts/bench_step.py --n=3000 --positions="$pos" --variants=none,A,C --rounds=12 \
+    OMP_NUM_THREADS=1 "$YADE_EXE" -n -j1 -x bench/bench_step.py --n=3000 --positions="$pos" --variants=none,A,C --rounds=12 \
         --out=results/peers_yade_step.json
     dt=$(/usr/bin/python3 -c "import json; print(json.load(open('results/peers_yade_step.json'))['3000']['dt'])")
     kr_factor=$(/usr/bin/python3 -c "import json; print(json.load(open('results/peers_yade_step.json'))['3000']['kr_stiffness_rule_factor'])")
-    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 /usr/bin/python3 scripts/peers_cost.py "${pos/\{n\}/3000}" "$dt" \
+    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 /usr/bin/python3 bench/peers_cost.py "${pos/\{n\}/3000}" "$dt" \
         --kr-factor="$kr_factor" --rounds=5 --steps=500 --out=results/peers_cost.json ;;
   yade)
     cd "$here" && "$YADE_EXE" "$@" ;;

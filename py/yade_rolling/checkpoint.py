@@ -5,7 +5,6 @@ exists only once both files are complete; resuming takes the newest checkpoint w
 loads, and was made for the same job (model and spec), setting aside (never deleting) those that are
 not. A job's directory is locked while a process runs it (a lock file that holds across a cluster's
 nodes), so that a second batch or a second submission cannot run the same job beside it."""
-import datetime
 import glob
 import hashlib
 import os
@@ -14,7 +13,7 @@ import time
 
 import yade
 
-from yade_rolling import files, jobs
+from yade_rolling import files, jobs, provenance
 
 O = yade.Omega()
 
@@ -123,9 +122,9 @@ def _clear_debris(workdir, side):
 def start_segment(meta):
     """Note in meta['provenance']['segments'] the code, host and date of the part of the run starting now."""
     prov = meta.setdefault('provenance', {})
-    prov.setdefault('segments', []).append(dict(commit=files.installed_commit(), commit_env=prov.get('commit'), host=socket.gethostname(),
+    prov.setdefault('segments', []).append(dict(commit=provenance.installed_commit(), commit_env=prov.get('commit'), host=socket.gethostname(),
                                                 from_iter=O.iter, from_time=O.time,
-                                                date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z'))
+                                                date=provenance.utc_now()))
 
 
 def hold(workdir):

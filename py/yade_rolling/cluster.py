@@ -15,7 +15,6 @@ table as submitted and the list of its lines, so that a task started late or req
 its job was given, whatever was submitted or edited since. DIR/submission.json lists the jobs (table,
 script, lines, job ids, options, commit, date), changed under a lock and replaced whole; one log per
 line in DIR/logs. No YADE import: this runs on a login node with the system python."""
-import datetime
 import json
 import os
 import re
@@ -25,7 +24,7 @@ import subprocess
 import sys
 import tempfile
 
-from yade_rolling import files
+from yade_rolling import files, provenance
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SUBMISSION = 'submission.json'
@@ -49,18 +48,6 @@ export YADE_ROLLING_RUNS={runs} YADE_ROLLING_COMMIT={commit} YADE_ROLLING_COMMAN
 cd {work}
 exec {yade} -n -j$threads -x {script} >> "$log" 2>&1
 '''
-
-
-def current_commit():
-    """The commit of this code: git's, when the package runs from a checkout (its own directory's
-    repository, with '-dirty' for uncommitted changes), else the stamp scripts/run.sh installed
-    beside it (installed.json), else 'unknown'."""
-    try:
-        c = subprocess.run(['git', '-C', HERE, 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(['git', '-C', HERE, 'diff', '--quiet', 'HEAD', '--'], capture_output=True).returncode != 0
-        return c + ('-dirty' if dirty else '')
-    except (OSError, subprocess.CalledProcessError):
-        return files.installed_commit() or 'unknown'
 
 
 def table_lines(table, yade):
@@ -137,7 +124,7 @@ def submit(table, script, runs, yade, partition=None, account=None, time_limit=N
             raise ValueError('%s holds a submission of %s with %s; use another --runs directory' % (runs, previous['table'], previous['script']))
         if previous and previous.get('jobs_dir', os.path.join(runs, 'jobs')) != jobs_dir:
             raise ValueError('%s keeps its jobs in %s, not %s; use another --runs directory' % (runs, previous.get('jobs_dir'), jobs_dir))
-        commit = current_commit()
+        commit = provenance.commit()
         # this submission's own directory: its table as submitted, its lines, its task script
         n = len(os.listdir(os.path.join(runs, 'submissions')))
         while True:
@@ -173,7 +160,7 @@ def submit(table, script, runs, yade, partition=None, account=None, time_limit=N
         sub = previous or dict(table=table, script=script, runs=runs, yade=yade, jobs=[])
         sub.update(lines=chosen, descriptions=dict(sub.get('descriptions', {}), **{str(l): available[l] for l in chosen}), cpus=cpus,
                    partition=partition, account=account, time=time_limit, commit=commit, command=command, jobs_dir=jobs_dir)
-        sub['jobs'].append(dict(id=job, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', lines=chosen,
+        sub['jobs'].append(dict(id=job, date=provenance.utc_now(), lines=chosen,
                                 submission=os.path.relpath(here, runs), commit=commit))
         files.write_json(os.path.join(runs, SUBMISSION), sub, indent=1)
     return sub

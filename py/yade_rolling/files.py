@@ -30,11 +30,9 @@ def fault_point(name):
         os.kill(os.getpid(), signal.SIGKILL)
 
 
-def installed_commit():
-    """The commit scripts/run.sh stamped on this package when it installed it (installed.json beside
-    it), None when there is no stamp (a checkout's copy)."""
-    d = read_json(os.path.join(os.path.dirname(os.path.abspath(__file__)), 'installed.json'), 'install stamp')
-    return d.get('commit') if d else None
+def _utc_now():
+    from .provenance import utc_now   # (provenance reads its stamp with read_json)
+    return utc_now()
 
 
 def warn(msg):
@@ -112,7 +110,7 @@ def set_aside(path, reason):
         return None
     d = os.path.join(os.path.dirname(os.path.abspath(path)), 'set-aside')
     os.makedirs(d, exist_ok=True)
-    stamp = datetime.datetime.utcnow().strftime('%Y%m%dT%H%M%S.%f')
+    stamp = datetime.datetime.now(datetime.timezone.utc).strftime('%Y%m%dT%H%M%S.%f')
     dst = os.path.join(d, '%s.%s.%s' % (os.path.basename(path), stamp, reason.replace('/', '_').replace(' ', '-')[:40]))
     os.replace(path, dst)
     return dst
@@ -137,7 +135,7 @@ def holder():
     """This process, as a lock file describes its holder."""
     job = os.environ.get('SLURM_JOB_ID')
     return dict(host=socket.gethostname(), pid=os.getpid(), start=process_start_time(os.getpid()), slurm_job=job,
-                date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z')
+                date=_utc_now())
 
 
 def _slurm_running(job):

@@ -1,11 +1,10 @@
 """The gathering of a table's finished jobs into the record the report reads, one function per table
-(scripts/gather_*.py are their command lines; scripts/run.sh and cluster.gather call them). Every
+(scripts/gather.py is their command line; scripts/run.sh and cluster.gather call them). Every
 gather keeps the runs the record has (jobs.write_gathered). No YADE import."""
-import datetime
 import glob
 import os
 
-from yade_rolling import files, jobs
+from yade_rolling import files, jobs, provenance
 from yade_rolling.strength import summary
 
 TRIAXIAL_COMMAND = ('bash scripts/run.sh triaxial (yade-batch scripts/triaxial.table, scripts/triaxial_seeds.table for further seeds and '
@@ -57,7 +56,7 @@ def sweep(src, dst, commit, replace=False):
             raise ValueError('%s exists but is not a sweep record: not overwritten (move it away first)' % dst)
         rows, _, _, kept = jobs.merged(have['rows'], rows, replace, key=lambda r: (r['model'], r['mu_r'], r['discs'], r['t_flow']))
     rows.sort(key=lambda r: (r['model'], r['mu_r'], r['discs'], r['t_flow']))
-    files.write_json(dst, dict(command=SWEEP_COMMAND, commit=commit, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', rows=rows),
+    files.write_json(dst, provenance.stamp(SWEEP_COMMAND, commit, rows=rows),
                      indent=1)
     for job in kept:
         files.warn('%s: job %s differs from the recorded row; the record keeps its row (--replace takes the new one)' % (dst, job))

@@ -1,13 +1,12 @@
 """Names of the job directories of the long runs, in one place: the job scripts (scripts/triaxial.py,
 scripts/repose.py) name their directories with them, and the calibration (scripts/calibrate.py) finds
-the runs already made by them; and the gathering of finished jobs into a record (scripts/gather_*.py).
+the runs already made by them; and the gathering of finished jobs into a record (scripts/gather.py).
 No YADE import: plain Python reads it too."""
-import datetime
 import glob
 import json
 import os
 
-from yade_rolling import files
+from yade_rolling import files, provenance
 from yade_rolling.specs import HOW_NOT_WHAT
 
 
@@ -136,7 +135,7 @@ def write_gathered(path, command, commit, runs, order=None, replace=False):
         runs, added, replaced, kept = merged(have['runs'], runs, replace)
     if order:
         runs = sorted(runs, key=order)
-    record = dict(command=command, commit=commit, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs)
+    record = provenance.stamp(command, commit, runs=runs)
     if have is not None and not added and not replaced:
         print('%s: nothing new (%d runs; %d finished jobs the same as recorded)' % (path, len(runs), len(runs) - len(kept)))
     else:

@@ -8,7 +8,6 @@ Phases: 'fill' (spheres dropped into the cylinder from a loose lattice settle un
 'lift' (the cylinder rises at lift_speed until its lower edge clears the column, then it is removed),
 'rest' (the heap runs until its kinetic energy falls below rest_energy of its potential energy above
 the base, or for at most rest_time)."""
-import datetime
 import math
 import random
 import time
@@ -19,6 +18,7 @@ import yade.wrapper as W
 from yade import geom, utils
 
 from . import checkpoint, pile_geometry
+from .provenance import utc_now
 from .models import Params, functors, kinetic_energy, material
 from .scenarios import advance
 from .specs import ReposeSpec  # noqa: F401  (the spec of a run: yade_rolling.specs)
@@ -121,7 +121,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.1, label=None, proven
     if meta is None:
         cylinder = build(model, spec)
         meta = dict(kind='repose', model=model, spec=asdict(spec), phase='fill', cylinder=cylinder, fallen=0, rows=[], wall_time=0.0, cpu_time=0.0,
-                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=dict(provenance or {}))
+                    started=utc_now(), provenance=dict(provenance or {}))
         log('new run: %d spheres, %s family, mu_r = %g, dt = %.3g s' % (spec.n_spheres, spec.family, spec.mu_r, O.dt))
     checkpoint.start_segment(meta)
     done_wall, done_cpu = meta['wall_time'], meta['cpu_time']
@@ -164,7 +164,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.1, label=None, proven
     record = dict(kind='repose', model=model, family=spec.family, spec=meta['spec'], angle_deg=angle, height_m=height, spheres_on_base=n, fallen=meta['fallen'],
                   at_rest=meta['at_rest'], t_end=O.time, dt=O.dt, steps=O.iter, profile=dict(rho=rho, top=top),
                   wall_time=meta['wall_time'], cpu_time=meta['cpu_time'], started=meta['started'],
-                  finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=meta['provenance'], rows=meta['rows'])
+                  finished=utc_now(), provenance=meta['provenance'], rows=meta['rows'])
     log('done: angle %s deg, height %.4f m, %d steps, wall %.0f s' % ('%.2f' % angle if angle is not None else 'n/a', height, O.iter, meta['wall_time']))
     if workdir:
         checkpoint.write_record(workdir, record)

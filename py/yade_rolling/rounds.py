@@ -1,4 +1,4 @@
-"""Statistics of timings taken in alternating rounds (scripts/bench_step.py, scripts/fused_ab.py): on a
+"""Statistics of timings taken in alternating rounds (bench/bench_step.py, bench/fused_ab.py): on a
 shared machine the speed drifts, so variants are timed in turn within each round and compared by the
 ratio within a round; these are the medians and quartiles the records hold."""
 

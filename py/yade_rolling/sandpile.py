@@ -28,7 +28,6 @@ Long runs: `run_checkpointed` saves the scene (O.save) every few simulated secon
 sidecar holding the recorded series and the checkpoint's SHA-256; started again, it resumes from
 the newest checkpoint whose file is complete and loads, else the one before (scripts/sandpile_full.py).
 """
-import datetime
 import math
 import random
 import time
@@ -40,6 +39,7 @@ import yade.wrapper as W
 from yade import utils
 
 from . import checkpoint
+from .provenance import utc_now
 from .models import Params, functors, fuse_loops, material, run_steps, stable_dt
 from .scenarios import Result
 
@@ -317,10 +317,10 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
         ids, channel_bottom, dt = _start(model, s)
         meta = dict(kind='sandpile-full', model=model, spec=vars(s), ids=list(ids), channel_bottom=channel_bottom, dt=dt,
                     t=[], height=[], kinetic=[], wall_time=0.0, sessions=[],
-                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=dict(provenance or {}))
+                    started=utc_now(), provenance=dict(provenance or {}))
         log('new run: %d discs, dt = %.3g s, %.0f s of flow' % (len(ids), dt, s.t_flow))
     checkpoint.start_segment(meta)
-    meta['sessions'].append(dict(start_time=O.time, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z',
+    meta['sessions'].append(dict(start_time=O.time, date=utc_now(),
                                  provenance=provenance or {}))
     ids, channel_bottom, dt, d = meta['ids'], meta['channel_bottom'], meta['dt'], s.d_small
     steps = max(1, int(round(s.sample_every / dt)))
@@ -353,7 +353,7 @@ def run_checkpointed(model, spec, workdir, checkpoint_every=2.0, progress_every=
             next_ckpt += checkpoint_every
     res = _result(model, s, ids, channel_bottom, dt, meta['t'], meta['height'], meta['wall_time'])
     record = dict(kind='sandpile-full', model=model, spec=vars(s), dt=dt, steps=O.iter, wall_time=meta['wall_time'],
-                  started=meta['started'], finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z',
+                  started=meta['started'], finished=utc_now(),
                   sessions=meta['sessions'], provenance=meta['provenance'],
                   t=meta['t'], height=meta['height'], kinetic=meta['kinetic'],
                   angle_deg=res.measured['angle_deg'], angle_alpha_deg=res.measured['angle_alpha_deg'],

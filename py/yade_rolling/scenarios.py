@@ -289,7 +289,7 @@ def lattice_on_box(n, mat, radius=0.005, spin=20.0, speed=0.0, workers=0, seed=7
     workers > 0, each sphere goes to the yade.mpy subdomain of its slab along x (1..workers) and the
     box stays on the master; without, none is set (a YADE_MPI build run serially computes only the
     pairs that have a body of the scene's own subdomain). Returns the box's id. The scene of the mpy
-    test (tests/mpi/mpy_pour.py) and benchmark (scripts/mpy_bench.py)."""
+    test (tests/mpi/mpy_pour.py) and benchmark (bench/mpy_bench.py)."""
     import random
     R = radius
     O = yade.Omega()
@@ -313,7 +313,7 @@ def hold_below_critical(family, eta_r, below_deg, t=0.8, dt=1e-5, mu_r=0.2, rule
     rho = 1056, E = 4e7, nu = 0.3, mu_s = 0.8) starts at rest in its equilibrium overlap on a wall,
     gravity tilted by arctan(mu_r) - below_deg, and runs `t` s at `dt` with the k_r rule `rule`
     (Ip2_RollingMat_RollingMat_EpsdPhys.stiffnessRule). Returns how far it slipped while the load came
-    on [um] and its final speed [m/s] (scripts/hold_threshold.py, docs/models.md)."""
+    on [um] and its final speed [m/s] (bench/hold_threshold.py, docs/models.md)."""
     p = Params(radius=0.005, density=1056, young=4e7, poisson=0.3, mu_s=0.8, mu_r=mu_r, eta_r=eta_r, family=family, stiffness_rule=rule)
     _, pid = particle_on_wall('C', p, math.atan(p.mu_r) - math.radians(below_deg))
     O = yade.Omega()

@@ -1,5 +1,5 @@
 """Strength and dilatancy of a triaxial test from its sampled rows (scripts/triaxial.py), without
-YADE: scripts/gather_triaxial.py recomputes them from the full rows with the code of its commit."""
+YADE: scripts/gather.py triaxial recomputes them from the full rows with the code of its commit."""
 import math
 
 

@@ -22,7 +22,6 @@ positive), coordination number, the fraction of contacts at full rolling mobilis
 cap), against axial strain; peak and critical-state friction angles (the mean over the last fifth of the
 strain), the largest dilatancy angle.
 """
-import datetime
 import math
 import time
 from dataclasses import asdict
@@ -32,6 +31,7 @@ import yade.wrapper as W
 from yade import pack, utils
 
 from . import checkpoint
+from .provenance import utc_now
 from .models import FAMILIES, Params, functors, fuse_loops, material
 from .scenarios import advance
 from .specs import TriaxialSpec  # noqa: F401  (the spec of a run: yade_rolling.specs)
@@ -170,7 +170,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
     if meta is None:
         n = build(model, spec)
         meta = dict(kind='triaxial', model=model, spec=asdict(spec), n=n, phase='compress', strain0=None, rows=[], wall_time=0.0, cpu_time=0.0,
-                    started=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=dict(provenance or {}))
+                    started=utc_now(), provenance=dict(provenance or {}))
         log('new run: %d spheres, dt = %.3g s, mu_r = %g, inertial number %.2g' % (n, O.dt, spec.mu_r, spec.inertial_number()))
     checkpoint.start_segment(meta)
     done_wall = meta['wall_time']
@@ -209,7 +209,7 @@ def run(model, spec=None, workdir=None, checkpoint_every=0.02, label=None, prove
                 % (r['axial'], spec.axial_strain, r['sin_phi'] or 0, r['volumetric'], r['coordination'], meta['wall_time']))
     record = dict(kind='triaxial', model=model, family=meta['spec'].get('family', 'linear'), spec=meta['spec'], n=meta['n'], dt=O.dt, steps=O.iter, inertial_number=spec.inertial_number(),
                   wall_time=meta['wall_time'], cpu_time=meta.get('cpu_time'), started=meta['started'],
-                  finished=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', provenance=meta['provenance'],
+                  finished=utc_now(), provenance=meta['provenance'],
                   rows=meta['rows'], **summary(meta['rows']))
     if workdir:
         checkpoint.write_record(workdir, record)

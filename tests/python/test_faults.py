@@ -369,12 +369,12 @@ class Kills(unittest.TestCase):
         elsewhere = dict(model='B', job='B-mu0.5-n2000-e0.3-seed1', spec=dict(mu_r=0.5, seed=1, axial_strain=0.3), rows=[], phi_cs_deg=20.0)
         files.write_json(out, dict(command='old', commit='0', date='d', runs=[elsewhere]))
         before = open(out, 'rb').read()
-        script = os.path.join(ROOT, 'scripts', 'gather_triaxial.py')
+        script = os.path.join(ROOT, 'scripts', 'gather.py')
         for fault in ('write:half:1', 'write:before-rename:1'):
-            p = subprocess.run([PY, script, runs, out, 'abc'], env=dict(os.environ, YADE_ROLLING_FAULT=fault), capture_output=True)
+            p = subprocess.run([PY, script, 'triaxial', runs, out, 'abc'], env=dict(os.environ, YADE_ROLLING_FAULT=fault), capture_output=True)
             self.assertEqual(p.returncode, -signal.SIGKILL)
             self.assertEqual(open(out, 'rb').read(), before)
-        subprocess.run([PY, script, runs, out, 'abc'], check=True, capture_output=True)
+        subprocess.run([PY, script, 'triaxial', runs, out, 'abc'], check=True, capture_output=True)
         self.assertEqual(sorted(r['job'] for r in json.load(open(out))['runs']),
                          ['B-mu0.5-n2000-e0.3-seed1', 'C-mu0.1-n2000-e0.3-seed1', 'C-mu0.2-n2000-e0.3-seed1'])
 
@@ -387,8 +387,8 @@ class Records(unittest.TestCase):
         self.addCleanup(shutil.rmtree, self.dir, True)
         self.runs = os.path.join(self.dir, 'runs')
 
-    def gather(self, script, out, *flags):
-        return subprocess.run([PY, os.path.join(ROOT, 'scripts', script), self.runs, out, 'abc'] + list(flags), capture_output=True, text=True)
+    def gather(self, table, out, *flags):
+        return subprocess.run([PY, os.path.join(ROOT, 'scripts', 'gather.py'), table, self.runs, out, 'abc'] + list(flags), capture_output=True, text=True)
 
     def repose_job(self, name, **kw):
         files.write_json(os.path.join(self.runs, name, 'record.json'),
@@ -409,7 +409,7 @@ class Records(unittest.TestCase):
         files.write_json(os.path.join(self.runs, 'C-mu0.1-n2000-e0.3-seed1', 'record.json'),
                          dict(model='C', spec=dict(mu_r=0.1, seed=1, axial_strain=0.3), rows=[]))
         out = os.path.join(self.dir, 'repose.json')
-        p = self.gather('gather_repose.py', out)
+        p = self.gather('repose', out)
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertEqual([r['job'] for r in json.load(open(out))['runs']], ['C-linear-mu0.2-n2000-seed1'])
         for name in ('mu0.3', 'mu0.4', 'mu0.5'):
@@ -422,15 +422,15 @@ class Records(unittest.TestCase):
         old = [dict(job='A-linear-mu0.1-n2000-seed%d' % s, model='A', family='linear', spec=dict(mu_r=0.1, seed=s), angle_deg=20.0 + s) for s in range(1, 47)]
         files.write_json(out, dict(command='c', commit='0', date='d', runs=old))
         self.repose_job('C-linear-mu0.2-n2000-seed1')
-        self.assertEqual(self.gather('gather_repose.py', out).returncode, 0)
+        self.assertEqual(self.gather('repose', out).returncode, 0)
         self.assertEqual(len(json.load(open(out))['runs']), 47)
         # a changed run: kept unless --replace
         self.repose_job('C-linear-mu0.2-n2000-seed1', angle_deg=27.0)
-        p = self.gather('gather_repose.py', out)
+        p = self.gather('repose', out)
         self.assertIn('differs from the recorded run', p.stderr)
         runs = {r['job']: r for r in json.load(open(out))['runs']}
         self.assertEqual((len(runs), runs['C-linear-mu0.2-n2000-seed1']['angle_deg']), (47, 26.0))
-        self.gather('gather_repose.py', out, '--replace')
+        self.gather('repose', out, '--replace')
         runs = {r['job']: r for r in json.load(open(out))['runs']}
         self.assertEqual((len(runs), runs['C-linear-mu0.2-n2000-seed1']['angle_deg']), (47, 27.0))
 
@@ -439,13 +439,13 @@ class Records(unittest.TestCase):
         with open(out, 'w') as f:
             f.write('{"runs": [')
         self.repose_job('C-linear-mu0.2-n2000-seed1')
-        p = self.gather('gather_repose.py', out)
+        p = self.gather('repose', out)
         self.assertNotEqual(p.returncode, 0)
         self.assertIn('not overwritten', p.stderr)
         self.assertEqual(open(out).read(), '{"runs": [')
 
     def test_sandpile_gathers(self):
-        # cluster.py gather on the sandpile table (gather_sweep.py with the commit)
+        # cluster.py gather on the sandpile table (the sweep's gather with the commit)
         runs = os.path.join(self.dir, 'sub')
         os.makedirs(os.path.join(runs, 'work', 'results', 'sandpile'))
         files.write_json(os.path.join(runs, cluster.SUBMISSION), dict(table='t', script='/x/scripts/sandpile.py', commit='c0ffee', jobs=[]))
@@ -462,7 +462,7 @@ class Records(unittest.TestCase):
                               measured=dict(final_height=0.1, angle_deg=26.0, height_drift=0.0, kinetic=0.0)))
         cluster.gather(runs, dst)
         self.assertEqual([r['angle_deg'] for r in json.load(open(dst))['rows']], [25.0])
-        p = subprocess.run([PY, os.path.join(ROOT, 'scripts', 'gather_sweep.py'), os.path.join(runs, 'work', 'results', 'sandpile'), dst, 'c0ffee',
+        p = subprocess.run([PY, os.path.join(ROOT, 'scripts', 'gather.py'), 'sweep', os.path.join(runs, 'work', 'results', 'sandpile'), dst, 'c0ffee',
                             '--replace'], capture_output=True, text=True)
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertEqual([r['angle_deg'] for r in json.load(open(dst))['rows']], [26.0])
@@ -540,7 +540,7 @@ class Scripts(unittest.TestCase):
         # a job process of this cluster (started by its slurmd: its SLURM_CONF and a job id), and the
         # stop called with a relative DIR
         job = self.sleeper(dict(SLURM_CONF=os.path.join(d, 'slurm.conf'), SLURM_JOB_ID='1'))
-        p = subprocess.run(['bash', os.path.join(ROOT, 'scripts', 'slurm_local.sh'), 'stop', 'slurm'], cwd=self.dir, capture_output=True, text=True)
+        p = subprocess.run(['bash', os.path.join(ROOT, 'tests', 'slurm', 'slurm_local.sh'), 'stop', 'slurm'], cwd=self.dir, capture_output=True, text=True)
         self.assertEqual(p.returncode, 0, p.stderr)
         time.sleep(0.2)
         self.assertIsNone(foreign.poll())          # untouched
@@ -552,7 +552,7 @@ class Scripts(unittest.TestCase):
         os.makedirs(w)
         with open(os.path.join(w, 'thesis.tex'), 'w') as f:
             f.write('years')
-        p = subprocess.run(['bash', os.path.join(ROOT, 'scripts', 'cluster_check.sh'), w], env=dict(os.environ, YADE_EXE='/bin/false'),
+        p = subprocess.run(['bash', os.path.join(ROOT, 'tests', 'slurm', 'cluster_check.sh'), w], env=dict(os.environ, YADE_EXE='/bin/false'),
                            capture_output=True, text=True)
         self.assertEqual(p.returncode, 2)
         self.assertIn('was not made by this check', p.stderr)
@@ -640,7 +640,7 @@ class Scripts(unittest.TestCase):
     def test_no_kill_by_name_or_pattern(self):
         # the project's scripts and tests signal processes by pid only
         bad = []
-        for top in ('scripts', 'tests', '.ci'):
+        for top in ('scripts', 'bench', 'tests', '.ci'):
             for dirpath, _, names in os.walk(os.path.join(ROOT, top)):
                 for n in names:
                     if n.endswith(('.sh', '.py')) or n == 'run':

@@ -1,5 +1,5 @@
-"""The gathering of finished yade-batch jobs into a record (scripts/gather_triaxial.py,
-scripts/gather_repose.py), on synthetic job directories: unfinished jobs left out, each series thinned
+"""The gathering of finished yade-batch jobs into a record (scripts/gather.py triaxial and
+repose), on synthetic job directories: unfinished jobs left out, each series thinned
 with its last row kept, the triaxial angles recomputed from the full series, the family of runs made
 before Hertz was offered taken as linear, the runs in order, the command and commit named."""
 import json
@@ -23,9 +23,9 @@ def write_job(runs, name, record=None):
             json.dump(record, f)
 
 
-def gather(script, runs, out=None, *flags):
+def gather(table, runs, out=None, *flags):
     out = out or os.path.join(tempfile.mkdtemp(), 'sub', 'record.json')
-    subprocess.run([sys.executable, os.path.join(SCRIPTS, script), runs, out, 'abc1234'] + list(flags), check=True, capture_output=True)
+    subprocess.run([sys.executable, os.path.join(SCRIPTS, 'gather.py'), table, runs, out, 'abc1234'] + list(flags), check=True, capture_output=True)
     with open(out) as f:
         return json.load(f)
 
@@ -49,7 +49,7 @@ class Gather(unittest.TestCase):
         write_job(runs, 'C-hertz-mu0.1-n2000-e0.3-seed1', rec('C', 0.1, 27.0, 'hertz'))
         write_job(runs, 'A-mu0.1-n2000-e0.3-seed1', rec('A', 0.1, 22.0))
         write_job(runs, 'A-mu0.5-n2000-e0.3-seed1')   # unfinished
-        d = gather('gather_triaxial.py', runs)
+        d = gather('triaxial', runs)
         self.assertEqual(d['commit'], 'abc1234')
         self.assertIn('scripts/triaxial_hertz.table', d['command'])
         self.assertEqual([(r['family'], r['model'], r['job']) for r in d['runs']],
@@ -67,11 +67,11 @@ class Gather(unittest.TestCase):
         with open(out, 'w') as f:
             json.dump(dict(command='old', commit='0000000', date='2026-12-16', runs=[elsewhere, stale]), f)
         order = ['C-hertz-mu0.1-n2000-e0.3-seed1', 'A-mu0.1-n2000-e0.3-seed1', 'B-mu0.5-n2000-e0.3-seed1', 'C-mu0.1-n2000-e0.3-seed1']
-        d = gather('gather_triaxial.py', runs, out)
+        d = gather('triaxial', runs, out)
         self.assertEqual([r['job'] for r in d['runs']], order)
         self.assertEqual(d['runs'][1]['phi_cs_deg'], 10.0)                    # the record's A kept (it differs: not replaced unasked)
         self.assertEqual(d['runs'][2]['phi_cs_deg'], 20.0)                    # B kept as it was
-        d = gather('gather_triaxial.py', runs, out, '--replace')
+        d = gather('triaxial', runs, out, '--replace')
         self.assertEqual([r['job'] for r in d['runs']], order)
         self.assertAlmostEqual(d['runs'][1]['phi_cs_deg'], 22.0, places=9)   # A from the runs directory, asked for
         self.assertEqual(d['runs'][2]['phi_cs_deg'], 20.0)
@@ -82,7 +82,7 @@ class Gather(unittest.TestCase):
         for fam, seed in (('linear', 2), ('hertz', 1), ('linear', 1)):
             write_job(runs, 'C-%s-mu0.2-n2000-seed%d' % (fam, seed),
                       dict(model='C', family=fam, spec=dict(mu_r=0.2, seed=seed), rows=[dict(t=0.01 * i) for i in range(125)], profile=profile, angle_deg=26.0))
-        d = gather('gather_repose.py', runs)
+        d = gather('repose', runs)
         self.assertEqual([(r['family'], r['spec']['seed']) for r in d['runs']], [('hertz', 1), ('linear', 1), ('linear', 2)])
         for r in d['runs']:
             self.assertEqual([x['t'] for x in r['rows']][-1], 1.24)

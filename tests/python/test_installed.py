@@ -15,14 +15,14 @@ ROOT = os.path.abspath(os.path.join(HERE, '..', '..'))
 CODE = r'''
 import json, os, sys
 import yade_rolling
-from yade_rolling import cluster, files, gather, jobs, specs, calibrate, strength
+from yade_rolling import cluster, files, gather, jobs, provenance, specs, calibrate, strength
 here = os.path.dirname(yade_rolling.__file__)
 assert not here.startswith(sys.argv[1]), here             # not the checkout's copy
-print(json.dumps(dict(commit=cluster.current_commit(), package=here)))
+print(json.dumps(dict(commit=provenance.commit(), package=here)))
 runs, dst = sys.argv[2], sys.argv[3]
 files.write_json(os.path.join(runs, 'C-linear-mu0.2-n2000-seed1', 'record.json'),
                  dict(kind='repose', model='C', family='linear', spec=dict(mu_r=0.2, seed=1), rows=[dict(t=0.0)], angle_deg=26.0))
-gather.repose(runs, dst, cluster.current_commit())
+gather.repose(runs, dst, provenance.commit())
 files.write_json(os.path.join(runs, cluster.SUBMISSION), dict(table='t', script='/x/triaxial.py', commit='c', jobs=[]))
 try:
     cluster.gather(runs)

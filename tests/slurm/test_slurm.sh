@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A table through a real SLURM (Debian's slurmctld, slurmd and munge, single node, started in a
-# temporary directory by scripts/slurm_local.sh and stopped by their checked pids): scripts/cluster.py submits a three-line table of tiny
+# temporary directory by tests/slurm/slurm_local.sh and stopped by their checked pids): scripts/cluster.py submits a three-line table of tiny
 # checkpointed sandpile jobs as a requeueable array; one task is killed mid-run (scancel --signal=KILL)
 # and requeued (scontrol requeue); every task ends with a record, equal to the one yade-batch writes for
 # the same table: bit for bit for the tasks left alone, and for the killed one bit for bit up to its
@@ -16,13 +16,13 @@ stamp() { printf '[slurm-test %4d s] %s\n' $((SECONDS - t0)) "$*"; }
 # processes by this cluster's SLURM_CONF); yade-batch below runs in the foreground of this shell
 cleanup() {
   [ -n "${SLURM_CONF:-}" ] && scancel --full --quiet --user=root 2>/dev/null || true
-  bash "$here/scripts/slurm_local.sh" stop "$work/slurm" || true
+  bash "$here/tests/slurm/slurm_local.sh" stop "$work/slurm" || true
   rm -rf "$work"
 }
 trap cleanup EXIT
 
 # ---- munge and a one-node cluster, everything under $work/slurm ---------------------------------
-conf=$(bash "$here/scripts/slurm_local.sh" start "$work/slurm") || { echo "0 passed, 1 failed"; exit 1; }
+conf=$(bash "$here/tests/slurm/slurm_local.sh" start "$work/slurm") || { echo "0 passed, 1 failed"; exit 1; }
 eval "$conf"
 stamp "SLURM up: slurmctld, slurmd, munged ($(sinfo -h -o '%N, %c CPUs'))"
 

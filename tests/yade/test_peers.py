@@ -53,7 +53,7 @@ class LiggghtsInput(unittest.TestCase):
 
 
 class HertzInLiggghts(unittest.TestCase):
-    """The Hertz-Mindlin family beside LIGGGHTS's `model hertz` (reduced scripts/peers_hertz.py,
+    """The Hertz-Mindlin family beside LIGGGHTS's `model hertz` (reduced bench/peers_hertz.py,
     records/peers_hertz.json): the sphere of Cases 1 and 2, no dashpots."""
     base = dict(radius=0.005, density=1056, young=4e7, poisson=0.3, mu_s=0.8, mu_r=0.2, family='hertz')
 
@@ -97,8 +97,8 @@ class HertzInLiggghts(unittest.TestCase):
 
 
 def peers_cost():
-    """scripts/peers_cost.py as a module (a script of the checkout, not of the package)."""
-    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'scripts', 'peers_cost.py')
+    """bench/peers_cost.py as a module (a script of the checkout, not of the package)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'bench', 'peers_cost.py')
     spec = importlib.util.spec_from_file_location('peers_cost', path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)

@@ -128,7 +128,7 @@ class Report(unittest.TestCase):
         self.assertIn('against Mindlin with it: C 1.040 ×.', report.findings_markdown([], None, bench))
 
     def test_triaxial_record_facts(self):
-        # the shape scripts/gather_triaxial.py writes; the table and the trend lines state its numbers
+        # the shape scripts/gather.py triaxial writes; the table and the trend lines state its numbers
         def run(model, mu, phi_cs, wall, cpu=None):
             rows = [dict(axial=0.01 * i, volumetric=0.001 * i, sin_phi=math.sin(math.radians(phi_cs)) * min(1, i / 5), sigma1=1e5, sigma3=1e5,
                          coordination=4.0, mobilised=None, time=0.0) for i in range(31)]
@@ -144,7 +144,7 @@ class Report(unittest.TestCase):
             record['runs'].append(dict(run('C', mu, phi, 900), family='hertz'))
             record['runs'][-1]['spec']['family'] = 'hertz'
         shake = lambda jitter, noise: dict(steps=1000, window=51, spin_jitter=jitter, stress_noise=noise)   # noqa: E731
-        noise = dict(command='scripts/triaxial_noise.py', commit='abc1234', date='2026-12-16',
+        noise = dict(command='bench/triaxial_noise.py', commit='abc1234', date='2026-12-16',
                      runs=[dict(model='A', mu_r=0.1, held=shake(1.7, 3e-5), sheared=shake(1.6, 1e-5)),
                            dict(model='C', mu_r=0.1, held=shake(0.02, 1e-5), sheared=shake(0.02, 1e-5))])
         table = os.path.join(tempfile.mkdtemp(), 'triaxial.table')
@@ -185,7 +185,7 @@ class Report(unittest.TestCase):
         self.assertEqual(rows['B'][0][3:6], ['unreachable (at most 21.6°)', '0.05: 21.1, 0.5: 21.6', '0'])
 
     def test_peers_table(self):
-        # the shape scripts/peers.py writes: each row states both codes' errors
+        # the shape bench/peers.py writes: each row states both codes' errors
         m = lambda e: dict(t_stop_error=e, distance_error=2 * e, chatter_omega=0.01)   # noqa: E731
         data = dict(command='bash scripts/run.sh peers', date='2026-12-16', liggghts='LIGGGHTS 3.8.0',
                     rows=[dict(case='case1', liggghts='epsd', ours='C', yade_rolling=m(-0.00069), liggghts_result=m(-0.00067)),
@@ -199,9 +199,9 @@ class Report(unittest.TestCase):
         self.assertEqual(table_rows(md)['epsd'][0][2], '-6.68e-07 / -6.7e-07')
 
     def test_peers_hertz_table(self):
-        # the shape scripts/peers_hertz.py writes
+        # the shape bench/peers_hertz.py writes
         mv = lambda d, t: dict(distance=d, t_rest=t, v_end=0.0, spin_end=0.0)   # noqa: E731
-        rec = dict(command='yade -n -x scripts/peers_hertz.py', commit='abc1234', date='2026-12-18T03:00:00Z', liggghts='LIGGGHTS 3.8.0',
+        rec = dict(command='yade -n -x bench/peers_hertz.py', commit='abc1234', date='2026-12-18T03:00:00Z', liggghts='LIGGGHTS 3.8.0',
                    rows=[dict(case='flat', liggghts='cdt', ours='A', yade_rolling=mv(0.18824, 0.5102), liggghts_result=mv(0.18828, 0.5107)),
                          dict(case='hold', liggghts='epsd', ours='C', eta_r=0.3, below_deg=0.01, yade_rolling=dict(slip_um=473.7, at_rest=True),
                               liggghts_result=dict(slip_um=767.1, at_rest=False))])
@@ -216,7 +216,7 @@ class Report(unittest.TestCase):
         runs = [run('hertz', 'auto', 0.3, 0.05, 131.3), run('hertz', 'auto', 1.0, 0.05, 3.9), run('linear', 'auto', 0.3, 0.05, 3.5),
                 run('linear', 'auto', 1.0, 0.05, 0.1), run('hertz', 'shear', 0.3, 0.05, 60.0), run('hertz', 'shear', 1.0, 0.05, 40.0, False),
                 run('linear', 'shear', 0.3, 0.05, 1.0), run('linear', 'shear', 1.0, 0.05, 0.2)]
-        md = report.hold_markdown(dict(command='yade -n -x scripts/hold_threshold.py', commit='abc', date='2026-12-18', runs=runs))
+        md = report.hold_markdown(dict(command='yade -n -x bench/hold_threshold.py', commit='abc', date='2026-12-18', runs=runs))
         rows = table_rows(md)
         self.assertEqual(rows['Hertz–Mindlin, `auto`'][0][1:], ['131.3', '3.9'])
         self.assertEqual(rows['Hertz–Mindlin, `shear`'][0][1:], ['60.0', '40.0 (moving)'])
@@ -295,7 +295,7 @@ class Report(unittest.TestCase):
         self.assertNotIn('|---', html)
 
     def test_benchmark_tables(self):
-        # the shapes scripts/bench_step.py and scripts/bench_instructions.sh write; what is checked is the
+        # the shapes bench/bench_step.py and bench/bench_instructions.sh write; what is checked is the
         # numbers the tables state (parsed back), not their wording
         timed = {'10000': dict(ms_per_step={'none': 10.0, 'C': 11.5}, ratio_to_none={'none': 1.0, 'C': 1.15},
                                ratio_quartiles={'none': (1.0, 1.0), 'C': (1.12, 1.18)}, loop_ms_per_step={'none': 9.0, 'C': 10.5},
@@ -361,11 +361,11 @@ class Report(unittest.TestCase):
             self.assertGreater(os.path.getsize(os.path.join(out, fig)), 1000)
 
     def test_fused_saved_states_table(self):
-        # scripts/fused_ab.py's record tabled: one row per state and thread count, the medians as recorded
+        # bench/fused_ab.py's record tabled: one row per state and thread count, the medians as recorded
         def state(il, fused, ratio):
             return dict(bodies=3125, contacts=4560, ms_per_step={'InteractionLoop': il, 'FusedInteractionLoop': fused},
                         fused_over_interaction_loop=ratio, quartiles=[ratio - 0.02, ratio + 0.03], loop_fused_over_interaction_loop=ratio - 0.05)
-        prov = dict(command='yade -n -j1 -x scripts/fused_ab.py', commit='abc1234', date='2026-12-17 01:30 UTC', load_average=1.0)
+        prov = dict(command='yade -n -j1 -x bench/fused_ab.py', commit='abc1234', date='2026-12-17 01:30 UTC', load_average=1.0)
         saved = {1: dict(_provenance=prov, **{'sandpile-C': state(1.3, 1.2, 0.92)}), 2: dict(_provenance=prov, **{'sandpile-C': state(1.0, 0.8, 0.8)})}
         md = report.fused_markdown({}, None, saved)
         rows = table_rows(md)['sandpile-C']

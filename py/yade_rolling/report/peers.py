@@ -3,7 +3,7 @@
 from .common import _fmt
 
 # ---------------------------------------------------------------------------------------------
-# other codes (scripts/peers.py -> results/peers*.json, tabled when present)
+# other codes (bench/peers.py -> results/peers*.json, tabled when present)
 
 def peers_markdown(data):
     """The cross-code tables: Cases 1 and 2 and the hold, LIGGGHTS's rolling models beside ours."""

@@ -24,7 +24,7 @@ def _rounds(d):
 
 
 def bench_markdown(bench, title='', explained=False):
-    """Table of the whole-step benchmark (scripts/bench_step.py output), if it was run; explained: an
+    """Table of the whole-step benchmark (bench/bench_step.py output), if it was run; explained: an
     earlier section of the report already says how it was measured."""
     def row(d, v):
         rest = '%.3f' % sum(ms for e, ms in d['engine_ms_per_step'][v].items() if e != 'InteractionLoop') if 'engine_ms_per_step' in d else '—'
@@ -34,7 +34,7 @@ def bench_markdown(bench, title='', explained=False):
     return _benchmark_tables(
         '## Cost per step%s (whole YADE steps, same scene, same Δt)' % title,
         'Measured as the first "Cost per step" section above says.' if explained else
-        'Measured by `yade -n -j1 -x scripts/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
+        'Measured by `yade -n -j1 -x bench/bench_step.py --n=10000` (`-j2 ... --out=results/bench_step_2threads.json` for 2 threads, '
         '`--scaling --out=results/bench_scaling.json` for the growth with size): a dense hexagonal packing in a rigid box settling under '
         'gravity; every law in a YADE scene of its own, built once from the same positions, and rounds that visit the scenes in turn '
         '(forwards, then backwards), timing a few steps of each (their number under each table), so that the laws compared are timed '
@@ -51,8 +51,8 @@ def bench_markdown(bench, title='', explained=False):
 
 def fused_markdown(steps, scenarios=None, saved_states=None):
     """The fused contact loop from its committed records: `steps` {threads: bench_step.py
-    --scaling output with variants none, C and C-fused}, `scenarios` (scripts/fused_scenarios.py) and
-    `saved_states` {threads: scripts/fused_ab.py output}."""
+    --scaling output with variants none, C and C-fused}, `scenarios` (bench/fused_scenarios.py) and
+    `saved_states` {threads: bench/fused_ab.py output}."""
     md = ['## Fused contact loop (FusedInteractionLoop) — record\n',
           'Whole YADE steps of bench_step.py\'s settling packing at each size: YADE\'s linear law under `InteractionLoop` (no rolling), '
           'type C under `InteractionLoop`, and type C with the same functors under `FusedInteractionLoop` (the same trajectory, bit for '
@@ -83,7 +83,7 @@ def fused_markdown(steps, scenarios=None, saved_states=None):
                                                                   d['wall_s_fused'], d['speedup']))
         md.append('')
     if saved_states:
-        md.append('**On the long runs\' saved states** (`scripts/fused_ab.py`): a checkpoint of the full-size run loaded, its Python '
+        md.append('**On the long runs\' saved states** (`bench/fused_ab.py`): a checkpoint of the full-size run loaded, its Python '
                   'engines dropped, then stepped in alternating rounds with `InteractionLoop` and `FusedInteractionLoop` swapped in '
                   'place (the same functors); medians over rounds of the ratio within a round. Whole-run wall times (above) scatter '
                   'between consecutive runs on this machine by more than the gain; these ratios do not.\n')
@@ -123,8 +123,8 @@ def _contact_arrays_record(name, rec, labels):
 
 def contact_arrays_markdown(records, scenarios=()):
     """FusedInteractionLoop.contactArrays from its committed records: `records` [(name, record)] of
-    scripts/bench_step.py with the variants none, C, C-fused and C-arrays (whole step and loop, against
-    the no-rolling law), each tabled, and `scenarios`, records of scripts/fused_scenarios.py --arrays=1
+    bench/bench_step.py with the variants none, C, C-fused and C-arrays (whole step and loop, against
+    the no-rolling law), each tabled, and `scenarios`, records of bench/fused_scenarios.py --arrays=1
     (the sandpile without and with the arrays), each tabled."""
     labels = {'none': 'linear law (no rolling), InteractionLoop', 'C': 'type C, InteractionLoop', 'C-fused': 'type C, FusedInteractionLoop',
               'C-arrays': 'type C, FusedInteractionLoop with contactArrays'}
@@ -179,14 +179,14 @@ def kernels_markdown(data):
 
 
 def instructions_markdown(bench, source=None):
-    """Table of the instruction counts (scripts/bench_instructions.sh output; `source`: the committed
+    """Table of the instruction counts (bench/bench_instructions.sh output; `source`: the committed
     record it was read from, whose command, commit and date are stated)."""
     pv = bench.get('_provenance')
     made = (' Read from `%s` (`%s`, commit %s, %s); `hertz-*` are the Hertz-Mindlin family, whose ratios are to the linear '
             'law: divide by `hertz-none`\'s for the cost over Mindlin alone.' % (source, pv['command'], pv['commit'], pv['date'])) if source and pv else ''
     return _benchmark_tables(
         '## Instructions per step (callgrind; repeatable on a busy machine)' + (' — record' if source else ''),
-        made + ' Measured by `bash scripts/bench_instructions.sh --n=3000`: the packing of the timed benchmark, 20 steps after 20 of '
+        made + ' Measured by `bash bench/bench_instructions.sh --n=3000`: the packing of the timed benchmark, 20 steps after 20 of '
         'warm-up, all engines counted by valgrind\'s callgrind. Instructions are not seconds (memory traffic is not in them), '
         'but they do not move with the load of the machine, so they resolve differences of a per cent: `A-bare` and `C-bare` '
         'are the laws with their optional effects compiled out, to be compared with `A` and `C-nodashpot`, which have them '
@@ -197,10 +197,10 @@ def instructions_markdown(bench, source=None):
 
 
 def cache_markdown(bench):
-    """Table of the simulated cache misses (scripts/bench_instructions.sh --cache output), if it was run."""
+    """Table of the simulated cache misses (bench/bench_instructions.sh --cache output), if it was run."""
     return _benchmark_tables(
         '## Memory traffic per step (callgrind\'s cache model; repeatable on a busy machine)',
-        'Measured by `bash scripts/bench_instructions.sh --cache --n=10000 --steps=10`: as the instruction counts, with valgrind simulating '
+        'Measured by `bash bench/bench_instructions.sh --cache --n=10000 --steps=10`: as the instruction counts, with valgrind simulating '
         'the caches. The cycle estimate is callgrind\'s usual one, instructions + 10 x L1 misses + 100 x last-level misses: a model '
         '(hardware prefetch hides part of the misses), but one that does not move with the load of the machine, unlike the timings.',
         bench, lambda n, d: '**%s spheres, %d contacts, %d steps counted; %s**' % (n, d['contacts'], d['steps'], d.get('cache_model', '')),

@@ -241,7 +241,7 @@ def _as_predicted(measured, predicted):
 
 
 def _instruction_records(instructions):
-    """Instruction-count records (scripts/bench_instructions.sh; one, or a list of them), newest first."""
+    """Instruction-count records (bench/bench_instructions.sh; one, or a list of them), newest first."""
     recs = instructions if isinstance(instructions, list) else ([instructions] if instructions else [])
     return sorted(recs, key=lambda r: r.get('_provenance', {}).get('date', ''), reverse=True)
 

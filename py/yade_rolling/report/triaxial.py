@@ -87,7 +87,7 @@ def _cpu_scatter(facts):
 
 def triaxial_markdown(record, out, noise=None, jobs=()):
     """Section on the triaxial record, its table and its two figures; with `noise` (the record of
-    scripts/triaxial_noise.py), the step-scale fluctuations of each class; with `jobs` (batch_jobs of
+    bench/triaxial_noise.py), the step-scale fluctuations of each class; with `jobs` (batch_jobs of
     scripts/triaxial.table), how much of the table the record holds."""
     if not record or not record.get('runs'):
         return ('\n## Periodic triaxial tests\n\nNo finished job in `records/triaxial.json` yet: `bash scripts/run.sh triaxial` runs '
@@ -267,7 +267,7 @@ def noise_facts(noise):
 
 
 def noise_markdown(noise):
-    """Table and finding of scripts/triaxial_noise.py's record: at-rest chatter in spins and stress."""
+    """Table and finding of bench/triaxial_noise.py's record: at-rest chatter in spins and stress."""
     f = noise_facts(noise)
     r0 = noise['runs'][0]
     md = ['', '**At-rest chatter** (`%s`, commit %s, %s): from each job\'s final state (30 %% strain), %d steps with the axial strain '

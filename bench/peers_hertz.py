@@ -3,12 +3,10 @@
 # 10 deg slope (Case 2), and at rest 0.05 and 0.01 deg below arctan mu_r (the second review's
 # near-critical holds) -> records/peers_hertz.json (the report tables it).
 #   bash scripts/run.sh peers      (with the linear family's cases)
-#   yade -n -x scripts/peers_hertz.py [--out=records/peers_hertz.json] [--quick]   (from the checkout's root)
-import datetime
+#   yade -n -x bench/peers_hertz.py [--out=records/peers_hertz.json] [--quick]   (from the checkout's root)
 import json
 import math
 import os
-import subprocess
 import sys
 import tempfile
 import time
@@ -16,13 +14,14 @@ import time
 import numpy as np
 import yade
 
-from yade_rolling import peers, scenarios
+from yade_rolling import peers, provenance, scenarios
 from yade_rolling.models import Params
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) if '=' in a else (a[2:], '1') for a in sys.argv[1:] if a.startswith('--'))
 out = opt.get('out', os.path.join('records', 'peers_hertz.json'))
 quick = 'quick' in opt
+COMMIT = provenance.commit()   # (the code measured, named when the run starts)
 work = tempfile.mkdtemp(prefix='peers_hertz_')
 
 
@@ -72,11 +71,9 @@ for eta in ((0.3,) if quick else (0.3, 1.0)):
               % (eta, below, mine['slip_um'], 'at rest' if mine['at_rest'] else 'moving', theirs['slip_um'],
                  'at rest' if theirs['at_rest'] else 'moving'), flush=True)
 
-commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
 os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
 with open(out, 'w') as f:
-    json.dump(dict(command='yade -n -x scripts/peers_hertz.py' + (' --quick' if quick else ''), commit=commit,
-                   date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z',
+    json.dump(provenance.stamp('yade -n -x bench/peers_hertz.py' + (' --quick' if quick else ''), COMMIT,
                    liggghts='LIGGGHTS-PUBLIC 3.8.0 (Debian liggghts), model hertz, E / sqrt(2) (peers.liggghts_hertz_young)',
                    params=base, rows=rows), f, indent=1)
 print('[peers-hertz] written %s' % out)

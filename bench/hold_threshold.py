@@ -3,15 +3,13 @@
 # equilibrium overlap on a wall, gravity tilted by alpha = arctan(mu_r) - d (d = 0.05 and 0.01 deg), and
 # runs 0.8 s at dt = 1e-5 s; per family, k_r rule and eta_r, how far it slipped while the load came on and whether
 # it came to rest. -> records/hold_threshold.json
-#   yade -n -x scripts/hold_threshold.py [--out=records/hold_threshold.json]   (from the checkout's root)
-import datetime
+#   yade -n -x bench/hold_threshold.py [--out=records/hold_threshold.json]   (from the checkout's root)
 import json
 import os
-import subprocess
 import sys
 
 import yade
-from yade_rolling import scenarios
+from yade_rolling import provenance, scenarios
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
@@ -22,6 +20,7 @@ dst = opt.get('out', os.path.join('records', 'hold_threshold.json'))
 if __name__ == '__main__':
     # the k_r rules of a 3D scene: 'auto' (aigner3D, 2.25 k_n mu_r^2 R^2), 'ai2D' (3 k_n mu_r^2 R^2), 'shear' (k_s R^2)
     runs = []
+    commit = provenance.commit()   # (the code measured, named when the run starts)
     for rule in ('auto', 'ai2D', 'shear'):
         for f in ('hertz', 'linear'):
             for e in (0.3, 0.5, 0.7, 1.0, 1.5):
@@ -31,8 +30,6 @@ if __name__ == '__main__':
                     print('[hold] %-6s %-5s eta_r %.1f, %.2f deg below: slipped %8.2f um, %s (v = %.1e m/s)'
                           % (r['family'], rule, r['eta_r'], r['below_deg'], r['slip_um'], 'at rest' if r['at_rest'] else 'MOVING', r['v_end']),
                           flush=True)
-    commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
     with open(dst, 'w') as f:
-        json.dump(dict(command='yade -n -x scripts/hold_threshold.py', commit=commit,
-                       date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=runs), f, indent=1)
+        json.dump(provenance.stamp('yade -n -x bench/hold_threshold.py', commit, runs=runs), f, indent=1)
     os._exit(0)

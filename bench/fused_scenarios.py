@@ -2,23 +2,23 @@
 # each run with InteractionLoop and with the fused loop, one after the other, several times; the
 # results must be the same (the same bits: one thread, nothing adds forces before the loop) and the
 # whole-run wall times are recorded.
-#   yade -n -j1 -x scripts/fused_scenarios.py [--repeats=2] [--discs=300] [--flow=1.0 (simulated s)] [--spheres=300] [--strain=0.03]
+#   yade -n -j1 -x bench/fused_scenarios.py [--repeats=2] [--discs=300] [--flow=1.0 (simulated s)] [--spheres=300] [--strain=0.03]
 #       [--models=C,A] [--out=records/fused_scenarios.json]
 #   --arrays=1: the sandpile only, FusedInteractionLoop without and with its contact arrays (contactArrays)
 #       instead of InteractionLoop and FusedInteractionLoop (the record's "interaction_loop" and "fused" are then those two)
 import json
 import os
-import subprocess
 import sys
 import time
 
-from yade_rolling import sandpile, triaxial
+from yade_rolling import provenance, sandpile, triaxial
 
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
 REPEATS = int(opt.get('repeats', 2))
 MODELS = opt.get('models', 'C,A').split(',')
 OUT = opt.get('out', 'records/fused_scenarios.json')
 ARRAYS = opt.get('arrays', '0') == '1'
+COMMIT = provenance.commit()   # (the code measured, named when the run starts)
 
 
 def runs(name, fn):
@@ -54,9 +54,8 @@ def cell(model):
     return fn
 
 
-out = dict(_provenance=dict(command='yade -n -j1 -x scripts/fused_scenarios.py ' + ' '.join(sys.argv[1:]),
-                            commit=subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown',
-                            date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()), load_average=os.getloadavg()[0]),
+out = dict(_provenance=provenance.stamp('yade -n -j1 -x bench/fused_scenarios.py ' + ' '.join(sys.argv[1:]), COMMIT,
+                                        load_average=os.getloadavg()[0]),
            compared='FusedInteractionLoop without and with contactArrays' if ARRAYS else 'InteractionLoop and FusedInteractionLoop',
            sandpile={}, triaxial={})
 for m in MODELS:

@@ -3,8 +3,8 @@
 # contact, FusedInteractionLoop. --speed=V [m/s] (default 0) gives the spheres random velocities, with
 # --dt and --verlet (fractions of r) for a flowing scene whose collider runs every few steps
 # (a pour), as mpy's own check does. Every rank runs the script:
-#   OMP_NUM_THREADS=1 yade -n -j1 -x scripts/mpy_bench.py --n=37 --mode=serial          (1 thread; -j2: 2 threads)
-#   mpiexec --oversubscribe -n 3 yade -n -x scripts/mpy_bench.py --n=37 --mode=mpy      (master + 2 workers)
+#   OMP_NUM_THREADS=1 yade -n -j1 -x bench/mpy_bench.py --n=37 --mode=serial          (1 thread; -j2: 2 threads)
+#   mpiexec --oversubscribe -n 3 yade -n -x bench/mpy_bench.py --n=37 --mode=mpy      (master + 2 workers)
 # Prints one JSON line 'BENCH {...}': spheres, contacts, steps, median step time [s] over rounds, and
 # YADE's own timing of each rank's engines over the timed rounds, seconds per step (O.timingEnabled).
 import json

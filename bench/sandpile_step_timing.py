@@ -1,6 +1,6 @@
 # Time per step of the full-size sandpile, by engine (O.timingEnabled), with the hopper walls as one
 # facet pair each (wall_segment=0, before the speed-up) and as strips of short facets (the default).
-#   yade -n -j1 -x scripts/sandpile_step_timing.py [--model=C] [--until=0.3] [--steps=2000]
+#   yade -n -j1 -x bench/sandpile_step_timing.py [--model=C] [--until=0.3] [--steps=2000]
 # Runs the flow to `until` simulated seconds, then times `steps` steps.
 import sys
 import time

@@ -3,17 +3,17 @@
 # unlike wall time, the count does not depend on what else the machine is doing, so small
 # differences (an optional effect switched off) can be resolved. Instructions are not seconds:
 # memory traffic is not in them, so this complements the timed bench, it does not replace it.
-#   bash scripts/bench_instructions.sh [--n=3000] [--steps=20] [--variants=...] [--out=results/bench_instructions.json]
-#   bash scripts/bench_instructions.sh --cache --n=10000 ...   simulated cache misses too (results/bench_cache.json)
-#   BENCH_CG_DIR=/tmp/cg bash scripts/bench_instructions.sh ...   keep the dumps; then callgrind_annotate /tmp/cg/callgrind.out.*.2
+#   bash bench/bench_instructions.sh [--n=3000] [--steps=20] [--variants=...] [--out=results/bench_instructions.json]
+#   bash bench/bench_instructions.sh --cache --n=10000 ...   simulated cache misses too (results/bench_cache.json)
+#   BENCH_CG_DIR=/tmp/cg bash bench/bench_instructions.sh ...   keep the dumps; then callgrind_annotate /tmp/cg/callgrind.out.*.2
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 cd "$here/.."
-source "$(bash "$here/setup_yade.sh" | tail -1)"
+source "$(bash "$here/../scripts/setup_yade.sh" | tail -1)"
 command -v valgrind >/dev/null || apt-get install -y valgrind
 n=3000; args=(); out=results/bench_instructions.json; sim=()
-# the commit measured, named now: a commit made while the bench runs is not what it measured
-commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+# the code measured, named when the run starts (yade_rolling.provenance)
+commit=$(PYTHONPATH="$here/../py" /usr/bin/python3 -c 'from yade_rolling import provenance; print(provenance.commit())')
 for a in "$@"; do case "$a" in
 	--n=*) n="${a#--n=}";;
 	--out=*) out="${a#--out=}";;
@@ -33,10 +33,11 @@ OMP_NUM_THREADS=1 valgrind --tool=callgrind "${sim[@]}" --collect-atstart=no '--
 	"$YADE_EXE" -n -j1 -x "$here/bench_step.py" --n="$n" --positions="$positions" --instructions --cgdir="$cg" \
 	--steps=20 "${args[@]}" --out="$out" 2>&1 | grep -v '^=='
 # provenance, so that the file can be committed as a measured record (records/README.md)
-/usr/bin/python3 - "$out" "bash scripts/bench_instructions.sh $*" "$commit" <<'PY'
-import json, sys, time
+PYTHONPATH="$here/../py" /usr/bin/python3 - "$out" "bash bench/bench_instructions.sh $*" "$commit" <<'PY'
+import json, sys
+from yade_rolling import provenance
 path, command, commit = sys.argv[1:4]
 d = json.load(open(path))
-d['_provenance'] = dict(command=command, commit=commit, date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()))
+d['_provenance'] = provenance.stamp(command, commit)
 json.dump(d, open(path, 'w'), indent=1)
 PY

@@ -3,9 +3,9 @@
 # slumps into a heap; after t seconds its height and angle of repose (pile_geometry.heap_angle_3d: the
 # cone through the highest sphere of each ring about the heap's axis) are measured. Every rank runs
 # the script:
-#   OMP_NUM_THREADS=1 yade -n -j1 -x scripts/mpy_heap.py --seed=1 [--n=12 --time=0.6]             (serial)
-#   mpiexec --oversubscribe -n 3 yade -n -x scripts/mpy_heap.py --seed=1 --mode=mpy [...]      (master + 2 workers)
-# Prints one line 'HEAP {...}' (scripts/mpy_heap.sh gathers them into records/mpy_heap.json).
+#   OMP_NUM_THREADS=1 yade -n -j1 -x bench/mpy_heap.py --seed=1 [--n=12 --time=0.6]             (serial)
+#   mpiexec --oversubscribe -n 3 yade -n -x bench/mpy_heap.py --seed=1 --mode=mpy [...]      (master + 2 workers)
+# Prints one line 'HEAP {...}' (bench/mpy_heap.sh gathers them into records/mpy_heap.json).
 import json
 import math
 import os

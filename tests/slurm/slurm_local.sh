@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A one-node SLURM on this machine, everything under one directory (Debian's munged, slurmctld and
 # slurmd, run as root): to try scripts/cluster.py without a cluster, and for tests/slurm/test_slurm.sh.
-#   bash scripts/slurm_local.sh start DIR    prints `export SLURM_CONF=DIR/slurm.conf`; the daemons in DIR/pids (pid, start time, name)
-#   bash scripts/slurm_local.sh stop DIR     stops them by those pids, each only if it is still that process
+#   bash tests/slurm/slurm_local.sh start DIR    prints `export SLURM_CONF=DIR/slurm.conf`; the daemons in DIR/pids (pid, start time, name)
+#   bash tests/slurm/slurm_local.sh stop DIR     stops them by those pids, each only if it is still that process
 # proctrack/linuxproc and task/none (no cgroups), select/cons_tres over the machine's cores.
 set -euo pipefail
 cmd=${1:?start or stop}; dir=${2:?directory}

@@ -1,7 +1,7 @@
 # Cases 1 and 2 and the hold just below arctan mu_r, one sphere on a flat wall, in LIGGGHTS beside our
 # classes and the analytic answers -> results/peers.json (the report tables it).
 #   bash scripts/run.sh peers
-#   yade -n -x scripts/peers.py [--out=results/peers.json] [--quick]
+#   yade -n -x bench/peers.py [--out=results/peers.json] [--quick]
 import json
 import math
 import os
@@ -11,7 +11,7 @@ import time
 import numpy as np
 import yade
 
-from yade_rolling import analytic, peers, scenarios
+from yade_rolling import analytic, peers, provenance, scenarios
 from yade_rolling.models import Params
 
 O = yade.Omega()
@@ -19,6 +19,7 @@ opt = dict(a[2:].split('=', 1) if '=' in a else (a[2:], '1') for a in sys.argv[1
 out = opt.get('out', 'results/peers.json')
 work = os.path.join(os.path.dirname(os.path.abspath(out)), 'peers_runs')
 quick = 'quick' in opt
+COMMIT = provenance.commit()   # (the code measured, named when the run starts)
 HOLD_FRACTION = 0.9   # the hold: at rest on a slope of 0.9 arctan(mu_r) for 0.5 s
 
 
@@ -99,6 +100,6 @@ else:
 os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
 version = 'LIGGGHTS-PUBLIC 3.8.0 (Debian liggghts); LAMMPS 2022 (Debian lammps, GRANULAR)'
 with open(out, 'w') as f:
-    json.dump(dict(command='bash scripts/run.sh peers', date=time.strftime('%Y-%m-%d %H:%M'), liggghts=version, rows=rows), f, indent=1)
+    json.dump(provenance.stamp('bash scripts/run.sh peers', COMMIT, liggghts=version, rows=rows), f, indent=1)
 print('[peers] written %s' % out)
 os._exit(0)

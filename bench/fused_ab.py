@@ -5,16 +5,16 @@
 # between consecutive runs (records/fused_scenarios.json), more than the gain; a ratio taken within a
 # round of the same scene is what holds. The scene goes on evolving across rounds (both loops compute
 # the same trajectory), so it is the state of the run, not a replay.
-#   yade -n -j1 -x scripts/fused_ab.py --scenes=NAME=PATH[,NAME=PATH...] [--rounds=16] [--steps=300] [--out=results/fused_ab.json]
+#   yade -n -j1 -x bench/fused_ab.py --scenes=NAME=PATH[,NAME=PATH...] [--rounds=16] [--steps=300] [--out=results/fused_ab.json]
 import json
 import os
-import subprocess
 import sys
 import time
 
 import yade
 import yade.wrapper as W
 
+from yade_rolling import provenance
 from yade_rolling.models import fuse_loops
 from yade_rolling.rounds import median, quartiles
 
@@ -22,7 +22,7 @@ O = yade.Omega()
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
 ROUNDS, STEPS = int(opt.get('rounds', 16)), int(opt.get('steps', 300))
 OUT = opt.get('out', 'results/fused_ab.json')
-COMMIT = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
+COMMIT = provenance.commit()
 
 
 def measure(path):
@@ -63,8 +63,8 @@ def measure(path):
                 loop_fused_over_interaction_loop=median(loop_ratio), loop_quartiles=quartiles(loop_ratio))
 
 
-out = dict(_provenance=dict(command='yade -n -j%d -x scripts/fused_ab.py %s' % (O.numThreads, ' '.join(sys.argv[1:])), commit=COMMIT,
-                            date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()), load_average=os.getloadavg()[0],
+out = dict(_provenance=provenance.stamp('yade -n -j%d -x bench/fused_ab.py %s' % (O.numThreads, ' '.join(sys.argv[1:])), COMMIT,
+                                        load_average=os.getloadavg()[0],
                             rounds=ROUNDS, steps=STEPS, threads=O.numThreads))
 for item in opt['scenes'].split(','):
     name, path = item.split('=', 1)

@@ -2,16 +2,14 @@
 # mu_r (30 % strain, critical state), step-scale fluctuations of the stress ratio and of the spins, with
 # the axial strain held (vanishing strain rate) and at the test's strain rate. Reads the jobs'
 # checkpoints (bash scripts/run.sh triaxial), writes nothing into them.
-#   bash scripts/run.sh yade -n -x scripts/triaxial_noise.py [--mu_r=0.1] [--steps=1000] [--out=records/triaxial_noise.json]
-import datetime
+#   bash scripts/run.sh yade -n -x bench/triaxial_noise.py [--mu_r=0.1] [--steps=1000] [--out=records/triaxial_noise.json]
 import glob
 import json
 import os
-import subprocess
 import sys
 
 import yade
-from yade_rolling import checkpoint, triaxial
+from yade_rolling import checkpoint, provenance, triaxial
 
 O = yade.Omega()
 opt = dict(a[2:].split('=', 1) for a in sys.argv[1:] if a.startswith('--') and '=' in a)
@@ -19,7 +17,7 @@ mu_r, steps = float(opt.get('mu_r', 0.1)), int(opt.get('steps', 1000))
 out = opt.get('out', 'records/triaxial_noise.json')
 runs = os.environ.get('YADE_ROLLING_RUNS', '/var/cache/yade-rolling/runs/triaxial')
 # yade -x gives no usable __file__: the checkout is the working directory (scripts/run.sh yade runs there)
-commit = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True).stdout.strip() or 'unknown'
+commit = provenance.commit()   # (the code measured, named when the run starts)
 rows = []
 for model in triaxial.MODELS:
     mu = 0.0 if model == 'none' else mu_r
@@ -37,8 +35,8 @@ for model in triaxial.MODELS:
     print('[noise] %-8s mu_r = %g: stress noise held %.2e, sheared %.2e; spin jitter held %.3f, sheared %.3f' % (
         model, mu, row['held']['stress_noise'], row['sheared']['stress_noise'], row['held']['spin_jitter'], row['sheared']['spin_jitter']), flush=True)
     rows.append(row)
-record = dict(command='bash scripts/run.sh yade -n -x scripts/triaxial_noise.py --mu_r=%g --steps=%d --out=%s' % (mu_r, steps, out),
-              commit=commit, date=datetime.datetime.utcnow().isoformat(timespec='seconds') + 'Z', runs=rows)
+record = provenance.stamp('bash scripts/run.sh yade -n -x bench/triaxial_noise.py --mu_r=%g --steps=%d --out=%s' % (mu_r, steps, out),
+                          commit, runs=rows)
 with open(out, 'w') as f:
     json.dump(record, f, indent=1)
 print('[noise] %d jobs -> %s' % (len(rows), out))

@@ -1,7 +1,7 @@
 # The whole-step cost in LIGGGHTS and LAMMPS (issue 16): bench_step.py's settled packing exported to
 # both codes, each code's time per step with its rolling models as a ratio to the same code's
 # no-rolling step, in interleaved rounds, on 1 and 2 MPI ranks -> results/peers_cost.json.
-#   python3 scripts/peers_cost.py POSITIONS.json DT --kr-factor=F [--rounds=3] [--steps=500] [--out=results/peers_cost.json]
+#   python3 bench/peers_cost.py POSITIONS.json DT --kr-factor=F [--rounds=3] [--steps=500] [--out=results/peers_cost.json]
 # POSITIONS.json: bench_step.py --positions=... (the settled spheres, x y z r); DT: its time step [s].
 # Run by `bash scripts/run.sh peers` after the accuracy cases. Plain python: no YADE in this process.
 import json
@@ -12,7 +12,9 @@ import shutil
 import subprocess
 import sys
 import tempfile
-import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', 'py'))
+from yade_rolling import provenance  # noqa: E402
 
 R = 0.005
 E, POISSON, MU_S, MU_R, ETA_R, DENSITY = 1e7, 0.3, 0.8, 0.2, 0.3, 1056.0   # bench_step.py's Params
@@ -105,8 +107,7 @@ def main():
         codes['LIGGGHTS'] = (shutil.which('liggghts'), liggghts_input, ('none', 'cdt', 'epsd'))
     if shutil.which('lmp'):
         codes['LAMMPS'] = (shutil.which('lmp'), lammps_input, ('none', 'sds'))
-    result = dict(command='bash scripts/run.sh peers', date=time.strftime('%Y-%m-%d %H:%M'), spheres=len(pts), dt=dt, steps=steps,
-                  rounds=rounds, codes={})
+    result = provenance.stamp('bash scripts/run.sh peers', spheres=len(pts), dt=dt, steps=steps, rounds=rounds, codes={})
     for code, (exe, make, models) in codes.items():
         data = os.path.join(work, code + '.data')
         lo, hi = data_file(pts, data, code)

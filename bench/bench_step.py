@@ -3,8 +3,8 @@
 # own, built once; rounds visit the scenes in turn (forwards, then backwards), timing a few steps of
 # each, so that the laws compared are timed within a second of each other, not minutes apart: on a
 # shared machine the speed drifts, and a ratio is taken between times of the same round.
-#   yade -n -j1 -x scripts/bench_step.py [--n=10000] [--rounds=60] [--steps=5 at 10k spheres] [--repeats=1] [--out=results/bench_step.json]
-#   yade -n -j1 -x scripts/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law, type C, type C fused)
+#   yade -n -j1 -x bench/bench_step.py [--n=10000] [--rounds=60] [--steps=5 at 10k spheres] [--repeats=1] [--out=results/bench_step.json]
+#   yade -n -j1 -x bench/bench_step.py --scaling   (1k, 3k, 10k, 30k: no-rolling law, type C, type C fused)
 #   --variants=none,A,C  only these (none A A-limiter A-bare B C C-nodashpot C-bare C-nocheck C-twist C-energy D cohfrict;
 #     hertz-none hertz-A hertz-B hertz-C hertz-D hertz-moment: the Hertz-Mindlin family and YADE's includeMoment;
 #     hertz-* + '-viscous', e.g. hertz-C-viscous: with Mindlin's viscous damping on (betan = betas = 0.3);
@@ -16,11 +16,10 @@
 #   --scaling --variants=none,C,C-fused  the sizes with these variants
 #   --in-run: each round's steps as one O.run (what a script's run does), not O.step() calls
 #   --instructions: count instructions per step instead of timing (repeatable on a noisy machine); run
-#     under callgrind, see scripts/bench_instructions.sh (--cache there: simulated cache misses too)
+#     under callgrind, see bench/bench_instructions.sh (--cache there: simulated cache misses too)
 import json
 import math
 import os
-import subprocess
 import sys
 import time
 
@@ -28,6 +27,7 @@ import yade
 import yade.wrapper as W
 from yade import utils
 
+from yade_rolling import provenance
 from yade_rolling.models import Params, compact_contacts, functors, fuse_loops, material
 from yade_rolling.rounds import median, quartiles
 
@@ -46,8 +46,7 @@ REPEATS = int(opt.get('repeats', 1))     # a variant's time in a round: the best
 OUT = opt.get('out', 'results/bench_step.json')
 # the commit measured, named when the bench starts: a commit made while it runs is not what it measured
 # (under yade -x, __file__ may be yade's own path: then the working directory, the checkout, is asked)
-COMMIT = next((c for c in (subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], capture_output=True, text=True, cwd=d).stdout.strip()
-                           for d in (os.path.dirname(os.path.abspath(__file__)), os.getcwd())) if c), 'unknown')
+COMMIT = provenance.commit()
 CACHE_MODEL = opt.get('cache-model', '')   # the cache callgrind simulated (bench_instructions.sh --cache)
 R = 0.005
 
@@ -142,7 +141,7 @@ def callgrind_counts(steps):
     """Callgrind's counts for `steps` steps (all engines) as {event: count}: Ir (instructions), and
     with --cache-sim=yes the simulated cache misses too; counters zeroed, the steps run, counters
     dumped and read back. Needs valgrind's callgrind with --collect-atstart=no
-    --toggle-collect=*moveToNextTimeStep* (scripts/bench_instructions.sh)."""
+    --toggle-collect=*moveToNextTimeStep* (bench/bench_instructions.sh)."""
     import glob
     import subprocess
     pid = str(os.getpid())
@@ -316,8 +315,8 @@ def main():
         print(json.dumps(out[n], indent=1), flush=True)
     # provenance, so that the file can be committed as a measured record (records/README.md); the load
     # average says how busy the machine was (the ratios are taken within rounds, the times are not)
-    out['_provenance'] = dict(command='yade -n -j%d -x scripts/bench_step.py %s' % (O.numThreads, ' '.join(sys.argv[1:])), commit=COMMIT,
-                              date=time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime()), load_average=os.getloadavg()[0])
+    out['_provenance'] = provenance.stamp('yade -n -j%d -x bench/bench_step.py %s' % (O.numThreads, ' '.join(sys.argv[1:])), COMMIT,
+                                          load_average=os.getloadavg()[0])
     os.makedirs(os.path.dirname(OUT) or '.', exist_ok=True)
     with open(OUT, 'w') as f:
         json.dump(out, f, indent=1)
