@@ -36,6 +36,16 @@ InteractionLoop* RollingInputError::loopHolding(const Scene* scene, const Functo
 	return nullptr;
 }
 
+// a scene's raiser for its next step, and the scene (which may be gone by then)
+static std::vector<std::pair<boost::weak_ptr<Scene>, shared_ptr<RollingInputError>>> waitingForNextStep;
+
+// (Omega steps only its current scene)
+static boost::weak_ptr<Scene> sceneOwner(const Scene* scene)
+{
+	const shared_ptr<Scene>& current = Omega::instance().getScene();
+	return current.get() == scene ? current : shared_ptr<Scene>();
+}
+
 RollingInputError& RollingInputError::pending(Scene* scene, const Engine* loop)
 {
 	if (!loop)
@@ -56,22 +66,35 @@ RollingInputError& RollingInputError::pending(Scene* scene, const Engine* loop)
 	// already there: this step has an error (or an install) for this loop
 	if (at < engines.size())
 		if (auto* r = dynamic_cast<RollingInputError*>(engines[at].get())) return *r;
-	if (at >= engines.size() && !scene->_nextEngines.empty())
-		if (auto* r = dynamic_cast<RollingInputError*>(scene->_nextEngines.front().get())) return *r;
-	auto raiser = shared_ptr<RollingInputError>(new RollingInputError);
 	if (at < engines.size()) {
 		// the loop is running: its own element of the vector is not touched, and the vector is not
 		// resized, so Scene::moveToNextTimeStep's iteration over it meets the raiser at the next place
+		auto raiser       = shared_ptr<RollingInputError>(new RollingInputError);
 		raiser->slot      = at;
 		raiser->displaced = engines[at];
 		engines[at]       = raiser;
-	} else {
-		// nothing after the loop in this step: the front of the next one
-		raiser->nextStep = true;
-		std::vector<shared_ptr<Engine>> next = scene->_nextEngines.empty() ? engines : scene->_nextEngines;
-		next.insert(next.begin(), raiser);
-		scene->_nextEngines = next;
+		return *raiser;
 	}
+	// Nothing after the loop in this step. An engine put in the next step's list would be seen by
+	// O.engines and kept by O.save between steps, and it would replace an O.engines set in between. The
+	// raiser waits here instead, for the scene, until YADE's check before the next step asks the bodies'
+	// materials (Scene::moveToNextTimeStep calls Scene::checkStateTypes when
+	// runInternalConsistencyChecks is set, YADE 2025.2.0): RollingMat::stateTypeOk calls beforeStep().
+	for (auto& [owner, raiser] : waitingForNextStep)
+		if (owner.lock().get() == scene) return *raiser;
+	auto raiser = shared_ptr<RollingInputError>(new RollingInputError);
+	for (const auto& e : engines)
+		if (e.get() == loop) raiser->heldLoop = e; // (a loop the user replaces in between still takes its installs)
+	if (const auto* plain = dynamic_cast<const InteractionLoop*>(loop)) {
+		std::string names;
+		for (const auto& f : plain->physDispatcher->functors)
+			names += (names.empty() ? "" : ", ") + f->getClassName();
+		for (const auto& f : plain->lawDispatcher->functors)
+			names += (names.empty() ? "" : ", ") + f->getClassName();
+		raiser->refusal = lastEngineRefusal(names);
+	}
+	waitingForNextStep.emplace_back(sceneOwner(scene), raiser);
+	scene->runInternalConsistencyChecks = true;
 	return *raiser;
 }
 
@@ -117,9 +140,9 @@ void RollingInputError::scheduleInstall(Scene* scene, InteractionLoop* loop, con
 	pending(scene, loop).installs.emplace_back(loop, cb);
 }
 
-void RollingInputError::abandonStep(Scene* scene, const std::string& message)
+void RollingInputError::abandonStep(Scene* scene, const std::string& message, bool prologueRan)
 {
-	if (scene->isPeriodic) {
+	if (prologueRan && scene->isPeriodic) {
 		// this step's prologue has moved the cell: hSize = F prevHSize and trsf = F trsf_before with one F
 		Cell& cell = *scene->cell;
 		cell.trsf  = cell.prevHSize * cell.hSize.inverse() * cell.trsf;
@@ -154,21 +177,49 @@ void RollingInputError::abandonStep(Scene* scene, const std::string& message)
 	throw std::invalid_argument("yade-rolling: " + message);
 }
 
+std::string RollingInputError::lastEngineRefusal(const std::string& functors)
+{
+	return "InteractionLoop: the loop with the yade-rolling functors (" + functors
+	        + ") is the last engine; put NewtonIntegrator (or any engine) after it, or use FusedInteractionLoop, which raises its errors itself.";
+}
+
+void RollingInputError::beforeStep()
+{
+	const Scene*                  scene = Omega::instance().getScene().get();
+	shared_ptr<RollingInputError> raiser;
+#pragma omp critical(yade_rolling_input_error)
+	for (size_t i = 0; i < waitingForNextStep.size();) {
+		const shared_ptr<Scene> owner = waitingForNextStep[i].first.lock();
+		if (owner && owner.get() != scene) {
+			i++;
+			continue;
+		}
+		if (owner) raiser = waitingForNextStep[i].second;
+		waitingForNextStep.erase(waitingForNextStep.begin() + i); // delivered, or its scene is gone
+	}
+	if (!raiser) return;
+	raiser->scene = const_cast<Scene*>(scene);
+	raiser->deliver(false); // (the next step's prologue has not run)
+}
+
 void RollingInputError::action()
 {
 	// out of the engines first (kept alive until this returns)
 	shared_ptr<Engine> self;
-	if (nextStep) {
-		std::vector<shared_ptr<Engine>> rest;
-		for (const auto& e : scene->engines)
-			if (e.get() != this) rest.push_back(e);
-			else
-				self = e;
-		scene->_nextEngines = rest;
-	} else if (slot < scene->engines.size() && scene->engines[slot].get() == this) {
+	if (slot < scene->engines.size() && scene->engines[slot].get() == this) {
 		self                 = scene->engines[slot];
 		scene->engines[slot] = displaced;
 	}
+	deliver(true);
+	// only an install: the step goes on with the engine whose place this was
+	if (displaced && !displaced->dead && displaced->isActivated()) {
+		displaced->scene = scene;
+		displaced->action();
+	}
+}
+
+void RollingInputError::deliver(bool prologueRan)
+{
 	for (auto& [loop, cb] : installs) {
 		bool present = false;
 		for (const auto& c : loop->callbacks)
@@ -176,18 +227,12 @@ void RollingInputError::action()
 		if (!present) loop->callbacks.push_back(cb);
 	}
 	installs.clear();
-	if (message.empty()) {
-		// only an install: the step goes on with the engine whose place this was
-		if (displaced && !displaced->dead && displaced->isActivated()) {
-			displaced->scene = scene;
-			displaced->action();
-		}
-		return;
-	}
 	std::string text = message;
 	if (moreContacts > 0) text += " (" + std::to_string(moreContacts) + " more contact(s) of the same step were non-finite too.)";
-	// (at the front of a step, nextStep, only that step's prologue has run: undone the same way)
-	abandonStep(scene, text);
+	// (an engine put after the loop in between answers the refusal)
+	if (!refusal.empty() && !scene->engines.empty() && scene->engines.back() == heldLoop) text = text.empty() ? refusal : text + " Also: " + refusal;
+	if (text.empty()) return;
+	abandonStep(scene, text, prologueRan);
 }
 
 } // namespace yade

@@ -41,6 +41,12 @@ void RollingMat::postLoad(RollingMat&)
 	});
 }
 
+bool RollingMat::stateTypeOk(State* state) const
+{
+	RollingInputError::beforeStep(); // (RollingInputError::pending)
+	return FrictMat::stateTypeOk(state);
+}
+
 // ------------------------------------------------------------------------------------------------
 void Ip2_RollingMat_RollingMat_RollingPhys::postLoad(Ip2_RollingMat_RollingMat_RollingPhys&)
 {
@@ -347,27 +353,25 @@ void Ip2_RollingMat_RollingMat_EpsdPhys::postLoad(Ip2_RollingMat_RollingMat_Epsd
 void Ip2_RollingMat_RollingMat_EpsdPhys::checkTimeStep(const Interaction& I) const
 {
 	if (checkMode == CheckMode::Off || !I.phys) return;
-	// `check` is found or made once, under the lock; the threads that come later read checkFound,
-	// published after it (acquire/release), never the shared_ptr itself
-	RollingTimeStepCheck* c = __atomic_load_n(&checkFound, __ATOMIC_ACQUIRE);
+	// The check of the loop running this functor, looked up at each new contact (the functor may have
+	// been put in another loop or scene since): the one in the loop's callbacks (a scene saved and
+	// loaded has it too), else one made now and added once the loop has run (no callback can be added
+	// while the loop iterates them). No thread changes the callbacks during the loop.
+	const InteractionLoop* loop = ownLoop();
+	if (!loop) return; // not run by an InteractionLoop
+	RollingTimeStepCheck* c = nullptr;
+	for (const auto& cb : loop->callbacks)
+		if (!c) c = dynamic_cast<RollingTimeStepCheck*>(cb.get());
 	if (!c) {
 #pragma omp critical(yade_rolling_time_step_check)
 		{
-			if (!check) {
-				// the check of this loop: the one it has (a scene saved and loaded), or a new one added once the loop has run
-				if (InteractionLoop* loop = ownLoop()) {
-					for (const auto& cb : loop->callbacks)
-						if (!check) check = boost::dynamic_pointer_cast<RollingTimeStepCheck>(cb);
-					if (!check) {
-						check = shared_ptr<RollingTimeStepCheck>(new RollingTimeStepCheck);
-						RollingInputError::scheduleInstall(scene, loop, check);
-					}
-				}
+			if (!check || checkLoop != loop) {
+				check     = shared_ptr<RollingTimeStepCheck>(new RollingTimeStepCheck);
+				checkLoop = loop;
+				RollingInputError::scheduleInstall(scene, const_cast<InteractionLoop*>(loop), check);
 			}
 			c = check.get();
-			if (c) __atomic_store_n(&checkFound, c, __ATOMIC_RELEASE);
 		}
-		if (!c) return; // not run by an InteractionLoop
 	}
 	c->contactMade(scene->dt, RollingTimeStepCheck::stableStep(*scene, I));
 }

@@ -115,10 +115,10 @@ protected:
 	rolling::kernel::StiffnessRule rule = rolling::kernel::StiffnessRule::Aigner3D;
 	std::tuple<bool, std::string, Real, Real, std::string> accepted { false, "auto", 2.25, 0, "warn" };
 	auto checked() { return std::tie(twoD, stiffnessRule, stiffnessFactor, rollingStiffness, timeStepCheck); }
-	// the check of this functor's loop, once added (see RollingTimeStepCheck)
+	// the check made for a loop that had none, until the loop's callbacks hold it (see RollingTimeStepCheck)
 	enum class CheckMode { Warn, Raise, Off } checkMode = CheckMode::Warn;
 	mutable shared_ptr<RollingTimeStepCheck> check;
-	mutable RollingTimeStepCheck*            checkFound = nullptr; // check.get() once found, read without the lock
+	mutable const InteractionLoop*           checkLoop = nullptr; // the loop it was made for
 	// at a new contact (inside the loop): the check added to the loop if it is not yet, told to run if I is above its limit
 	void checkTimeStep(const Interaction& I) const;
 

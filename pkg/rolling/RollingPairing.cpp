@@ -3,6 +3,7 @@
 // from RollingIp2.cpp, so that the Ip2s do not depend on the laws' header.
 #include "FusedInteractionLoop.hpp"
 #include "RollingCommon.hpp"
+#include "RollingInputError.hpp"
 #include "RollingIp2.hpp"
 #include "RollingLaws.hpp"
 
@@ -46,11 +47,8 @@ void Ip2_RollingMat_RollingMat_RollingPhys::pyCheckEngines(const std::vector<sha
 				        + joined(laws) + ". Pair each Ip2 with its own Law2 (its lawClass).");
 		}
 		if (ours.empty()) continue;
-		// nothing after the loop would let an error of its step stop that step (RollingInputError): raised
-		// at the start of the next one, it would sit in O.engines in between
 		if (at + 1 == engines.size() && !dynamic_cast<const FusedInteractionLoop*>(loop))
-			throw std::invalid_argument("InteractionLoop: the loop with the yade-rolling functors (" + joined(ours)
-			                            + ") is the last engine; put NewtonIntegrator (or any engine) after it, or use FusedInteractionLoop, which raises its errors itself.");
+			throw std::invalid_argument(RollingInputError::lastEngineRefusal(joined(ours)));
 		const std::vector<std::string> allowed = acceptedGeometryFunctors();
 		std::vector<std::string>       bad;
 		for (const auto& f : loop->geomDispatcher->functors)

@@ -24,6 +24,8 @@ class RollingMat : public FrictMat {
 public:
 	virtual ~RollingMat() = default;
 	void postLoad(RollingMat&);
+	// YADE's check of the bodies before a step, where an error a loop could not raise in its own step is raised
+	bool stateTypeOk(State* state) const override;
 	static boost::python::tuple pyFrictionCoefficientRange();
 	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(RollingMat,FrictMat,"Frictional material carrying the rolling-resistance coefficients of [Ai2011]_ for the yade-rolling laws (types A, B, C, D). Walls, facets and boxes touching such particles must use this material too.\n\nMixing rule for unlike materials: every coefficient below takes the smaller of the two values (the weaker surface governs, as :yref:`Ip2_FrictMat_FrictMat_FrictPhys` does for the friction angle). Negative, NaN or infinite values raise ``ValueError``, and the rejected assignment leaves the material as it was.",
 		((Real,rollingFriction,0,Attr::triggerPostLoad,"Coefficient of rolling resistance $\\mu_r=\\tan\\beta$ [-] (types A, C, D); the torque cap is $\\mu_r R_r f_n$. Must be in [0, 1000] (1000 is $\\beta$ = 89.94°; larger values come only from typos, and overflow the rotation of types A and D)."))

@@ -163,6 +163,45 @@ class SavedScene(unittest.TestCase):
             with self.assertRaisesRegex(ValueError, 'is a base class'):
                 O.step()   # (the same contact, refused again: nothing was kept of the last attempt)
 
+    def test_a_plain_loop_without_an_engine_after_it_leaves_nothing_in_the_engines(self):
+        # what its step met is raised before the next step runs; between the two, O.engines, a saved
+        # scene and an assignment to O.engines are the user's own
+        p = Params(young=4e7, mu_s=0.8, mu_r=0.2, eta_r=0.3)
+        for ip2, error in ((W.Ip2_RollingMat_RollingMat_RollingPhys(), 'is a base class'), (functors('C', p)[0], None)):
+            for between in ('nothing', 'save', 'assign'):
+                O.reset()
+                mat = O.materials.append(material(p))
+                O.bodies.append([utils.sphere((0, 0, 0), p.radius, material=mat), utils.sphere((0, 0, 2 * p.radius - 1e-5), p.radius, material=mat)])
+                O.engines = [W.ForceResetter(), W.InsertionSortCollider([W.Bo1_Sphere_Aabb()], verletDist=0),
+                             W.InteractionLoop([W.Ig2_Sphere_Sphere_ScGeom()], [ip2], [functors('C', p)[1]])]
+                O.dt = 1e-6
+                names = self.names()
+                O.step()   # the first contact (or its refusal); nothing after the loop in this step
+                self.assertEqual((O.iter, self.names(), O._nextEngines), (1, names, []))
+                path = os.path.join(tempfile.mkdtemp(), 'scene.xml')
+                O.save(path)
+                with open(path) as f:
+                    self.assertNotIn('RollingInputError', f.read())
+                if between == 'save':
+                    O.load(path)   # a new scene: what the old one met is not raised for it
+                    self.assertEqual(self.names(), names)
+                    O.step()
+                    continue
+                if between == 'assign':
+                    O.engines = O.engines + [W.NewtonIntegrator()]
+                    self.assertEqual(self.names(), names + ['NewtonIntegrator'])
+                if error is None and between == 'assign':
+                    O.step()   # the order was mended in between: nothing to refuse, the time-step check installed
+                    self.assertEqual(O.iter, 2)
+                else:
+                    expected = error or 'is the last engine; put NewtonIntegrator'
+                    with self.assertRaisesRegex(ValueError, expected):
+                        O.step()
+                    self.assertEqual(O.iter, 1)
+                self.assertEqual(self.names(), names + (['NewtonIntegrator'] if between == 'assign' else []))
+                loop = O.engines[2]
+                self.assertEqual(sum(1 for c in loop.callbacks if type(c).__name__ == 'RollingTimeStepCheck'), 0 if error else 1)
+
     def test_a_plain_loop_without_an_engine_after_it_is_refused_by_the_check(self):
         p = Params(young=4e7, mu_s=0.8, mu_r=0.2, eta_r=0.3)
         ip2, law2 = functors('C', p)

@@ -103,18 +103,19 @@ class NothingLeftBehind(unittest.TestCase):
             self.falls_at_g()
 
     def test_loop_last_in_the_engines(self):
-        # nothing after the loop to take the place of: raised at the front of the next step, whose
-        # prologue is undone the same way; nothing left behind either
+        # nothing after the loop to take the place of: raised before anything of the next step runs,
+        # with the refusal of that order; nothing left behind in the engines
         falling_pair('C')
+        O.run(5, True)                               # the contact made (and its time-step check added)
         O.engines = O.engines[3:] + O.engines[:3]   # NewtonIntegrator first, the loop last
         names = [type(e).__name__ for e in O.engines]
-        O.run(5, True)
         O.interactions[0, 1].phys.kn = float('inf')
         O.step()                                     # the loop meets it; no engine after it in this step
         it = O.iter
         with self.assertRaises(ValueError) as ctx:
             O.step()
         self.assertIn('not finite', str(ctx.exception))
+        self.assertIn('is the last engine; put NewtonIntegrator', str(ctx.exception))
         self.assertEqual(O.iter, it)
         self.assertEqual([type(e).__name__ for e in O.engines], names)
         self.assertFalse(any(e.dead for e in O.engines))
