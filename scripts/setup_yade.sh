@@ -54,6 +54,8 @@ APT_BUILD_DEPS=(
   slurmctld slurmd slurm-client munge
   # the cross-code checks in the test command (LIGGGHTS 3.8.0 rolling models, LAMMPS GRANULAR)
   liggghts lammps
+  # the joint calibration's surrogate (Gaussian-process regression)
+  python3-sklearn
 )
 
 log() { printf '[setup %s] %s\n' "$(date +%H:%M:%S)" "$*" >&2; }
