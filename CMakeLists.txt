@@ -98,8 +98,8 @@ else()
 endif()
 
 # plain Debian python, no YADE: the analytic answers, the triaxial record's derived angles, the mu_r
-# calibration's search (synthetic curves and the committed record), the 3D heap's angle on synthetic cones, the gathering of finished jobs into records; the study tooling under faults (a fake SLURM: resubmissions, races, kills, bad files)
-foreach(_t analytic strength calibrate heap_geometry gather faults installed)
+# calibration's search (synthetic curves and the committed record), the joint calibration on synthetic materials, the 3D heap's angle on synthetic cones, the gathering of finished jobs into records; the study tooling under faults (a fake SLURM: resubmissions, races, kills, bad files)
+foreach(_t analytic strength calibrate joint heap_geometry gather faults installed)
   add_test(NAME python.test_${_t} COMMAND /usr/bin/python3 -m unittest -v test_${_t}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/tests/python)
   set_tests_properties(python.test_${_t} PROPERTIES LABELS python)
@@ -123,9 +123,12 @@ endif()
 if(YADE_BUILD_DIR)
   message(STATUS "yade-rolling: compiling against YADE build ${YADE_BUILD_DIR}")
 
-  add_library(yade_rolling SHARED pkg/rolling/RollingPhys.cpp pkg/rolling/RollingInputError.cpp pkg/rolling/RollingTimeStepCheck.cpp
-              pkg/rolling/RollingIp2.cpp pkg/rolling/RollingLaws.cpp pkg/rolling/FusedInteractionLoop.cpp
-              pkg/rolling/FusedInteractionLoopArrays.cpp pkg/rolling/RollingPairing.cpp)
+  # (the longest compiles first, so that two cores share the build evenly)
+  add_library(yade_rolling SHARED pkg/rolling/FusedInteractionLoop.cpp pkg/rolling/RollingLawEpsd.cpp
+              pkg/rolling/RollingLawConstantTorque.cpp pkg/rolling/RollingLawViscous.cpp pkg/rolling/RollingLawParticleTorque.cpp
+              pkg/rolling/FusedInteractionLoopArrays.cpp pkg/rolling/RollingIp2.cpp pkg/rolling/RollingPhys.cpp
+              pkg/rolling/RollingLaws.cpp pkg/rolling/RollingInputError.cpp pkg/rolling/RollingTimeStepCheck.cpp
+              pkg/rolling/RollingPairing.cpp)
   target_compile_options(yade_rolling PRIVATE ${ROLLING_MODULE_OPTIONS})
   # YADE's start-up scan dlopens every lib*.so in its libDir; depending on the libraries that hold
   # our base classes makes the load order irrelevant.

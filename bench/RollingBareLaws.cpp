@@ -3,7 +3,8 @@
 // every optional effect compiled out rather than switched off. They give the same trajectory as the
 // laws with the effects off (tests/yade/test_api.py); timing the two shows what the switches cost
 // (bench/bench_step.py, variants A-bare and C-bare).
-#include "RollingLaws.hpp"
+#include "RollingLawConstantTorque.hpp"
+#include "RollingLawEpsd.hpp"
 
 namespace yade {
 

@@ -1,7 +1,8 @@
 // FusedInteractionLoop: see FusedInteractionLoop.hpp. Each step follows InteractionLoop::action's (YADE 2025.2.0)
 // sequence per interaction (the same tests, in the same order, the same functor caches), so that
 // anything it does not take a fast path for behaves exactly as there. The contact arrays' rows
-// (taken, checked, written): FusedInteractionLoopArrays.cpp; their step (arrayStep) is here, in the pass.
+// (taken, checked, written) and compactContacts: FusedInteractionLoopArrays.cpp; the rows' step
+// (arrayStep) is here, in the pass.
 #include "FusedInteractionLoop.hpp"
 #include "RollingCommon.hpp"
 #include "RollingInputError.hpp"
@@ -18,7 +19,6 @@
 #include <pkg/dem/Ig2_Sphere_Sphere_ScGeom.hpp>
 #include <pkg/dem/ScGeom.hpp>
 
-#include <random>
 #include <typeinfo>
 
 #ifdef YADE_OPENMP
@@ -29,54 +29,6 @@ namespace yade {
 
 YADE_PLUGIN((FusedInteractionLoop));
 CREATE_LOGGER(FusedInteractionLoop);
-
-namespace {
-	// a copy of x in new memory if its dynamic type is one of Ts (exactly), else null. Made by
-	// assignment, not copy construction: ScGeom's radius1/radius2 are references to its own members,
-	// which its defaulted copy constructor would leave pointing into the original
-	template <class Base> shared_ptr<Base> copyOf(const Base&) { return nullptr; }
-	template <class Base, class T, class... Ts> shared_ptr<Base> copyOf(const Base& x)
-	{
-		if (typeid(x) != typeid(T)) return copyOf<Base, Ts...>(x);
-		shared_ptr<T> copy(new T);
-		*copy = static_cast<const T&>(x);
-		return copy;
-	}
-}
-
-long FusedInteractionLoop::compactContacts(long shuffleSeed)
-{
-	if (Omega::instance().isRunning()) throw std::runtime_error("FusedInteractionLoop.compactContacts: the scene is running; call it between steps (after O.pause() or O.wait()).");
-	writeRowsOfEveryLoop(); // (the copies are made of the objects)
-	const shared_ptr<Scene>& current = Omega::instance().getScene();
-	struct Copy {
-		Interaction*      I;
-		shared_ptr<IGeom> geom;
-		shared_ptr<IPhys> phys;
-	};
-	std::vector<Interaction*> order;
-	for (const auto& I : *current->interactions)
-		if (I->isReal()) order.push_back(I.get());
-	if (shuffleSeed >= 0) {
-		std::mt19937 random(static_cast<std::mt19937::result_type>(shuffleSeed));
-		std::shuffle(order.begin(), order.end(), random);
-	}
-	std::vector<Copy> copies;
-	copies.reserve(order.size());
-	// every copy made before any is swapped in: the old objects stay alive meanwhile, so the copies
-	// take new memory in this order instead of the holes the old ones would leave
-	for (Interaction* I : order) {
-		auto geom = copyOf<IGeom, ScGeom, ScGeom6D>(*I->geom);
-		auto phys = copyOf<IPhys, FrictPhys, MindlinPhys, ConstantTorquePhys, ViscousRollingPhys, EpsdPhys, ParticleTorquePhys, ConstantTorqueMindlinPhys,
-		                   ViscousRollingMindlinPhys, EpsdMindlinPhys, ParticleTorqueMindlinPhys>(*I->phys);
-		if (geom && phys) copies.push_back({ I, std::move(geom), std::move(phys) });
-	}
-	for (auto& c : copies) {
-		c.I->geom = std::move(c.geom);
-		c.I->phys = std::move(c.phys);
-	}
-	return long(copies.size());
-}
 
 FusedInteractionLoop::Fast FusedInteractionLoop::findFast() const
 {

@@ -1,11 +1,12 @@
-// FusedInteractionLoop's contact arrays (contactArrays, FusedInteractionLoop.hpp): the rows taken
-// from the contacts' objects and checked against them, the bodies gathered, the objects written when
-// something may read them, and the Python hooks that make them be written. The row step itself
-// (arrayStep) is in FusedInteractionLoop.cpp, inlined into the loop's pass.
+// Where FusedInteractionLoop's contacts live in memory (FusedInteractionLoop.hpp): the contact arrays
+// (contactArrays: the rows taken from the contacts' objects and checked against them, the bodies
+// gathered, the objects written when something may read them, and the Python hooks that make them be
+// written) and compactContacts (the objects copied into new memory in the loop's order). The row step
+// itself (arrayStep) is in FusedInteractionLoop.cpp, inlined into the loop's pass.
 #include "FusedInteractionLoop.hpp"
 #include "RollingCommon.hpp"
 #include "RollingInputError.hpp"
-#include "RollingLaws.hpp"
+#include "RollingLawEpsd.hpp"
 
 #include <core/Cell.hpp>
 #include <core/Omega.hpp>
@@ -19,13 +20,64 @@
 #include <pkg/dem/NewtonIntegrator.hpp>
 #include <pkg/dem/ScGeom.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <random>
 #include <mutex>
 #include <set>
 #include <thread>
 #include <typeinfo>
 
 namespace yade {
+
+namespace {
+	// a copy of x in new memory if its dynamic type is one of Ts (exactly), else null. Made by
+	// assignment, not copy construction: ScGeom's radius1/radius2 are references to its own members,
+	// which its defaulted copy constructor would leave pointing into the original
+	template <class Base> shared_ptr<Base> copyOf(const Base&) { return nullptr; }
+	template <class Base, class T, class... Ts> shared_ptr<Base> copyOf(const Base& x)
+	{
+		if (typeid(x) != typeid(T)) return copyOf<Base, Ts...>(x);
+		shared_ptr<T> copy(new T);
+		*copy = static_cast<const T&>(x);
+		return copy;
+	}
+}
+
+long FusedInteractionLoop::compactContacts(long shuffleSeed)
+{
+	if (Omega::instance().isRunning()) throw std::runtime_error("FusedInteractionLoop.compactContacts: the scene is running; call it between steps (after O.pause() or O.wait()).");
+	writeRowsOfEveryLoop(); // (the copies are made of the objects)
+	const shared_ptr<Scene>& current = Omega::instance().getScene();
+	struct Copy {
+		Interaction*      I;
+		shared_ptr<IGeom> geom;
+		shared_ptr<IPhys> phys;
+	};
+	std::vector<Interaction*> order;
+	for (const auto& I : *current->interactions)
+		if (I->isReal()) order.push_back(I.get());
+	if (shuffleSeed >= 0) {
+		std::mt19937 random(static_cast<std::mt19937::result_type>(shuffleSeed));
+		std::shuffle(order.begin(), order.end(), random);
+	}
+	std::vector<Copy> copies;
+	copies.reserve(order.size());
+	// every copy made before any is swapped in: the old objects stay alive meanwhile, so the copies
+	// take new memory in this order instead of the holes the old ones would leave
+	for (Interaction* I : order) {
+		auto geom = copyOf<IGeom, ScGeom, ScGeom6D>(*I->geom);
+		auto phys = copyOf<IPhys, FrictPhys, MindlinPhys, ConstantTorquePhys, ViscousRollingPhys, EpsdPhys, ParticleTorquePhys, ConstantTorqueMindlinPhys,
+		                   ViscousRollingMindlinPhys, EpsdMindlinPhys, ParticleTorqueMindlinPhys>(*I->phys);
+		if (geom && phys) copies.push_back({ I, std::move(geom), std::move(phys) });
+	}
+	for (auto& c : copies) {
+		c.I->geom = std::move(c.geom);
+		c.I->phys = std::move(c.phys);
+	}
+	return long(copies.size());
+}
+
 
 const LawFunctor* FusedInteractionLoop::arrayLaw(const Fast& fast) const
 {

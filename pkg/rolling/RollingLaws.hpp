@@ -26,7 +26,7 @@ class EpsdPhys;
 // Law2_ScGeom_FrictPhys_CundallStrack) and the shared kinematics once; each class's go() adds its
 // rolling torque to the contact's torques, and the base applies force and torques with one addForce
 // and one addTorque per particle, as the linear law alone does.
-// The contact-family slot of the laws (RollingLaws.cpp): a family computes the normal and
+// The contact-family slot of the laws (RollingLawSteps.hpp): a family computes the normal and
 // shear part of a contact and applies the result; the rolling classes' go() is written once over it.
 template <class Sink> struct LinearFamily;
 template <class Sink> struct MindlinFamily;
@@ -162,87 +162,11 @@ public:
 };
 REGISTER_SERIALIZABLE(Law2_ScGeom_RollingPhys_Rolling);
 
-class Law2_ScGeom_ConstantTorquePhys_ConstantTorque : public Law2_ScGeom_RollingPhys_Rolling {
-protected:
-	// go() with the force slot given (SceneForces or AccumulatedForces)
-	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-	// one pass over a contact of `family` (LinearFamily<slot> or MindlinFamily, by value: a pointer or two) whose phys is PhysT
-	template <class Family, class PhysT, bool Options> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-	// the copy with every optional effect compiled out (goImpl<Options = false>), whatever the
-	// switches, for either force slot: what the benchmark references of bench/ run
-	bool goWithoutOptions(const SceneForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-	bool goWithoutOptions(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-
-public:
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	FUNCTOR2D(ScGeom,ConstantTorquePhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ConstantTorquePhys_ConstantTorque,Law2_ScGeom_RollingPhys_Rolling,"Type A of [Ai2011]_, directional constant torque: $M_r=-\\mu_rR_rf_n\\,\\omega_t/|\\omega_t|$ on particle 1, $-M_r$ on particle 2; no history. Known weaknesses: chatter at rest (amplitude about $\\mu_rR_rf_n\\Delta t/I$), creep down slopes below $\\arctan\\mu_r$, heaps keep settling.",
-		((bool,limitToStep,false,,"Optional one-step limiter (not Ai's model, off by default): $|M_r|\\le I_r|\\omega_t|/\\Delta t$, so that this torque alone never reverses the relative rolling velocity within a step."))
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorquePhys_ConstantTorque);
-
-class Law2_ScGeom_ViscousRollingPhys_ViscousRolling : public Law2_ScGeom_RollingPhys_Rolling {
-	std::string acceptedRollingSpeed = "objective";
-
-protected:
-	// go() with the force slot given (SceneForces or AccumulatedForces)
-	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-	rolling::kernel::RollingSpeed speedDef = rolling::kernel::RollingSpeed::Objective; // rollingSpeed, parsed
-	// Objective = true: the default speed, compiled without the others (they would share its registers)
-	template <class Family, class PhysT, bool Options, bool Objective> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-
-public:
-	void postLoad(Law2_ScGeom_ViscousRollingPhys_ViscousRolling&);
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	FUNCTOR2D(ScGeom,ViscousRollingPhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ViscousRollingPhys_ViscousRolling,Law2_ScGeom_RollingPhys_Rolling,"Type B of [Ai2011]_, viscous: $M_r=-\\mu_{rv}R_rf_n|V_\\omega|\\,\\omega_t/|\\omega_t|$, linear in $\\omega$ with the default speed. Smooth through zero, but no resistance at rest: rolling decays exponentially, never stops, and creeps down any slope.",
-		((string,rollingSpeed,"objective",Attr::triggerPostLoad,"Definition of the rolling speed $|V_\\omega|$ [m/s]: ``'objective'`` ($R_r|\\omega_t|$, default), ``'radiusWeighted'`` ($|(r_1\\omega_1-r_2\\omega_2)_t|$), ``'slidingRotational'`` ($|(r_1\\omega_1+r_2\\omega_2)\\times n|$, the rotational part of the sliding velocity). All equal $r|\\omega_t|$ against a wall."))
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_ViscousRollingPhys_ViscousRolling);
-
-class Law2_ScGeom_EpsdPhys_Epsd : public Law2_ScGeom_RollingPhys_Rolling {
-protected:
-	// go() with the force slot given (SceneForces or AccumulatedForces)
-	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-	template <class Family, class PhysT, bool Options, bool Dashpot> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-	// the copy with every optional effect compiled out (goImpl<Options = false>), whatever the
-	// switches, for either force slot: what the benchmark references of bench/ run
-	bool goWithoutOptions(const SceneForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-	bool goWithoutOptions(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-
-public:
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	FUNCTOR2D(ScGeom,EpsdPhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_EpsdPhys_Epsd,Law2_ScGeom_RollingPhys_Rolling,"Type C of [Ai2011]_, elastic-plastic spring-dashpot (their proposed model): $M^k\\leftarrow M^k-k_r\\omega_t\\Delta t$, capped at $\\mu_rR_rf_n$ by radial return; dashpot $-C_r\\omega_t$ below the cap and $-fC_r\\omega_t$ at full mobilisation. The stored torque is re-projected onto the current tangent plane with its magnitude kept. Degenerates into type A chatter when $|\\omega_t|\\Delta t>2\\theta^m$, $\\theta^m=\\mu_rR_rf_n/k_r$.",
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdPhys_Epsd);
-
-class Law2_ScGeom_ParticleTorquePhys_ParticleTorque : public Law2_ScGeom_RollingPhys_Rolling {
-protected:
-	// go() with the force slot given (SceneForces or AccumulatedForces)
-	template <class Sink> bool goWith(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-	template <class Family, class PhysT, bool Options> bool goImpl(Family, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-
-public:
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	FUNCTOR2D(ScGeom,ParticleTorquePhys);
-	YADE_CLASS_BASE_DOC_ATTRS(Law2_ScGeom_ParticleTorquePhys_ParticleTorque,Law2_ScGeom_RollingPhys_Rolling,"Type D (contact-independent), a RECONSTRUCTION: the paper's exact form is not available. Each sphere receives $-\\mu_rr_if_n\\,\\omega_{i,t}/|\\omega_{i,t}|$ from its OWN angular velocity (tangential part), with no reaction on the partner (Sakaguchi-style particle-based torque). Expected weaknesses: angular momentum not conserved, rigid co-rotation resisted, chatter at rest like type A.",
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_ParticleTorquePhys_ParticleTorque);
-
 // The Hertz-Mindlin family's laws: each is its class's law (same rolling arithmetic, one go() written
 // once over the family) with the normal and shear forces of YADE's own Law2_ScGeom_MindlinPhys_Mindlin,
 // held in `hertz` (its options are read there): computed by the family in Mindlin's order and applied
 // with the rolling torque, or, for Mindlin's adhesion, calcEnergy and includeMoment, by Mindlin's own
-// go(), the rolling torque added after it (RollingLaws.cpp, MindlinFamily). Mindlin's energy keys are its own (its calcEnergy);
+// go(), the rolling torque added after it (RollingLawSteps.hpp, MindlinFamily). Mindlin's energy keys are its own (its calcEnergy);
 // the rolling ones as for the linear family. The linear family's attributes inherited from
 // Law2_ScGeom_FrictPhys_CundallStrack (neverErase, sphericalBodies, traceEnergy) do not apply: use
 // hertz's.
@@ -285,74 +209,6 @@ inline void pyHertzSetSphericalBodies(Law2_ScGeom_RollingPhys_Rolling&, bool) { 
 		.add_property("neverErase", &pyHertzNeverErase, &pyHertzSetNeverErase, "Not on Hertz-Mindlin (ValueError): set ``hertz.neverErase``.") \
 		.add_property("traceEnergy", &pyHertzTraceEnergy, &pyHertzSetTraceEnergy, "Not on Hertz-Mindlin (ValueError): set ``hertz.calcEnergy``.") \
 		.add_property("sphericalBodies", &pyHertzSphericalBodies, &pyHertzSetSphericalBodies, "Not on Hertz-Mindlin (ValueError): Mindlin takes the moments from the contact point.")
-
-class Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin : public Law2_ScGeom_ConstantTorquePhys_ConstantTorque {
-	// one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces)
-	template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-
-public:
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool turnsWithTheLoop() const override { return false; }
-	FUNCTOR2D(ScGeom,ConstantTorqueMindlinPhys);
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin,Law2_ScGeom_ConstantTorquePhys_ConstantTorque,"Type A of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ConstantTorquePhys_ConstantTorque`'s torque, with $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin.hertz>`).",
-		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,"The Hertz-Mindlin law this law applies the normal and shear forces of (shown to Python by the ``hertz`` property, with its scene set)."))
-		, /* ctor */ adoptCurrentScene(hertz.get());
-		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin)
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_ConstantTorqueMindlinPhys_ConstantTorqueMindlin);
-
-class Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin : public Law2_ScGeom_ViscousRollingPhys_ViscousRolling {
-	// one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces)
-	template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-
-public:
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool turnsWithTheLoop() const override { return false; }
-	FUNCTOR2D(ScGeom,ViscousRollingMindlinPhys);
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin,Law2_ScGeom_ViscousRollingPhys_ViscousRolling,"Type B of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ViscousRollingPhys_ViscousRolling`'s torque added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin.hertz>`).",
-		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,"The Hertz-Mindlin law this law applies the normal and shear forces of (shown to Python by the ``hertz`` property, with its scene set)."))
-		, /* ctor */ adoptCurrentScene(hertz.get());
-		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin)
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_ViscousRollingMindlinPhys_ViscousRollingMindlin);
-
-class Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin : public Law2_ScGeom_EpsdPhys_Epsd {
-	// one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces)
-	template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-
-public:
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool turnsWithTheLoop() const override { return false; }
-	FUNCTOR2D(ScGeom,EpsdMindlinPhys);
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin,Law2_ScGeom_EpsdPhys_Epsd,"Type C of [Ai2011]_ on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_EpsdPhys_Epsd`'s spring-dashpot, with $k_r$ and $C_r$ from the contact's current tangent stiffnesses (:yref:`EpsdMindlinPhys`) and $f_n$ the Hertz normal force, added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin.hertz>`).",
-		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,"The Hertz-Mindlin law this law applies the normal and shear forces of (shown to Python by the ``hertz`` property, with its scene set)."))
-		, /* ctor */ adoptCurrentScene(hertz.get());
-		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin)
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_EpsdMindlinPhys_EpsdMindlin);
-
-class Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin : public Law2_ScGeom_ParticleTorquePhys_ParticleTorque {
-	// one pass over the contact, its own forces handed to the slot (SceneForces or AccumulatedForces)
-	template <class Sink> bool hertzGo(const Sink&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*);
-
-public:
-	bool go(shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool goAccumulated(const AccumulatedForces&, shared_ptr<IGeom>&, shared_ptr<IPhys>&, Interaction*) override;
-	bool turnsWithTheLoop() const override { return false; }
-	FUNCTOR2D(ScGeom,ParticleTorqueMindlinPhys);
-	YADE_CLASS_BASE_DOC_ATTRS_CTOR_PY(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin,Law2_ScGeom_ParticleTorquePhys_ParticleTorque,"Type D (reconstructed) on Hertz-Mindlin contacts: :yref:`Law2_ScGeom_ParticleTorquePhys_ParticleTorque`'s torques added to :yref:`Law2_ScGeom_MindlinPhys_Mindlin` (:yref:`hertz<Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin.hertz>`).",
-		((shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>,hertz,shared_ptr<Law2_ScGeom_MindlinPhys_Mindlin>(new Law2_ScGeom_MindlinPhys_Mindlin),Attr::hidden,"The Hertz-Mindlin law this law applies the normal and shear forces of (shown to Python by the ``hertz`` property, with its scene set)."))
-		, /* ctor */ adoptCurrentScene(hertz.get());
-		, /* py */ YADE_ROLLING_HERTZ_LAW2_PY(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin)
-	);
-};
-REGISTER_SERIALIZABLE(Law2_ScGeom_ParticleTorqueMindlinPhys_ParticleTorqueMindlin);
 
 // clang-format on
 

@@ -1,7 +1,7 @@
 // The material and the contact state (RollingPhys.hpp): their registration, the checked assignment of a
 // contact's state from Python, and the material's rule Python reads. The deferred-error engine:
 // RollingInputError.cpp; the time-step check: RollingTimeStepCheck.cpp; the Ip2s: RollingIp2.cpp; the
-// laws: RollingLaws.cpp.
+// laws: RollingLaws.cpp (the base) and RollingLaw<Class>.cpp.
 #include "RollingCommon.hpp"
 #include "RollingPhys.hpp"
 #include <core/Cell.hpp>

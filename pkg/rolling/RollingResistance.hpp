@@ -6,9 +6,14 @@
 #pragma once
 
 // Every class of the module, by concern: RollingPhys.hpp (material, contact state), RollingIp2.hpp,
-// RollingLaws.hpp, RollingInputError.hpp, RollingTimeStepCheck.hpp; the kernels in RollingKernels.hpp.
+// RollingLaws.hpp (the Law2 base) and RollingLaw<Class>.hpp (one per class), RollingInputError.hpp,
+// RollingTimeStepCheck.hpp; the kernels in RollingKernels.hpp.
 #include "RollingInputError.hpp"
 #include "RollingIp2.hpp"
+#include "RollingLawConstantTorque.hpp"
+#include "RollingLawEpsd.hpp"
+#include "RollingLawParticleTorque.hpp"
+#include "RollingLawViscous.hpp"
 #include "RollingLaws.hpp"
 #include "RollingPhys.hpp"
 #include "RollingTimeStepCheck.hpp"
