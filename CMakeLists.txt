@@ -86,7 +86,7 @@ if(CGAL_FOUND)
   add_executable(geometry_tests tests/geometry/test_pile_geometry.cpp)
   target_link_libraries(geometry_tests PRIVATE CGAL::CGAL GTest::gtest_main)
   gtest_discover_tests(geometry_tests TEST_PREFIX "geometry." PROPERTIES LABELS kernel)
-  add_library(pile_geometry MODULE pkg/rolling/PileGeometryC.cpp)
+  add_library(pile_geometry MODULE lib/pile_geometry/PileGeometryC.cpp)
   target_link_libraries(pile_geometry PRIVATE CGAL::CGAL)
   # not lib*.so: YADE's plugin scan of its libDir would try to load it as a plugin
   set_target_properties(pile_geometry PROPERTIES PREFIX "" OUTPUT_NAME "_pile_geometry")

@@ -394,7 +394,7 @@ ROLLING_PER_CONTACT __attribute__((flatten)) bool FusedInteractionLoop::arraySte
 	row.behind = true;
 	row.normal = normal;
 
-	// the normal and shear forces: Law2_ScGeom_RollingPhys_Rolling::linearContact's (no energy)
+	// the normal and shear forces: LinearFamily::contact's (RollingLawSteps.hpp; no energy)
 	Vector3r& shearForce = row.shearForce;
 	shearForce -= shearForce.cross(turn[0]); // ScGeom::rotate's arithmetic, as AccumulatedForces::rotate
 	shearForce -= shearForce.cross(turn[1]);
@@ -411,7 +411,7 @@ ROLLING_PER_CONTACT __attribute__((flatten)) bool FusedInteractionLoop::arraySte
 	Real           normalDampingForce = 0;
 	if (row.options && row.normalDamping > 0) {
 		Vector3r relVel = b2.vel - b1.vel;
-		if (Periodic) relVel += scene->cell->intrShiftVel(row.cellDist); // (linearContact's: across the boundary the image moves with the cell)
+		if (Periodic) relVel += scene->cell->intrShiftVel(row.cellDist); // (LinearFamily::contact's: across the boundary the image moves with the cell)
 		const Real vn = relVel.dot(normal);
 		normalDampingForce    = math::max(-row.normalDamping * vn, -fn);
 	}

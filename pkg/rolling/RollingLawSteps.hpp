@@ -17,66 +17,6 @@
 
 namespace yade {
 
-template <bool Options, class Sink>
-ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c, const Sink& sink)
-{
-	// Normal and shear forces: the same arithmetic, in the same order, as
-	// Law2_ScGeom_FrictPhys_CundallStrack::go (YADE 2025.2.0), so that with no rolling resistance the trajectory is
-	// bit-for-bit that of YADE's linear law (tested); done here so that the rolling torque joins the
-	// shear torque in a single addTorque per particle.
-	if (geom.penetrationDepth < 0) {
-		if (!neverErase) return false;
-		phys.shearForce  = Vector3r::Zero();
-		phys.normalForce = Vector3r::Zero();
-	}
-	// turned first, while no value is held in a register across ScGeom::rotate's call (it clobbers
-	// them all); the same operations as after the normal force, so the same bits
-	Vector3r&  shearForce = sink.rotate(geom, phys.shearForce);
-	const Real un         = math::max(geom.penetrationDepth, Real(0));
-	c.fn                  = phys.kn * un; // = |F_n|
-	phys.normalForce      = c.fn * geom.normal;
-	shearForce -= phys.ks * geom.shearIncrement();
-	const Real maxFs = phys.normalForce.squaredNorm() * math::pow(phys.tangensOfFrictionAngle, 2);
-	if (shearForce.squaredNorm() > maxFs) {
-		const Real ratio = math::sqrt(maxFs) / shearForce.norm();
-		// (Options = false runs only while O.trackEnergy is off: its test is compiled out there)
-		if ((Options && scene->trackEnergy) || traceEnergy) {
-			const Vector3r trial = shearForce;
-			shearForce *= ratio;
-			const Real dissip = ((1 / phys.ks) * (trial - shearForce)).dot(shearForce); // plastic slip times the force
-			if (traceEnergy) plasticDissipation += dissip;
-			else if (dissip > 0)
-				addEnergy(I, dissip, energyKey::plastDissip, plastDissipIx, /*reset*/ false);
-		} else
-			shearForce *= ratio;
-	}
-	if ((Options && scene->trackEnergy) || traceEnergy) // as the linear law does
-		addEnergy(I, 
-		        0.5 * (phys.normalForce.squaredNorm() / phys.kn + shearForce.squaredNorm() / phys.ks), energyKey::elastPotential, elastPotentialIx, /*reset*/ true);
-
-	// the body vector read directly: Body::byId is an out-of-line call into libyade (two per contact)
-	const auto& bodies = scene->bodies->body;
-	c.s1               = bodies[I->getId1()]->state.get();
-	c.s2               = bodies[I->getId2()]->state.get();
-	c.force            = -phys.normalForce - shearForce;
-
-	if (Options) {
-		c.normalDampingForce = 0;
-		if (phys.normalDampingCoefficient > 0) {
-			// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n.
-			// Across a periodic boundary particle 2's image moves with the cell's velocity too (what
-			// ScGeom::getIncidentVel adds for the shear increment). The dashpot acts along n through the
-			// centres (no torque), never pulling harder than the elastic push (no tensile normal force).
-			Vector3r relVel = c.s2->vel - c.s1->vel;
-			if (scene->isPeriodic) relVel += scene->cell->intrShiftVel(I->cellDist);
-			const Real vn        = relVel.dot(geom.normal);
-			c.normalDampingForce = math::max(-phys.normalDampingCoefficient * vn, -c.fn);
-			if (scene->trackEnergy) addEnergy(I, -c.normalDampingForce * vn * scene->dt, energyKey::normDampDissip, normDampDissipIx, /*reset*/ false);
-		}
-	}
-	return true;
-}
-
 ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rolling::splitRelativeRotation(const ScGeom& geom, Contact& c)
 {
 	c.rel = kr::splitRelativeRotation<Real>(c.s1->angVel - c.s2->angVel, geom.normal);
@@ -86,55 +26,6 @@ template <class PhysT> ROLLING_ALWAYS_INLINE void Law2_ScGeom_RollingPhys_Rollin
 {
 	phys.rollingTorque = torqueOn1;
 	c.moment1          = torqueOn1; // moment2 = -moment1 is implied (finish<Options, /*Pair*/ true>)
-}
-
-template <bool Options, bool Pair, class PhysT, class Sink>
-ROLLING_ALWAYS_INLINE bool Law2_ScGeom_RollingPhys_Rolling::finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c, const Sink& sink)
-{
-	if (Options && phys.ktw > 0) {
-		// (a ktw given from Python to a contact made without twisting finds a zero cap: no twisting torque)
-		auto&          state = optionalState(phys);
-		const Real     cap   = state.twistingFriction * phys.rollingRadius * c.fn;
-		const auto     step  = kr::twistUpdate<Real>(state.twistTorque, c.rel.twistRate, phys.ktw, cap, state.twistDampingCoefficient, scene->dt);
-		const Vector3r torque = (state.twistTorque + step.dampingTorque) * geom.normal;
-		c.moment1 += torque;
-		if (!Pair) c.moment2 -= torque;
-		if (scene->trackEnergy) {
-			const Real dissip = step.plasticWork - step.dampingTorque * c.rel.twistRate * scene->dt;
-			if (dissip != 0) addEnergy(I, dissip, energyKey::twistDissip, twistDissipIx, false);
-			addEnergy(I, state.twistTorque * state.twistTorque / (2 * phys.ktw), energyKey::twistElastic, twistElasticIx, /*reset*/ true);
-		}
-	}
-	// The moments of the contact force, as Law2_ScGeom_FrictPhys_CundallStrack computes them, taken
-	// only now: the rolling arithmetic above then runs with fewer values held in registers.
-	Vector3r torque1, torque2;
-	if (sphericalBodies) {
-		torque1 = (geom.radius1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force) + c.moment1;
-		torque2 = (geom.radius2 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
-	} else {
-		const Vector3r pos2 = scene->isPeriodic ? Vector3r(c.s2->se3.position + scene->cell->hSize * I->cellDist.cast<Real>()) : c.s2->se3.position;
-		torque1             = (geom.contactPoint - c.s1->se3.position).cross(c.force) + c.moment1;
-		torque2             = -(geom.contactPoint - pos2).cross(c.force);
-	}
-	if (Pair) torque2 -= c.moment1;
-	else
-		torque2 += c.moment2;
-	// the normal dashpot acts through the centres: in the force, not in the moments
-	const Vector3r force1 = Options ? Vector3r(c.force - c.normalDampingForce * geom.normal) : c.force, force2 = -force1;
-	// One test per contact for a result that is not finite or absurdly large: squared norms summed (no
-	// term can cancel another, as the components of one vector can) of the force and the torque on 1,
-	// and of D's own torque on 2 (for A, B, C the torque on 2 is the force's moment about 2 minus the
-	// same rolling torque, bounded by the two). The bound is not the largest double but 1e100 (N, N m):
-	// a finite torque of 1e296 turns into a spin whose square overflows NewtonIntegrator's rotation,
-	// which is past this point; no physical contact comes within 80 orders of magnitude of it (a square
-	// beyond 1e308 is inf: caught too).
-	Real sum = force1.squaredNorm() + torque1.squaredNorm();
-	if constexpr (!Pair) sum += c.moment2.squaredNorm(); // (adding a constant +0 is not free: -0 + 0 is +0)
-	if (nonFiniteSum(sum)) return nonFinite(I, phys, geom, c.fn);
-	// The sink takes references: handing it copies keeps c itself out of memory (were its
-	// address to escape, every member written above would be stored to the stack first).
-	sink.apply(I->getId1(), I->getId2(), force1, force2, torque1, torque2);
-	return true;
 }
 
 template <class PhysT>
@@ -187,8 +78,10 @@ void Law2_ScGeom_RollingPhys_Rolling::releaseOnOpening(
 
 // The contact-family slot ---------------------------------------------------------------------------
 // contact(): the normal and shear part, filling c (fn, s1, s2); false when the contact is gone.
-// finish(): the rolling torque (c.moment1, and c.moment2 when not Pair) and the family's forces
-// applied; false (nothing applied) for a non-finite result. rollingStiffness(): type C's k_r now.
+// finish(): the rolling torque (c.moment1, and c.moment2 when not Pair: type D) and the family's
+// forces applied; false (nothing applied) for a non-finite result (Law2_ScGeom_RollingPhys_Rolling::
+// nonFinite). rollingStiffness(): type C's k_r now. Options = false compiles every optional effect
+// out (normal dashpot, twisting, energy): run when none is on (optionsOn), and by goWithoutOptions.
 
 // Linear (Law2_ScGeom_FrictPhys_CundallStrack's arithmetic, fused with the rolling torque: one
 // force and one torque per particle, handed to the loop slot, which also turns the contact's vectors)
@@ -197,12 +90,109 @@ template <class Sink> struct LinearFamily {
 	template <bool Options, class Law, class PhysT>
 	ROLLING_ALWAYS_INLINE bool contact(Law& law, shared_ptr<IGeom>&, shared_ptr<IPhys>&, ScGeom& geom, PhysT& phys, Interaction* I, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
-		return law.template linearContact<Options>(geom, phys, I, c, sink);
+		// Normal and shear forces: the same arithmetic, in the same order, as
+		// Law2_ScGeom_FrictPhys_CundallStrack::go (YADE 2025.2.0), so that with no rolling resistance the trajectory is
+		// bit-for-bit that of YADE's linear law (tested); done here so that the rolling torque joins the
+		// shear torque in a single addTorque per particle.
+		if (geom.penetrationDepth < 0) {
+			if (!law.neverErase) return false;
+			phys.shearForce  = Vector3r::Zero();
+			phys.normalForce = Vector3r::Zero();
+		}
+		// turned first, while no value is held in a register across ScGeom::rotate's call (it clobbers
+		// them all); the same operations as after the normal force, so the same bits
+		Vector3r&  shearForce = sink.rotate(geom, phys.shearForce);
+		const Real un         = math::max(geom.penetrationDepth, Real(0));
+		c.fn                  = phys.kn * un; // = |F_n|
+		phys.normalForce      = c.fn * geom.normal;
+		shearForce -= phys.ks * geom.shearIncrement();
+		const Real maxFs = phys.normalForce.squaredNorm() * math::pow(phys.tangensOfFrictionAngle, 2);
+		if (shearForce.squaredNorm() > maxFs) {
+			const Real ratio = math::sqrt(maxFs) / shearForce.norm();
+			// (Options = false runs only while O.trackEnergy is off: its test is compiled out there)
+			if ((Options && law.scene->trackEnergy) || law.traceEnergy) {
+				const Vector3r trial = shearForce;
+				shearForce *= ratio;
+				const Real dissip = ((1 / phys.ks) * (trial - shearForce)).dot(shearForce); // plastic slip times the force
+				if (law.traceEnergy) law.plasticDissipation += dissip;
+				else if (dissip > 0)
+					law.addEnergy(I, dissip, energyKey::plastDissip, law.plastDissipIx, /*reset*/ false);
+			} else
+				shearForce *= ratio;
+		}
+		if ((Options && law.scene->trackEnergy) || law.traceEnergy) // as the linear law does
+			law.addEnergy(I, 
+			        0.5 * (phys.normalForce.squaredNorm() / phys.kn + shearForce.squaredNorm() / phys.ks), energyKey::elastPotential, law.elastPotentialIx, /*reset*/ true);
+
+		// the body vector read directly: Body::byId is an out-of-line call into libyade (two per contact)
+		const auto& bodies = law.scene->bodies->body;
+		c.s1               = bodies[I->getId1()]->state.get();
+		c.s2               = bodies[I->getId2()]->state.get();
+		c.force            = -phys.normalForce - shearForce;
+
+		if (Options) {
+			c.normalDampingForce = 0;
+			if (phys.normalDampingCoefficient > 0) {
+				// approach speed of the centres along n (n points from 1 to 2); spin adds nothing along n.
+				// Across a periodic boundary particle 2's image moves with the cell's velocity too (what
+				// ScGeom::getIncidentVel adds for the shear increment). The dashpot acts along n through the
+				// centres (no torque), never pulling harder than the elastic push (no tensile normal force).
+				Vector3r relVel = c.s2->vel - c.s1->vel;
+				if (law.scene->isPeriodic) relVel += law.scene->cell->intrShiftVel(I->cellDist);
+				const Real vn        = relVel.dot(geom.normal);
+				c.normalDampingForce = math::max(-phys.normalDampingCoefficient * vn, -c.fn);
+				if (law.scene->trackEnergy) law.addEnergy(I, -c.normalDampingForce * vn * law.scene->dt, energyKey::normDampDissip, law.normDampDissipIx, /*reset*/ false);
+			}
+		}
+		return true;
 	}
 	template <bool Options, bool Pair, class Law, class PhysT>
 	ROLLING_ALWAYS_INLINE bool finish(Law& law, const Interaction* I, PhysT& phys, const ScGeom& geom, Law2_ScGeom_RollingPhys_Rolling::Contact& c) const
 	{
-		return law.template finish<Options, Pair>(I, phys, geom, c, sink);
+		if (Options && phys.ktw > 0) {
+			// (a ktw given from Python to a contact made without twisting finds a zero cap: no twisting torque)
+			auto&          state = optionalState(phys);
+			const Real     cap   = state.twistingFriction * phys.rollingRadius * c.fn;
+			const auto     step  = kr::twistUpdate<Real>(state.twistTorque, c.rel.twistRate, phys.ktw, cap, state.twistDampingCoefficient, law.scene->dt);
+			const Vector3r torque = (state.twistTorque + step.dampingTorque) * geom.normal;
+			c.moment1 += torque;
+			if (!Pair) c.moment2 -= torque;
+			if (law.scene->trackEnergy) {
+				const Real dissip = step.plasticWork - step.dampingTorque * c.rel.twistRate * law.scene->dt;
+				if (dissip != 0) law.addEnergy(I, dissip, energyKey::twistDissip, law.twistDissipIx, false);
+				law.addEnergy(I, state.twistTorque * state.twistTorque / (2 * phys.ktw), energyKey::twistElastic, law.twistElasticIx, /*reset*/ true);
+			}
+		}
+		// The moments of the contact force, as Law2_ScGeom_FrictPhys_CundallStrack computes them, taken
+		// only now: the rolling arithmetic above then runs with fewer values held in registers.
+		Vector3r torque1, torque2;
+		if (law.sphericalBodies) {
+			torque1 = (geom.radius1 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force) + c.moment1;
+			torque2 = (geom.radius2 - 0.5 * geom.penetrationDepth) * geom.normal.cross(c.force);
+		} else {
+			const Vector3r pos2 = law.scene->isPeriodic ? Vector3r(c.s2->se3.position + law.scene->cell->hSize * I->cellDist.cast<Real>()) : c.s2->se3.position;
+			torque1             = (geom.contactPoint - c.s1->se3.position).cross(c.force) + c.moment1;
+			torque2             = -(geom.contactPoint - pos2).cross(c.force);
+		}
+		if (Pair) torque2 -= c.moment1;
+		else
+			torque2 += c.moment2;
+		// the normal dashpot acts through the centres: in the force, not in the moments
+		const Vector3r force1 = Options ? Vector3r(c.force - c.normalDampingForce * geom.normal) : c.force, force2 = -force1;
+		// One test per contact for a result that is not finite or absurdly large: squared norms summed (no
+		// term can cancel another, as the components of one vector can) of the force and the torque on 1,
+		// and of D's own torque on 2 (for A, B, C the torque on 2 is the force's moment about 2 minus the
+		// same rolling torque, bounded by the two). The bound is not the largest double but 1e100 (N, N m):
+		// a finite torque of 1e296 turns into a spin whose square overflows NewtonIntegrator's rotation,
+		// which is past this point; no physical contact comes within 80 orders of magnitude of it (a square
+		// beyond 1e308 is inf: caught too).
+		Real sum = force1.squaredNorm() + torque1.squaredNorm();
+		if constexpr (!Pair) sum += c.moment2.squaredNorm(); // (adding a constant +0 is not free: -0 + 0 is +0)
+		if (nonFiniteSum(sum)) return law.nonFinite(I, phys, geom, c.fn);
+		// The sink takes references: handing it copies keeps c itself out of memory (were its
+		// address to escape, every member written above would be stored to the stack first).
+		sink.apply(I->getId1(), I->getId2(), force1, force2, torque1, torque2);
+		return true;
 	}
 	template <class PhysT> static ROLLING_ALWAYS_INLINE Real rollingStiffness(PhysT& phys) { return phys.kr; }
 };

@@ -86,9 +86,6 @@ protected:
 		Vector3r                                 moment2;            // (types A, B, C: -moment1, not stored)
 		bool                                     forceApplied;       // Hertz-Mindlin only: Mindlin's own go() applied the force (set by its family)
 	};
-	// Normal and shear forces of the linear law, optional normal dashpot, bodies' states; false: the contact is gone.
-	// Options = false compiles every optional effect out: run when none is on (optionsOn), and by goWithoutOptions.
-	template <bool Options, class Sink> bool linearContact(ScGeom& geom, RollingPhys& phys, Interaction* I, Contact& c, const Sink& sink);
 	// Whether an optional effect of the base may be on for this contact (energy tracing, normal dashpot, twisting).
 	// Each law has a copy compiled without them (goImpl<false>) that runs when none is: an effect
 	// switched off then costs this one test per contact, not a test at every place it acts. The test
@@ -109,10 +106,6 @@ protected:
 	}
 	// Rolling part and twist rate of omega_1 - omega_2 into c.rel (types A, B, C; D uses each sphere's own spin).
 	static void splitRelativeRotation(const ScGeom& geom, Contact& c);
-	// Optional twisting (when phys.ktw > 0), then force and torques applied to both particles.
-	// Pair: the torque on 2 is -moment1 (types A, B, C); otherwise moment2 (D).
-	// False (nothing applied) if the force or a torque is not finite: see nonFinite.
-	template <bool Options, bool Pair, class PhysT, class Sink> bool finish(const Interaction* I, PhysT& phys, const ScGeom& geom, Contact& c, const Sink& sink);
 	// A contact whose force or torque is not finite (an overflowing parameter, an unstable step):
 	// nothing applied, this step not integrated, the error raised from the next step naming the
 	// contact (RollingInputError::scheduleNonFinite); false, so that the loop removes the contact.

@@ -1,5 +1,5 @@
 """Free surface, angle of repose and packing fraction of a 2D pile of discs, measured with CGAL
-(pkg/rolling/PileGeometry.hpp): the alpha shape of the disc centres and the discs' power cells; and
+(lib/pile_geometry/PileGeometry.hpp): the alpha shape of the disc centres and the discs' power cells; and
 the angle of a 3D heap of spheres from its radial surface profile (numpy).
 
 The C++ code is loaded with ctypes from `_pile_geometry.so` beside this file (installed by

@@ -1,5 +1,5 @@
 // Unit tests of the pile geometry (CGAL): packings and piles whose answers are known.
-#include "../../pkg/rolling/PileGeometry.hpp"
+#include "../../lib/pile_geometry/PileGeometry.hpp"
 #include <gtest/gtest.h>
 
 #include <algorithm>
