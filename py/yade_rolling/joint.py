@@ -308,7 +308,9 @@ def calibrate_jointly(observe, targets, params, seeds=(1,), repeat_seed=2, initi
 
 def reach(params, runs, names, scatter, per_axis=41):
     """What the surrogate says the class reaches over the box: {observable: (lowest, highest) mean},
-    and the predicted pairs of the first two observables on a grid (for the reachable map)."""
+    and the predicted pairs of the first two observables on a grid (for the reachable map). From runs
+    spread over the box (a design, the records): a calibration's runs gather near its answer, and the
+    surrogate extrapolates far from them."""
     gp = Surrogate(params, runs, names, scatter)
     U = grid(params, per_axis)
     pred = gp.predict(U)

@@ -68,6 +68,15 @@ class Joint(unittest.TestCase):
             self.assertLess(abs(mean - t.value), 2 * math.sqrt(t.sigma ** 2 + sd ** 2))
         # the seed scatter found from the repeated points: of the order of the one put in (3 repeats)
         self.assertLess(res.scatter['repose'], 3 * 0.6)
+        # what the class reaches over the box, from runs spread over it (a calibration's runs gather
+        # near its answer): the material's own range within 2 deg
+        spread = [joint.Run(p, 1, material([(p, 1)])[0]) for p in joint.sobol_points(PARAMS, 16, seed=3)]
+        extent, pairs = joint.reach(PARAMS, spread, ['repose', 'phi_cs'], res.scatter)
+        corners = [material.mean(dict(mu_s=a, mu_r=b)) for a in (0.3, 0.9) for b in (0.0, 0.5)]
+        for k in ('repose', 'phi_cs'):
+            self.assertAlmostEqual(extent[k][0], min(c[k] for c in corners), delta=2.0)
+            self.assertAlmostEqual(extent[k][1], max(c[k] for c in corners), delta=2.0)
+        self.assertEqual(len(pairs), 41 * 41)
 
     def test_the_search_is_deterministic(self):
         # started again (after a kill, say) it asks for the same runs, which a runner then finds made
