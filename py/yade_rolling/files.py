@@ -30,9 +30,10 @@ def fault_point(name):
         os.kill(os.getpid(), signal.SIGKILL)
 
 
-def _utc_now():
-    from .provenance import utc_now   # (provenance reads its stamp with read_json)
-    return utc_now()
+def utc_now():
+    """The date and time now, UTC, to the second: '2026-12-25T15:30:00Z' (records, run segments,
+    submissions and locks; yade_rolling.provenance re-exports it)."""
+    return datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')
 
 
 def warn(msg):
@@ -135,7 +136,7 @@ def holder():
     """This process, as a lock file describes its holder."""
     job = os.environ.get('SLURM_JOB_ID')
     return dict(host=socket.gethostname(), pid=os.getpid(), start=process_start_time(os.getpid()), slurm_job=job,
-                date=_utc_now())
+                date=utc_now())
 
 
 def _slurm_running(job):

@@ -97,12 +97,6 @@ class Result:
     runs: list = field(default_factory=list)
     message: str = ''
 
-    def as_dict(self):
-        return dict(status=self.status, best=self.best, predicted=self.predicted, region68=self.region68, region95=self.region95,
-                    region95_cells=self.region95_cells, posterior_mean=self.posterior_mean, posterior_sd=self.posterior_sd,
-                    scatter=self.scatter, missed=self.missed, message=self.message,
-                    runs=[dict(point=r.point, seed=r.seed, values=r.values) for r in self.runs])
-
 
 def sobol_points(params, n, seed=0):
     """n scrambled Sobol points in the box (n a power of two keeps the sequence balanced)."""
@@ -226,7 +220,7 @@ def calibrate_jointly(observe, targets, params, seeds=(1,), repeat_seed=2, initi
     runs = []
 
     def run(pairs):
-        pairs = [(p, s) for p, s in pairs if len(runs) < max_runs][:max(0, max_runs - len(runs))]
+        pairs = pairs[:max(0, max_runs - len(runs))]
         if not pairs:
             return
         for (p, s), values in zip(pairs, observe(pairs)):

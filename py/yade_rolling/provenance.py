@@ -1,10 +1,10 @@
 """Which code computed a record, and when: the commit and the UTC date every record, run segment and
 submission carries, in one place. No YADE import (the login node's plain Python uses it too)."""
-import datetime
 import os
 import subprocess
 
 from . import files
+from .files import utc_now  # noqa: F401  (the date of every record: provenance.utc_now)
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -26,11 +26,6 @@ def commit():
         return c + ('-dirty' if dirty else '')
     except (OSError, subprocess.CalledProcessError):
         return installed_commit() or 'unknown'
-
-
-def utc_now():
-    """The date and time now, UTC, to the second: '2026-12-25T15:30:00Z'."""
-    return datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')
 
 
 def stamp(command, commit_=None, **more):
